@@ -1,0 +1,18 @@
+//! The GPU Reyes pipeline: bound → split → dice → shade → sample → composite.
+//!
+//! Input is a [`Scene`] already in camera space with every primitive a
+//! bicubic Bezier patch; output is an [`Image`] and [`RenderStats`]. This crate
+//! knows nothing of RIB, RSL syntax or files (see ARCHITECTURE.md).
+
+pub mod image;
+pub mod scene;
+pub mod settings;
+
+pub use image::Image;
+pub use scene::*;
+pub use settings::*;
+pub mod gpu;
+pub mod stats;
+
+pub use gpu::{Frame, RenderError, Renderer};
+pub use stats::RenderStats;

@@ -1,0 +1,164 @@
+//! The scene as the pipeline sees it: everything already in camera space,
+//! every patch already a bicubic Bezier patch. The host builds this from RIB;
+//! the pipeline knows nothing of RIB, RSL or files.
+
+/// How the camera maps camera space to raster space (RISpec 3.2 §4.1).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Camera {
+    /// Image size in pixels (`Format`).
+    pub resolution: [u32; 2],
+    /// `Format`'s pixel aspect ratio.
+    pub pixel_aspect: f32,
+    /// `ScreenWindow` left, right, bottom, top in screen space.
+    pub screen_window: [f32; 4],
+    pub projection: Projection,
+    /// `Clipping` near and far, camera-space z.
+    pub clipping: [f32; 2],
+    /// `PixelSamples` x and y.
+    pub pixel_samples: [u32; 2],
+    pub filter: PixelFilter,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Projection {
+    /// `Projection "perspective" "fov" f`: `f` is the full field of view in
+    /// degrees across the shorter screen-window side (screen x = x/z / tan(f/2)).
+    Perspective { fov_degrees: f32 },
+    /// `Projection "orthographic"`: screen x = camera x.
+    Orthographic,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FilterKind {
+    Box,
+    Gaussian,
+    Triangle,
+    CatmullRom,
+    Sinc,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PixelFilter {
+    pub kind: FilterKind,
+    /// Total filter width in pixels, x and y.
+    pub width: [f32; 2],
+}
+
+impl Default for Camera {
+    /// The RISpec defaults: 640x480, square pixels, orthographic, the
+    /// screen window from the frame aspect ratio, gaussian 2x2, 2x2 samples.
+    fn default() -> Self {
+        let aspect = 640.0 / 480.0;
+        Camera {
+            resolution: [640, 480],
+            pixel_aspect: 1.0,
+            screen_window: [-aspect, aspect, -1.0, 1.0],
+            projection: Projection::Orthographic,
+            clipping: [f32::EPSILON, f32::MAX],
+            pixel_samples: [2, 2],
+            filter: PixelFilter {
+                kind: FilterKind::Gaussian,
+                width: [2.0, 2.0],
+            },
+        }
+    }
+}
+
+/// A bicubic Bezier patch in camera space.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BezierPatch {
+    /// 16 control points, u varying fastest: `points[v * 4 + u]`.
+    pub points: [[f32; 3]; 16],
+    /// Index into [`Scene::attributes`].
+    pub attributes: u32,
+    /// The patch's (u, v) range within its primitive: `[u0, u1, v0, v1]`
+    /// (a `PatchMesh` sub-patch covers part of the mesh's 0..1 range).
+    pub uv: [f32; 4],
+}
+
+/// The built-in surface shaders (RSL shaders arrive with the shading issue;
+/// the shade stage dispatches on this id so that they can join it).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Surface {
+    /// RISpec `plastic`.
+    Plastic {
+        ka: f32,
+        kd: f32,
+        ks: f32,
+        roughness: f32,
+        specular_color: [f32; 3],
+    },
+    /// RISpec `matte`.
+    Matte { ka: f32, kd: f32 },
+    /// RISpec `constant`.
+    Constant,
+    /// RISpec `defaultsurface`: `Cs * (0.2 + 0.8 * |N.I|)`-style facing ratio.
+    DefaultSurface,
+}
+
+impl Surface {
+    /// `plastic` with its RISpec defaults.
+    pub const PLASTIC: Surface = Surface::Plastic {
+        ka: 1.0,
+        kd: 0.5,
+        ks: 0.5,
+        roughness: 0.1,
+        specular_color: [1.0, 1.0, 1.0],
+    };
+}
+
+/// Attributes shared by the primitives that were declared with them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Attributes {
+    pub surface: Surface,
+    /// `Color` (Cs).
+    pub color: [f32; 3],
+    /// `Opacity` (Os).
+    pub opacity: [f32; 3],
+    /// `ShadingRate`: target micropolygon area in pixels.
+    pub shading_rate: f32,
+    /// Indices into [`Scene::lights`] of the lights switched on for these
+    /// primitives (the active light list).
+    pub lights: Vec<u32>,
+}
+
+impl Default for Attributes {
+    fn default() -> Self {
+        Attributes {
+            surface: Surface::DefaultSurface,
+            color: [1.0; 3],
+            opacity: [1.0; 3],
+            shading_rate: 1.0,
+            lights: Vec::new(),
+        }
+    }
+}
+
+/// A light source instance, in camera space.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Light {
+    /// RISpec `ambientlight`.
+    Ambient { intensity: f32, color: [f32; 3] },
+    /// RISpec `distantlight`: light travels from `from` towards `to`.
+    Distant {
+        intensity: f32,
+        color: [f32; 3],
+        from: [f32; 3],
+        to: [f32; 3],
+    },
+    /// RISpec `pointlight`: intensity falls off with the squared distance.
+    Point {
+        intensity: f32,
+        color: [f32; 3],
+        from: [f32; 3],
+    },
+}
+
+/// Everything one frame needs.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Scene {
+    pub camera: Camera,
+    pub patches: Vec<BezierPatch>,
+    pub attributes: Vec<Attributes>,
+    pub lights: Vec<Light>,
+}

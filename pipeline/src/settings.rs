@@ -1,0 +1,59 @@
+//! Render settings that are not part of the scene: how the frame is executed
+//! and the speed/accuracy knobs a user trades knowingly.
+
+/// How the Reyes stages are scheduled on the GPU.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Exec {
+    /// One persistent megakernel whose workgroups loop over the stage queues,
+    /// run in bounded slices.
+    #[default]
+    Megakernel,
+    /// One dispatch per stage and split level (indirect), the cross-check and
+    /// the baseline for the megakernel.
+    Multipass,
+}
+
+/// The screen-space test that decides between split and dice.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum BoundFormula {
+    /// The thesis's: the raster bounding box of the control points against
+    /// the dice size.
+    BoundingBox,
+    /// Ours: the longest raster-space control-polygon edge run in u and in v
+    /// against the dice size, splitting the direction that needs it.
+    #[default]
+    EdgeLength,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct RenderSettings {
+    pub exec: Exec,
+    pub bound: BoundFormula,
+    /// Micropolygon enlargement factor that closes cracks (thesis §6.1).
+    pub hole_factor: f32,
+    /// How often a patch crossing the eye plane may be split before it is
+    /// dropped with a counted warning (prman's eyesplits).
+    pub eye_splits: u32,
+    /// Use only the 16x16 dice size instead of 16x16, 8x8 and 4x4.
+    pub single_dice_size: bool,
+    /// Initial capacity of each work queue in items; `None` sizes it from
+    /// the scene. Overflow re-runs the frame with larger queues.
+    pub queue_capacity: Option<u32>,
+    /// Rasterize without 64-bit atomics even where the adapter has them
+    /// (tests the fallback path).
+    pub force_depth_fallback: bool,
+}
+
+impl Default for RenderSettings {
+    fn default() -> Self {
+        RenderSettings {
+            exec: Exec::Megakernel,
+            bound: BoundFormula::EdgeLength,
+            hole_factor: 0.1,
+            eye_splits: 10,
+            single_dice_size: false,
+            queue_capacity: None,
+            force_depth_fallback: false,
+        }
+    }
+}

@@ -1,0 +1,78 @@
+//! What one frame did, read back from the GPU's counters.
+
+use std::fmt;
+
+/// Micropolygon raster-bounding-box sizes, counted in pixel centres inside
+/// the box (the thesis's Table 7.6 buckets).
+pub const HISTOGRAM_BUCKETS: [&str; 4] = ["0", "1", "2-3", "4+"];
+
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RenderStats {
+    pub input_patches: u64,
+    /// Bound-stage visits (each input patch and each split child once).
+    pub bounds: u64,
+    pub splits: u64,
+    pub culled: u64,
+    /// Patches dropped after `eye_splits` splits across the eye plane.
+    pub eye_split_drops: u64,
+    /// Grids diced at 16x16, 8x8 and 4x4 points.
+    pub grids: [u64; 3],
+    pub micropolygons: u64,
+    /// Micropolygons whose raster box was clamped to the sampler's limit.
+    pub clamped_micropolygons: u64,
+    pub histogram: [u64; 4],
+    /// Megakernel slices (dispatches) or multipass levels run.
+    pub slices: u64,
+    /// Per queue (split, dice16, dice8, dice4): items pushed, and capacity.
+    pub queue_items: [u64; 4],
+    pub queue_capacity: [u64; 4],
+    /// Frames re-run because a queue overflowed.
+    pub overflow_reruns: u32,
+    /// GPU time of the final run in milliseconds (timestamp queries where the
+    /// adapter has them, else wall time around submit and wait).
+    pub gpu_ms: f64,
+    pub gpu_time_source: &'static str,
+    pub adapter: String,
+    /// Whether z-test and colour used 64-bit atomics or the fallback.
+    pub depth_path: &'static str,
+}
+
+impl fmt::Display for RenderStats {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(f, "adapter              {}", self.adapter)?;
+        writeln!(f, "input patches        {}", self.input_patches)?;
+        writeln!(f, "bounds               {}", self.bounds)?;
+        writeln!(f, "splits               {}", self.splits)?;
+        writeln!(f, "culled               {}", self.culled)?;
+        writeln!(f, "eye-split drops      {}", self.eye_split_drops)?;
+        writeln!(
+            f,
+            "grids 16/8/4         {} / {} / {}",
+            self.grids[0], self.grids[1], self.grids[2]
+        )?;
+        writeln!(f, "micropolygons        {}", self.micropolygons)?;
+        let total = self.histogram.iter().sum::<u64>().max(1) as f64;
+        write!(f, "pixels in mp bbox   ")?;
+        for (name, n) in HISTOGRAM_BUCKETS.iter().zip(self.histogram) {
+            write!(f, " {name}: {:.1}%", 100.0 * n as f64 / total)?;
+        }
+        writeln!(f)?;
+        writeln!(f, "clamped micropolys   {}", self.clamped_micropolygons)?;
+        writeln!(f, "slices               {}", self.slices)?;
+        let names = ["split", "dice16", "dice8", "dice4"];
+        for (i, name) in names.iter().enumerate() {
+            writeln!(
+                f,
+                "queue {name:<14} {} of {}",
+                self.queue_items[i], self.queue_capacity[i]
+            )?;
+        }
+        writeln!(f, "overflow re-runs     {}", self.overflow_reruns)?;
+        writeln!(f, "depth path           {}", self.depth_path)?;
+        write!(
+            f,
+            "gpu time             {:.3} ms ({})",
+            self.gpu_ms, self.gpu_time_source
+        )
+    }
+}
