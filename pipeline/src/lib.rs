@@ -4,6 +4,7 @@
 //! bicubic Bezier patch; output is an [`Image`] and [`RenderStats`]. This crate
 //! knows nothing of RIB, RSL syntax or files (see ARCHITECTURE.md).
 
+pub mod cpu;
 pub mod image;
 pub mod scene;
 pub mod settings;

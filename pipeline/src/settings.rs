@@ -42,6 +42,8 @@ pub struct RenderSettings {
     /// Rasterize without 64-bit atomics even where the adapter has them
     /// (tests the fallback path).
     pub force_depth_fallback: bool,
+    /// Megakernel workgroups; `None` picks one for the adapter.
+    pub workgroups: Option<u32>,
 }
 
 impl Default for RenderSettings {
@@ -54,6 +56,7 @@ impl Default for RenderSettings {
             single_dice_size: false,
             queue_capacity: None,
             force_depth_fallback: false,
+            workgroups: None,
         }
     }
 }

@@ -32,6 +32,13 @@ pub struct RenderStats {
     /// adapter has them, else wall time around submit and wait).
     pub gpu_ms: f64,
     pub gpu_time_source: &'static str,
+    /// Wall time from the first submission to the image read back.
+    pub wall_ms: f64,
+    /// "megakernel" or "multipass".
+    pub exec: &'static str,
+    /// Megakernel workgroup steps that did work, and that found none.
+    pub steps: u64,
+    pub idle_steps: u64,
     pub adapter: String,
     /// Whether z-test and colour used 64-bit atomics or the fallback.
     pub depth_path: &'static str,
@@ -58,7 +65,13 @@ impl fmt::Display for RenderStats {
         }
         writeln!(f)?;
         writeln!(f, "clamped micropolys   {}", self.clamped_micropolygons)?;
+        writeln!(f, "execution            {}", self.exec)?;
         writeln!(f, "slices               {}", self.slices)?;
+        writeln!(
+            f,
+            "steps (idle)         {} ({})",
+            self.steps, self.idle_steps
+        )?;
         let names = ["split", "dice16", "dice8", "dice4"];
         for (i, name) in names.iter().enumerate() {
             writeln!(
@@ -69,10 +82,11 @@ impl fmt::Display for RenderStats {
         }
         writeln!(f, "overflow re-runs     {}", self.overflow_reruns)?;
         writeln!(f, "depth path           {}", self.depth_path)?;
-        write!(
+        writeln!(
             f,
             "gpu time             {:.3} ms ({})",
             self.gpu_ms, self.gpu_time_source
-        )
+        )?;
+        write!(f, "wall time            {:.3} ms", self.wall_ms)
     }
 }

@@ -1,0 +1,140 @@
+// Bound stage: cull against the frustum, handle the eye plane, and decide
+// between dicing (and at which size) and splitting (and in which direction).
+
+const BOUND_CULL: u32 = 0u;
+const BOUND_SPLIT_U: u32 = 1u;
+const BOUND_SPLIT_V: u32 = 2u;
+const BOUND_DICE16: u32 = 3u;
+const BOUND_DICE8: u32 = 4u;
+const BOUND_DICE4: u32 = 5u;
+const BOUND_EYE_DROP: u32 = 6u;
+// Eye splits set this flag so the split is counted apart.
+const BOUND_EYE_SPLIT: u32 = 8u;
+
+// Split depth after which a patch is diced whatever its size (its
+// micropolygons are then clamped by the sampler and counted).
+const MAX_SPLIT_DEPTH: u32 = 40u;
+
+const BOUND_FORMULA_BBOX: u32 = 0u;
+
+// Longest control-polygon run along u (x) and along v (y).
+fn polygon_lengths2(r: array<vec3<f32>, 16>) -> vec2<f32> {
+    var lu = 0.0;
+    var lv = 0.0;
+    for (var j = 0u; j < 4u; j++) {
+        var su = 0.0;
+        var sv = 0.0;
+        for (var i = 0u; i < 3u; i++) {
+            su += length(r[j * 4u + i + 1u].xy - r[j * 4u + i].xy);
+            sv += length(r[(i + 1u) * 4u + j].xy - r[i * 4u + j].xy);
+        }
+        lu = max(lu, su);
+        lv = max(lv, sv);
+    }
+    return vec2<f32>(lu, lv);
+}
+
+fn polygon_lengths3(r: array<vec3<f32>, 16>) -> vec2<f32> {
+    var lu = 0.0;
+    var lv = 0.0;
+    for (var j = 0u; j < 4u; j++) {
+        var su = 0.0;
+        var sv = 0.0;
+        for (var i = 0u; i < 3u; i++) {
+            su += length(r[j * 4u + i + 1u] - r[j * 4u + i]);
+            sv += length(r[(i + 1u) * 4u + j] - r[i * 4u + j]);
+        }
+        lu = max(lu, su);
+        lv = max(lv, sv);
+    }
+    return vec2<f32>(lu, lv);
+}
+
+fn split_direction(l: vec2<f32>) -> u32 {
+    if l.x >= l.y {
+        return BOUND_SPLIT_U;
+    }
+    return BOUND_SPLIT_V;
+}
+
+fn bound_item(it: WorkItem) -> u32 {
+    let c = sub_patch(it);
+    var zmin = c[0].z;
+    var zmax = c[0].z;
+    for (var i = 1u; i < 16u; i++) {
+        zmin = min(zmin, c[i].z);
+        zmax = max(zmax, c[i].z);
+    }
+    let near = frame.clipping.x;
+    let far = frame.clipping.y;
+    if zmax < near || zmin > far {
+        return BOUND_CULL;
+    }
+    let depth = (it.info >> 8u) & 0xffu;
+    if frame.perspective != 0u && zmin < max(near, zmax * 1e-5) {
+        // The patch reaches the eye plane: it cannot be projected. Split it
+        // in its longer camera-space direction a bounded number of times.
+        let eye = it.info & 0xffu;
+        if eye >= frame.eye_splits || depth >= MAX_SPLIT_DEPTH {
+            return BOUND_EYE_DROP;
+        }
+        return split_direction(polygon_lengths3(c)) | BOUND_EYE_SPLIT;
+    }
+    var r: array<vec3<f32>, 16>;
+    var lo = vec2<f32>(3.0e38);
+    var hi = vec2<f32>(-3.0e38);
+    for (var i = 0u; i < 16u; i++) {
+        r[i] = project(c[i]);
+        lo = min(lo, r[i].xy);
+        hi = max(hi, r[i].xy);
+    }
+    let res = vec2<f32>(frame.resolution);
+    let m = frame.cull_margin;
+    if hi.x < -m || hi.y < -m || lo.x > res.x + m || lo.y > res.y + m {
+        return BOUND_CULL;
+    }
+    let mp = sqrt(max(materials[patches[it.patch_index].attributes].color.w, 1e-4));
+    let l = polygon_lengths2(r);
+    var size: f32;
+    if frame.bound_formula == BOUND_FORMULA_BBOX {
+        let e = hi - lo;
+        size = max(e.x, e.y) / mp;
+    } else {
+        size = max(l.x, l.y) / mp;
+    }
+    if size > 15.0 && depth < MAX_SPLIT_DEPTH {
+        return split_direction(l);
+    }
+    if frame.single_dice_size != 0u || size > 7.0 {
+        return BOUND_DICE16;
+    }
+    if size > 3.0 {
+        return BOUND_DICE8;
+    }
+    return BOUND_DICE4;
+}
+
+// The two halves of a split item.
+fn split_children(it: WorkItem, decision: u32) -> array<WorkItem, 2> {
+    var a = it;
+    var b = it;
+    let eye = (decision & BOUND_EYE_SPLIT) != 0u;
+    let depth = ((it.info >> 8u) & 0xffu) + 1u;
+    var eyes = it.info & 0xffu;
+    if eye {
+        eyes += 1u;
+    }
+    let info = (depth << 8u) | eyes;
+    a.info = info;
+    b.info = info;
+    if (decision & 7u) == BOUND_SPLIT_U {
+        let m = 0.5 * (it.u0 + it.u1);
+        a.u1 = m;
+        b.u0 = m;
+    } else {
+        let m = 0.5 * (it.v0 + it.v1);
+        a.v1 = m;
+        b.v0 = m;
+    }
+    return array<WorkItem, 2>(a, b);
+}

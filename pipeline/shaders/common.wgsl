@@ -1,0 +1,166 @@
+// Shared declarations of the Reyes stages: the frame uniforms, the GPU
+// structs (mirrored in pipeline/src/gpu/layout.rs, checked against naga by a
+// test), the bindings, and small helpers.
+
+const Q_SPLIT: u32 = 0u;
+const Q_DICE16: u32 = 1u;
+const Q_DICE8: u32 = 2u;
+const Q_DICE4: u32 = 3u;
+const NUM_QUEUES: u32 = 4u;
+const WG_SIZE: u32 = 256u;
+
+// Failure bits in Control.failure.
+const FAIL_QUEUE_OVERFLOW: u32 = 1u;
+
+// Counters in Control.stats.
+const ST_BOUNDS: u32 = 0u;
+const ST_SPLITS: u32 = 1u;
+const ST_CULLED: u32 = 2u;
+const ST_EYE_DROPS: u32 = 3u;
+const ST_GRIDS: u32 = 4u; // 4, 5, 6: dice 16, 8, 4
+const ST_MICROPOLYS: u32 = 7u;
+const ST_CLAMPED: u32 = 8u;
+const ST_HIST: u32 = 9u; // 9..12
+const ST_ITERATIONS: u32 = 13u;
+const ST_IDLE: u32 = 14u;
+const NUM_STATS: u32 = 16u;
+
+struct FrameUniforms {
+    // raster.xy = screen.xy * screen_scale + screen_offset
+    screen_scale: vec2<f32>,
+    screen_offset: vec2<f32>,
+    resolution: vec2<u32>,
+    pixel_samples: vec2<u32>,
+    // near, far (camera-space z)
+    clipping: vec2<f32>,
+    filter_width: vec2<f32>,
+    // 1: perspective, 0: orthographic
+    perspective: u32,
+    // 1 / tan(fov / 2) for perspective, 1 for orthographic
+    projection_scale: f32,
+    cull_margin: f32,
+    hole_factor: f32,
+    eye_splits: u32,
+    // 0: bounding box (thesis), 1: edge length
+    bound_formula: u32,
+    single_dice_size: u32,
+    queue_capacity: u32,
+    num_patches: u32,
+    // 0: 64-bit depth+colour, 1: fallback depth pass, 2: fallback colour pass
+    raster_pass: u32,
+    num_workgroups: u32,
+    // 0 box, 1 gaussian, 2 triangle, 3 catmull-rom, 4 sinc
+    filter_kind: u32,
+}
+
+struct Patch {
+    // 16 control points in camera space, u fastest; w unused
+    cp: array<vec4<f32>, 16>,
+    // the patch's (u0, u1, v0, v1) within its primitive
+    uv: vec4<f32>,
+    attributes: u32,
+    pad0: u32,
+    pad1: u32,
+    pad2: u32,
+}
+
+struct Material {
+    // rgb: Cs, w: shading rate
+    color: vec4<f32>,
+    // rgb: Os
+    opacity: vec4<f32>,
+    // rgb: specularcolor, w: roughness
+    specular: vec4<f32>,
+    // Ka, Kd, Ks, unused
+    coefficients: vec4<f32>,
+    surface: u32,
+    light_start: u32,
+    light_count: u32,
+    pad0: u32,
+}
+
+const SURFACE_PLASTIC: u32 = 0u;
+const SURFACE_MATTE: u32 = 1u;
+const SURFACE_CONSTANT: u32 = 2u;
+const SURFACE_DEFAULT: u32 = 3u;
+
+const LIGHT_AMBIENT: u32 = 0u;
+const LIGHT_DISTANT: u32 = 1u;
+const LIGHT_POINT: u32 = 2u;
+
+struct Light {
+    // rgb: intensity * lightcolor
+    color: vec4<f32>,
+    // xyz: position (point) in camera space
+    position: vec4<f32>,
+    // xyz: unit direction the light travels (distant)
+    direction: vec4<f32>,
+    kind: u32,
+    pad0: u32,
+    pad1: u32,
+    pad2: u32,
+}
+
+// One unit of work in a queue: a patch restricted to a (u, v) range.
+struct WorkItem {
+    patch_index: u32,
+    // bits 0..7: eye splits so far, bits 8..15: split depth
+    info: u32,
+    u0: f32,
+    u1: f32,
+    v0: f32,
+    v1: f32,
+}
+
+struct Control {
+    reserve: array<atomic<u32>, 4>,
+    claim: array<atomic<u32>, 4>,
+    outstanding: atomic<u32>,
+    failure: atomic<u32>,
+    dropped: atomic<u32>,
+    pad0: u32,
+    stats: array<atomic<u32>, 16>,
+}
+
+@group(0) @binding(0) var<uniform> frame: FrameUniforms;
+@group(0) @binding(1) var<storage, read> patches: array<Patch>;
+@group(0) @binding(2) var<storage, read> materials: array<Material>;
+@group(0) @binding(3) var<storage, read> lights: array<Light>;
+@group(0) @binding(4) var<storage, read> light_indices: array<u32>;
+#ifdef COHERENT
+@group(0) @binding(5) @coherent var<storage, read_write> items: array<WorkItem>;
+#else
+@group(0) @binding(5) var<storage, read_write> items: array<WorkItem>;
+#endif
+@group(0) @binding(6) var<storage, read_write> ready: array<atomic<u32>>;
+@group(0) @binding(7) var<storage, read_write> control: Control;
+
+// Jittered, stratified sample position (in pixels) of sample grid cell
+// (gx, gy); the sampler and the composite stage must agree on it.
+fn sample_position(gx: u32, gy: u32) -> vec2<f32> {
+    let h = hash2(gx, gy);
+    let n = vec2<f32>(frame.pixel_samples);
+    return (vec2<f32>(f32(gx), f32(gy)) + h) / n;
+}
+
+fn pcg(v: u32) -> u32 {
+    let state = v * 747796405u + 2891336453u;
+    let word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
+    return (word >> 22u) ^ word;
+}
+
+fn hash2(x: u32, y: u32) -> vec2<f32> {
+    let a = pcg(x ^ pcg(y));
+    let b = pcg(a);
+    // 24 bits each, in [0, 1)
+    return vec2<f32>(f32(a >> 8u), f32(b >> 8u)) * (1.0 / 16777216.0);
+}
+
+// camera space -> raster xy (pixels), camera z kept
+fn project(p: vec3<f32>) -> vec3<f32> {
+    var s = p.xy * frame.projection_scale;
+    if frame.perspective != 0u {
+        s = s / p.z;
+    }
+    return vec3<f32>(s * frame.screen_scale + frame.screen_offset, p.z);
+}

@@ -1,0 +1,98 @@
+// Composite stage: filter the subpixel samples into pixels with the
+// PixelFilter (RISpec filter functions), premultiplied RGBA out.
+
+#ifdef INT64
+@group(0) @binding(8) var<storage, read> sample_words: array<vec2<u32>>;
+#else
+@group(0) @binding(8) var<storage, read> sample_depth: array<u32>;
+@group(0) @binding(9) var<storage, read> sample_colour: array<u32>;
+#endif
+@group(0) @binding(12) var<storage, read_write> image: array<vec4<f32>>;
+
+const PI: f32 = 3.14159265358979;
+
+fn sinc(x: f32) -> f32 {
+    if abs(x) < 1e-6 {
+        return 1.0;
+    }
+    return sin(PI * x) / (PI * x);
+}
+
+fn filter_weight(d: vec2<f32>) -> f32 {
+    let w = frame.filter_width;
+    switch frame.filter_kind {
+        case 0u: {
+            return 1.0;
+        }
+        case 1u: {
+            let x = 2.0 * d / w;
+            return exp(-2.0 * dot(x, x));
+        }
+        case 2u: {
+            let t = max(vec2<f32>(0.0), 1.0 - abs(d) / (0.5 * w));
+            return t.x * t.y;
+        }
+        case 3u: {
+            let r = length(d);
+            if r < 1.0 {
+                return 1.5 * r * r * r - 2.5 * r * r + 1.0;
+            }
+            if r < 2.0 {
+                return -0.5 * r * r * r + 2.5 * r * r - 4.0 * r + 2.0;
+            }
+            return 0.0;
+        }
+        default: {
+            return sinc(d.x) * sinc(d.y);
+        }
+    }
+}
+
+// Colour and coverage of one sample.
+fn read_sample(index: u32) -> vec4<f32> {
+#ifdef INT64
+    let words = sample_words[index];
+    if words.x == 0u && words.y == 0u {
+        return vec4<f32>(0.0);
+    }
+    return vec4<f32>(unpack_rgb9e5(~words.x), 1.0);
+#else
+    let c = sample_colour[index];
+    if c == 0u {
+        return vec4<f32>(0.0);
+    }
+    return vec4<f32>(unpack_rgb9e5(~c), 1.0);
+#endif
+}
+
+@compute @workgroup_size(8, 8)
+fn composite(@builtin(global_invocation_id) gid: vec3<u32>) {
+    if gid.x >= frame.resolution.x || gid.y >= frame.resolution.y {
+        return;
+    }
+    let centre = vec2<f32>(gid.xy) + 0.5;
+    let r = 0.5 * frame.filter_width;
+    let ns = vec2<f32>(frame.pixel_samples);
+    let grid = vec2<f32>(frame.resolution * frame.pixel_samples);
+    let lo = max(floor((centre - r) * ns), vec2<f32>(0.0));
+    let hi = min(floor((centre + r) * ns), grid - 1.0);
+    let row = frame.resolution.x * frame.pixel_samples.x;
+    var sum = vec4<f32>(0.0);
+    var weight = 0.0;
+    for (var gy = u32(lo.y); gy <= u32(hi.y); gy++) {
+        for (var gx = u32(lo.x); gx <= u32(hi.x); gx++) {
+            let d = sample_position(gx, gy) - centre;
+            if abs(d.x) > r.x || abs(d.y) > r.y {
+                continue;
+            }
+            let wgt = filter_weight(d);
+            sum += wgt * read_sample(gy * row + gx);
+            weight += wgt;
+        }
+    }
+    var out = vec4<f32>(0.0);
+    if abs(weight) > 1e-12 {
+        out = sum / weight;
+    }
+    image[gid.y * frame.resolution.x + gid.x] = out;
+}

@@ -1,0 +1,14 @@
+// Frame start: the split queue already holds one item per input patch
+// (copied by the host); mark them ready and count them outstanding.
+
+@compute @workgroup_size(256)
+fn init_frame(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    if i < frame.num_patches {
+        atomicStore(&ready[slot(Q_SPLIT, i)], 1u);
+    }
+    if i == 0u {
+        atomicStore(&control.reserve[Q_SPLIT], frame.num_patches);
+        atomicStore(&control.outstanding, frame.num_patches);
+    }
+}

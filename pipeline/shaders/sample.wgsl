@@ -1,0 +1,125 @@
+// Sample stage: rasterize one micropolygon (a quad of four shaded grid
+// points) at the jittered subpixel sample positions inside its raster box,
+// with a z-test that is exact under concurrency.
+//
+// Samples store the bitwise complement of the key, so that a cleared (zero)
+// buffer means "empty" and atomicMax of the complement is atomicMin of the key:
+// - with 64-bit atomics: key = depth bits << 32 | rgb9e5 colour, one atomic;
+// - fallback: a depth pass (atomicMax of ~depth) then a colour pass that
+//   writes ~rgb9e5 where its depth won. Ties resolve to the smaller colour in
+//   both paths, so the image does not depend on execution order.
+
+#ifdef INT64
+@group(0) @binding(8) var<storage, read_write> samples: array<atomic<u64>>;
+#else
+@group(0) @binding(8) var<storage, read_write> sample_depth: array<atomic<u32>>;
+@group(0) @binding(9) var<storage, read_write> sample_colour: array<atomic<u32>>;
+#endif
+
+// Samples visited per micropolygon at most; a larger raster box is clamped
+// (and counted) so that one loop stays bounded.
+const MAX_SAMPLES_PER_MICROPOLYGON: u32 = 1024u;
+
+fn edge(a: vec2<f32>, b: vec2<f32>, p: vec2<f32>) -> f32 {
+    return (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x);
+}
+
+fn write_sample(index: u32, depth: f32, colour: vec3<f32>) {
+    let packed = pack_rgb9e5(colour);
+#ifdef INT64
+    let key = (u64(bitcast<u32>(depth)) << 32u) | u64(packed);
+    atomicMax(&samples[index], ~key);
+#else
+    let d = ~bitcast<u32>(depth);
+    if frame.raster_pass == 1u {
+        atomicMax(&sample_depth[index], d);
+    } else if atomicLoad(&sample_depth[index]) == d {
+        atomicMax(&sample_colour[index], ~packed);
+    }
+#endif
+}
+
+// Interpolate over triangle (a, b, c) at p if p is inside; returns whether it was.
+fn sample_triangle(index: u32, p: vec2<f32>, a: vec4<f32>, b: vec4<f32>, c: vec4<f32>, ca: vec3<f32>, cb: vec3<f32>, cc: vec3<f32>) -> bool {
+    let area = edge(a.xy, b.xy, c.xy);
+    if abs(area) < 1e-20 {
+        return false;
+    }
+    let w0 = edge(b.xy, c.xy, p) / area;
+    let w1 = edge(c.xy, a.xy, p) / area;
+    let w2 = 1.0 - w0 - w1;
+    if w0 < 0.0 || w1 < 0.0 || w2 < 0.0 {
+        return false;
+    }
+    let z = w0 * a.z + w1 * b.z + w2 * c.z;
+    if z < frame.clipping.x || z > frame.clipping.y {
+        return true;
+    }
+    write_sample(index, z, w0 * ca + w1 * cb + w2 * cc);
+    return true;
+}
+
+struct RasterResult {
+    // loop iterations spent (for the back-edge budget)
+    iterations: u32,
+    // Table 7.6 bucket of the raster box
+    bucket: u32,
+    clamped: bool,
+}
+
+// Corners in grid order (i, k), (i+1, k), (i+1, k+1), (i, k+1); xy raster, z depth.
+fn rasterize_quad(p0: vec4<f32>, p1: vec4<f32>, p2: vec4<f32>, p3: vec4<f32>, c0: vec3<f32>, c1: vec3<f32>, c2: vec3<f32>, c3: vec3<f32>) -> RasterResult {
+    var result = RasterResult(0u, 0u, false);
+    // Hole closing (thesis §6.1): enlarge the micropolygon about its centre.
+    let centre = 0.25 * (p0.xy + p1.xy + p2.xy + p3.xy);
+    let grow = 1.0 + frame.hole_factor;
+    let a = vec4<f32>(centre + (p0.xy - centre) * grow, p0.z, 0.0);
+    let b = vec4<f32>(centre + (p1.xy - centre) * grow, p1.z, 0.0);
+    let c = vec4<f32>(centre + (p2.xy - centre) * grow, p2.z, 0.0);
+    let d = vec4<f32>(centre + (p3.xy - centre) * grow, p3.z, 0.0);
+    let lo = min(min(a.xy, b.xy), min(c.xy, d.xy));
+    let hi = max(max(a.xy, b.xy), max(c.xy, d.xy));
+
+    // pixel centres inside the (unenlarged) box, for the statistics
+    let plo = min(min(p0.xy, p1.xy), min(p2.xy, p3.xy));
+    let phi = max(max(p0.xy, p1.xy), max(p2.xy, p3.xy));
+    let cx = max(0.0, floor(phi.x - 0.5) - ceil(plo.x - 0.5) + 1.0);
+    let cy = max(0.0, floor(phi.y - 0.5) - ceil(plo.y - 0.5) + 1.0);
+    let centres = cx * cy;
+    if centres >= 4.0 {
+        result.bucket = 3u;
+    } else if centres >= 2.0 {
+        result.bucket = 2u;
+    } else {
+        result.bucket = u32(centres);
+    }
+
+    let ns = vec2<f32>(frame.pixel_samples);
+    let grid = vec2<f32>(frame.resolution * frame.pixel_samples);
+    let g0 = max(floor(lo * ns), vec2<f32>(0.0));
+    let g1 = min(floor(hi * ns), grid - 1.0);
+    if g1.x < g0.x || g1.y < g0.y {
+        return result;
+    }
+    let x0 = u32(g0.x);
+    let y0 = u32(g0.y);
+    var w = u32(g1.x) - x0 + 1u;
+    var h = u32(g1.y) - y0 + 1u;
+    if w * h > MAX_SAMPLES_PER_MICROPOLYGON || w > MAX_SAMPLES_PER_MICROPOLYGON || h > MAX_SAMPLES_PER_MICROPOLYGON {
+        result.clamped = true;
+        w = min(w, 32u);
+        h = min(h, 32u);
+    }
+    let row = frame.resolution.x * frame.pixel_samples.x;
+    for (var s = 0u; s < w * h; s++) {
+        result.iterations += 1u;
+        let gx = x0 + s % w;
+        let gy = y0 + s / w;
+        let p = sample_position(gx, gy);
+        let index = gy * row + gx;
+        if !sample_triangle(index, p, a, b, c, c0, c1, c2) {
+            sample_triangle(index, p, a, c, d, c0, c2, c3);
+        }
+    }
+    return result;
+}

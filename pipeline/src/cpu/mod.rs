@@ -1,0 +1,16 @@
+//! CPU reference versions of the pipeline's stages, in f64.
+//!
+//! Nothing here runs in a render: these are the slow, simple, obviously
+//! correct counterparts that tests hold the GPU stages against (the way
+//! vello keeps CPU versions of its shader stages). Everything is f64 so that
+//! a disagreement with the f32 GPU code points at the GPU code.
+//!
+//! - [`bezier`]: bicubic Bezier patch evaluation, derivatives and splitting.
+//! - [`camera`]: camera space to raster space.
+//! - [`raster`]: a dense-tessellation coverage/depth renderer for a scene.
+//! - [`metrics`]: mask and image comparison numbers.
+
+pub mod bezier;
+pub mod camera;
+pub mod metrics;
+pub mod raster;

@@ -1,0 +1,101 @@
+//! The wgpu device: adapter choice, the optional features the pipeline uses,
+//! and a clear message when there is no Vulkan adapter at all.
+
+use super::shaders::Variant;
+use super::RenderError;
+
+pub struct GpuContext {
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+    pub adapter_info: wgpu::AdapterInfo,
+    /// The WGSL variant this device can run.
+    pub variant: Variant,
+    pub timestamps: bool,
+    pub limits: wgpu::Limits,
+}
+
+const NO_ADAPTER_HELP: &str = "no Vulkan adapter found. The renderer needs a Vulkan driver; \
+on a machine without a GPU install Mesa's software rasterizer lavapipe \
+(Debian/Ubuntu: `apt-get install mesa-vulkan-drivers libvulkan1`)";
+
+impl GpuContext {
+    pub fn new() -> Result<GpuContext, RenderError> {
+        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
+        desc.backends = wgpu::Backends::VULKAN;
+        desc.flags = wgpu::InstanceFlags::empty();
+        let instance = wgpu::Instance::new(desc);
+        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::HighPerformance,
+            force_fallback_adapter: false,
+            compatible_surface: None,
+            apply_limit_buckets: false,
+        }))
+        .map_err(|e| RenderError::NoAdapter(format!("{NO_ADAPTER_HELP} ({e})")))?;
+        let available = adapter.features();
+        let int64 = wgpu::Features::SHADER_INT64 | wgpu::Features::SHADER_INT64_ATOMIC_MIN_MAX;
+        let mut features = wgpu::Features::empty();
+        let variant = Variant {
+            int64: available.contains(int64),
+            coherent: available.contains(wgpu::Features::MEMORY_DECORATION_COHERENT),
+        };
+        if variant.int64 {
+            features |= int64;
+        }
+        if variant.coherent {
+            features |= wgpu::Features::MEMORY_DECORATION_COHERENT;
+        }
+        let timestamps = available.contains(wgpu::Features::TIMESTAMP_QUERY);
+        if timestamps {
+            features |= wgpu::Features::TIMESTAMP_QUERY;
+        }
+        let limits = adapter.limits();
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("reyes"),
+            required_features: features,
+            required_limits: limits.clone(),
+            experimental_features: wgpu::ExperimentalFeatures::disabled(),
+            memory_hints: wgpu::MemoryHints::Performance,
+            trace: wgpu::Trace::Off,
+        }))
+        .map_err(|e| RenderError::Device(format!("could not open the GPU device: {e}")))?;
+        Ok(GpuContext {
+            device,
+            queue,
+            adapter_info: adapter.get_info(),
+            variant,
+            timestamps,
+            limits,
+        })
+    }
+
+    pub fn is_cpu(&self) -> bool {
+        self.adapter_info.device_type == wgpu::DeviceType::Cpu
+    }
+
+    /// Blocks until the queue is idle; a lost device becomes an error.
+    pub fn wait(&self) -> Result<(), RenderError> {
+        self.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map(|_| ())
+            .map_err(|e| RenderError::Device(format!("GPU wait failed: {e}")))
+    }
+
+    /// Copies `buffer` (MAP_READ) back to the host.
+    pub fn read_buffer(&self, buffer: &wgpu::Buffer) -> Result<Vec<u8>, RenderError> {
+        let slice = buffer.slice(..);
+        let (tx, rx) = std::sync::mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |r| {
+            let _ = tx.send(r);
+        });
+        self.wait()?;
+        rx.recv()
+            .map_err(|_| RenderError::Device("buffer map callback dropped".into()))?
+            .map_err(|e| RenderError::Device(format!("buffer map failed: {e}")))?;
+        let data = slice
+            .get_mapped_range()
+            .map_err(|e| RenderError::Device(format!("buffer map failed: {e}")))?
+            .to_vec();
+        buffer.unmap();
+        Ok(data)
+    }
+}

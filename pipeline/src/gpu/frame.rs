@@ -1,0 +1,448 @@
+//! One frame on the GPU: per-frame buffers sized by the queue capacity and
+//! the sample count, the megakernel and multipass drivers, composite and
+//! read-back.
+
+use super::context::GpuContext;
+use super::layout::*;
+use super::pipelines::Pipelines;
+use super::upload::SceneData;
+use super::RenderError;
+use crate::settings::Exec;
+use bytemuck::{bytes_of, cast_slice};
+use wgpu::util::DeviceExt;
+
+/// Submissions one frame may take before it is declared stuck (a bug, not
+/// a scene property: every slice makes progress or the frame is done).
+const MAX_SUBMITS: u32 = 4096;
+/// Timestamp pairs recorded per frame.
+const MAX_TIMED_PASSES: u32 = 512;
+
+/// The scene's static buffers.
+pub struct SceneBuffers {
+    pub patches: wgpu::Buffer,
+    pub materials: wgpu::Buffer,
+    pub lights: wgpu::Buffer,
+    pub light_indices: wgpu::Buffer,
+    pub initial_items: Option<wgpu::Buffer>,
+    pub num_patches: u32,
+}
+
+impl SceneBuffers {
+    pub fn new(ctx: &GpuContext, data: &SceneData) -> SceneBuffers {
+        let storage = |label: &str, bytes: &[u8]| {
+            ctx.device
+                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some(label),
+                    contents: bytes,
+                    usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+                })
+        };
+        SceneBuffers {
+            patches: storage("patches", cast_slice(&data.patches)),
+            materials: storage("materials", cast_slice(&data.materials)),
+            lights: storage("lights", cast_slice(&data.lights)),
+            light_indices: storage("light indices", cast_slice(&data.light_indices)),
+            initial_items: (!data.initial_items.is_empty())
+                .then(|| storage("initial items", cast_slice(&data.initial_items))),
+            num_patches: data.initial_items.len() as u32,
+        }
+    }
+}
+
+/// Buffers whose size depends on the queue capacity and the image.
+pub struct FrameBuffers {
+    pub capacity: u32,
+    pub resolution: [u32; 2],
+    pub pixel_samples: [u32; 2],
+    pub int64: bool,
+    pub num_samples: u64,
+    pub pixels: u64,
+    uniforms: wgpu::Buffer,
+    items: wgpu::Buffer,
+    ready: wgpu::Buffer,
+    control: wgpu::Buffer,
+    wg_state: wgpu::Buffer,
+    levels: wgpu::Buffer,
+    indirect: wgpu::Buffer,
+    samples: wgpu::Buffer,
+    sample_colour: Option<wgpu::Buffer>,
+    image: wgpu::Buffer,
+    control_readback: wgpu::Buffer,
+    image_readback: wgpu::Buffer,
+    queries: Option<(wgpu::QuerySet, wgpu::Buffer, wgpu::Buffer)>,
+    pub num_workgroups: u32,
+}
+
+/// What the stage passes of a frame left behind.
+pub struct RunResult {
+    pub control: Control,
+    pub slices: u64,
+    pub overflowed: bool,
+}
+
+fn check_size(ctx: &GpuContext, what: &str, bytes: u64) -> Result<u64, RenderError> {
+    let max = ctx
+        .limits
+        .max_storage_buffer_binding_size
+        .min(ctx.limits.max_buffer_size);
+    if bytes > max {
+        return Err(RenderError::Device(format!(
+            "{what} needs {bytes} bytes; this device allows {max} per buffer \
+             (lower the resolution or PixelSamples, or raise ShadingRate)"
+        )));
+    }
+    Ok(bytes.max(16))
+}
+
+impl FrameBuffers {
+    pub fn new(
+        ctx: &GpuContext,
+        capacity: u32,
+        resolution: [u32; 2],
+        pixel_samples: [u32; 2],
+        num_workgroups: u32,
+        int64: bool,
+    ) -> Result<FrameBuffers, RenderError> {
+        let pixels = resolution[0] as u64 * resolution[1] as u64;
+        let num_samples = pixels * pixel_samples[0] as u64 * pixel_samples[1] as u64;
+        let slots = NUM_QUEUES as u64 * capacity as u64;
+        let sizes = [
+            (
+                "the work queues",
+                slots * std::mem::size_of::<WorkItem>() as u64,
+            ),
+            ("the queue flags", slots * 4),
+            ("the sample buffer", num_samples * if int64 { 8 } else { 4 }),
+            ("the image", pixels * 16),
+        ];
+        for (what, bytes) in sizes {
+            check_size(ctx, what, bytes)?;
+        }
+        let buffer = |label: &str, size: u64, usage: wgpu::BufferUsages| {
+            ctx.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: size.max(16),
+                usage,
+                mapped_at_creation: false,
+            })
+        };
+        use wgpu::BufferUsages as U;
+        let rw = U::STORAGE | U::COPY_DST | U::COPY_SRC;
+        let queries = ctx.timestamps.then(|| {
+            let set = ctx.device.create_query_set(&wgpu::QuerySetDescriptor {
+                label: Some("pass timestamps"),
+                ty: wgpu::QueryType::Timestamp,
+                count: 2 * MAX_TIMED_PASSES,
+            });
+            let size = 16 * MAX_TIMED_PASSES as u64;
+            (
+                set,
+                buffer("timestamps", size, U::QUERY_RESOLVE | U::COPY_SRC),
+                buffer("timestamps readback", size, U::MAP_READ | U::COPY_DST),
+            )
+        });
+        Ok(FrameBuffers {
+            capacity,
+            resolution,
+            pixel_samples,
+            int64,
+            num_samples,
+            pixels,
+            uniforms: buffer(
+                "frame uniforms",
+                std::mem::size_of::<FrameUniforms>() as u64,
+                U::UNIFORM | U::COPY_DST,
+            ),
+            items: buffer(
+                "queue items",
+                slots * std::mem::size_of::<WorkItem>() as u64,
+                rw,
+            ),
+            ready: buffer("queue ready flags", slots * 4, rw),
+            control: buffer("control", std::mem::size_of::<Control>() as u64, rw),
+            wg_state: buffer(
+                "workgroup state",
+                num_workgroups as u64 * NUM_QUEUES as u64 * 8,
+                rw,
+            ),
+            levels: buffer("levels", 64, rw),
+            indirect: buffer("indirect", 48, rw | U::INDIRECT),
+            samples: buffer("samples", num_samples * if int64 { 8 } else { 4 }, rw),
+            sample_colour: (!int64).then(|| buffer("sample colour", num_samples * 4, rw)),
+            image: buffer("image", pixels * 16, rw),
+            control_readback: buffer(
+                "control readback",
+                std::mem::size_of::<Control>() as u64,
+                U::MAP_READ | U::COPY_DST,
+            ),
+            image_readback: buffer("image readback", pixels * 16, U::MAP_READ | U::COPY_DST),
+            queries,
+            num_workgroups,
+        })
+    }
+
+    fn entries<'a>(
+        &'a self,
+        scene: &'a SceneBuffers,
+        extra: &[(u32, &'a wgpu::Buffer)],
+    ) -> Vec<wgpu::BindGroupEntry<'a>> {
+        let mut list: Vec<(u32, &wgpu::Buffer)> = vec![
+            (0, &self.uniforms),
+            (1, &scene.patches),
+            (2, &scene.materials),
+            (3, &scene.lights),
+            (4, &scene.light_indices),
+            (5, &self.items),
+            (6, &self.ready),
+            (7, &self.control),
+            (8, &self.samples),
+        ];
+        if let Some(c) = &self.sample_colour {
+            list.push((9, c));
+        }
+        list.extend_from_slice(extra);
+        list.into_iter()
+            .map(|(binding, b)| wgpu::BindGroupEntry {
+                binding,
+                resource: b.as_entire_binding(),
+            })
+            .collect()
+    }
+}
+
+/// Accumulates GPU pass times from timestamp queries.
+struct PassTimer<'a> {
+    queries: Option<&'a wgpu::QuerySet>,
+    next: u32,
+}
+
+impl<'a> PassTimer<'a> {
+    fn writes(&mut self) -> Option<wgpu::ComputePassTimestampWrites<'a>> {
+        let set = self.queries?;
+        if self.next >= MAX_TIMED_PASSES {
+            return None;
+        }
+        let i = self.next;
+        self.next += 1;
+        Some(wgpu::ComputePassTimestampWrites {
+            query_set: set,
+            beginning_of_pass_write_index: Some(2 * i),
+            end_of_pass_write_index: Some(2 * i + 1),
+        })
+    }
+}
+
+pub struct FrameTiming {
+    pub gpu_ms: Option<f64>,
+    pub wall_ms: f64,
+}
+
+/// Runs one frame's stage passes (one raster pass of the fallback, or the
+/// whole frame with 64-bit atomics) and composites when `composite` is set.
+pub struct FrameRun<'a> {
+    pub ctx: &'a GpuContext,
+    pub pipelines: &'a Pipelines,
+    pub scene: &'a SceneBuffers,
+    pub fb: &'a FrameBuffers,
+}
+
+impl FrameRun<'_> {
+    /// Clears the samples: the start of a frame.
+    pub fn clear_samples(&self) {
+        let mut enc = self.ctx.device.create_command_encoder(&Default::default());
+        enc.clear_buffer(&self.fb.samples, 0, None);
+        if let Some(c) = &self.fb.sample_colour {
+            enc.clear_buffer(c, 0, None);
+        }
+        self.ctx.queue.submit([enc.finish()]);
+    }
+
+    pub fn run_stages(
+        &self,
+        exec: Exec,
+        uniforms: &FrameUniforms,
+        timer_base: &mut u32,
+    ) -> Result<(RunResult, f64), RenderError> {
+        let ctx = self.ctx;
+        let fb = self.fb;
+        ctx.queue.write_buffer(&fb.uniforms, 0, bytes_of(uniforms));
+        let (layout, init, extra): (_, _, Vec<(u32, &wgpu::Buffer)>) = match exec {
+            Exec::Megakernel => (
+                &self.pipelines.mega_layout,
+                &self.pipelines.mega_init,
+                vec![(10, &fb.wg_state)],
+            ),
+            Exec::Multipass => (
+                &self.pipelines.multi_layout,
+                &self.pipelines.multi_init,
+                vec![(10, &fb.levels), (11, &fb.indirect)],
+            ),
+        };
+        let bind = ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("stages"),
+            layout,
+            entries: &fb.entries(self.scene, &extra),
+        });
+        let level_bind = ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("levels"),
+            layout: &self.pipelines.level_layout,
+            entries: &fb.entries(self.scene, &[(10, &fb.levels)]),
+        });
+        let mut timer = PassTimer {
+            queries: fb.queries.as_ref().map(|q| &q.0),
+            next: *timer_base,
+        };
+
+        // Frame start: empty queues, the input patches in the split queue.
+        let mut enc = ctx.device.create_command_encoder(&Default::default());
+        enc.clear_buffer(&fb.ready, 0, None);
+        enc.clear_buffer(&fb.control, 0, None);
+        enc.clear_buffer(&fb.wg_state, 0, None);
+        if let Some(items) = &self.scene.initial_items {
+            let n = (self.scene.num_patches.min(fb.capacity) as u64)
+                * std::mem::size_of::<WorkItem>() as u64;
+            enc.copy_buffer_to_buffer(items, 0, &fb.items, 0, n);
+        }
+        {
+            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("init"),
+                timestamp_writes: timer.writes(),
+            });
+            pass.set_pipeline(init);
+            pass.set_bind_group(0, &bind, &[]);
+            pass.dispatch_workgroups(uniforms.num_patches.div_ceil(256).max(1), 1, 1);
+        }
+        let start = std::time::Instant::now();
+        ctx.queue.submit([enc.finish()]);
+
+        let mut batch = 1u32;
+        let mut slices = 0u64;
+        for _ in 0..MAX_SUBMITS {
+            let mut enc = ctx.device.create_command_encoder(&Default::default());
+            {
+                let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                    label: Some("stages"),
+                    timestamp_writes: timer.writes(),
+                });
+                pass.set_bind_group(0, &bind, &[]);
+                for _ in 0..batch {
+                    match exec {
+                        Exec::Megakernel => {
+                            pass.set_pipeline(&self.pipelines.megakernel);
+                            pass.dispatch_workgroups(fb.num_workgroups, 1, 1);
+                        }
+                        Exec::Multipass => {
+                            pass.set_bind_group(0, &bind, &[]);
+                            pass.set_pipeline(&self.pipelines.prepare);
+                            pass.dispatch_workgroups(1, 1, 1);
+                            pass.set_bind_group(0, &level_bind, &[]);
+                            pass.set_pipeline(&self.pipelines.split_level);
+                            pass.dispatch_workgroups_indirect(&fb.indirect, 0);
+                            for (k, p) in self.pipelines.dice_level.iter().enumerate() {
+                                pass.set_pipeline(p);
+                                pass.dispatch_workgroups_indirect(
+                                    &fb.indirect,
+                                    12 * (k as u64 + 1),
+                                );
+                            }
+                        }
+                    }
+                }
+            }
+            slices += batch as u64;
+            enc.copy_buffer_to_buffer(
+                &fb.control,
+                0,
+                &fb.control_readback,
+                0,
+                std::mem::size_of::<Control>() as u64,
+            );
+            ctx.queue.submit([enc.finish()]);
+            let control: Control = *bytemuck::from_bytes(&ctx.read_buffer(&fb.control_readback)?);
+            let overflowed = control.failure & FAIL_QUEUE_OVERFLOW != 0;
+            if control.outstanding == 0 || overflowed {
+                *timer_base = timer.next;
+                let ms = start.elapsed().as_secs_f64() * 1e3;
+                return Ok((
+                    RunResult {
+                        control,
+                        slices,
+                        overflowed,
+                    },
+                    ms,
+                ));
+            }
+            batch = (batch * 2).min(16);
+        }
+        Err(RenderError::Device(format!(
+            "the frame did not finish after {slices} slices ({MAX_SUBMITS} submissions): a pipeline bug"
+        )))
+    }
+
+    /// Filters the samples into the image and reads it back.
+    pub fn composite(&self, timer_base: &mut u32) -> Result<(Vec<f32>, f64), RenderError> {
+        let ctx = self.ctx;
+        let fb = self.fb;
+        let mut entries = vec![(0, &fb.uniforms), (8, &fb.samples)];
+        if let Some(c) = &fb.sample_colour {
+            entries.push((9, c));
+        }
+        entries.push((12, &fb.image));
+        let entries: Vec<_> = entries
+            .into_iter()
+            .map(|(binding, b)| wgpu::BindGroupEntry {
+                binding,
+                resource: b.as_entire_binding(),
+            })
+            .collect();
+        let bind = ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("composite"),
+            layout: &self.pipelines.composite_layout,
+            entries: &entries,
+        });
+        let mut timer = PassTimer {
+            queries: fb.queries.as_ref().map(|q| &q.0),
+            next: *timer_base,
+        };
+        let res = fb.resolution;
+        let mut enc = ctx.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("composite"),
+                timestamp_writes: timer.writes(),
+            });
+            pass.set_pipeline(&self.pipelines.composite);
+            pass.set_bind_group(0, &bind, &[]);
+            pass.dispatch_workgroups(res[0].div_ceil(8), res[1].div_ceil(8), 1);
+        }
+        enc.copy_buffer_to_buffer(&fb.image, 0, &fb.image_readback, 0, fb.pixels * 16);
+        let start = std::time::Instant::now();
+        ctx.queue.submit([enc.finish()]);
+        let bytes = ctx.read_buffer(&fb.image_readback)?;
+        *timer_base = timer.next;
+        Ok((
+            cast_slice(&bytes).to_vec(),
+            start.elapsed().as_secs_f64() * 1e3,
+        ))
+    }
+
+    /// Sum of the recorded pass times in milliseconds.
+    pub fn gpu_time(&self, passes: u32) -> Result<Option<f64>, RenderError> {
+        let Some((set, resolve, readback)) = &self.fb.queries else {
+            return Ok(None);
+        };
+        let passes = passes.min(MAX_TIMED_PASSES);
+        if passes == 0 {
+            return Ok(Some(0.0));
+        }
+        let mut enc = self.ctx.device.create_command_encoder(&Default::default());
+        enc.resolve_query_set(set, 0..2 * passes, resolve, 0);
+        enc.copy_buffer_to_buffer(resolve, 0, readback, 0, 16 * passes as u64);
+        self.ctx.queue.submit([enc.finish()]);
+        let bytes = self.ctx.read_buffer(readback)?;
+        let stamps: &[u64] = cast_slice(&bytes[..16 * passes as usize]);
+        let period = self.ctx.queue.get_timestamp_period() as f64;
+        let ticks: u64 = stamps.chunks(2).map(|p| p[1].saturating_sub(p[0])).sum();
+        Ok(Some(ticks as f64 * period * 1e-6))
+    }
+}

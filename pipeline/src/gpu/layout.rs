@@ -1,0 +1,204 @@
+//! Rust mirrors of the GPU structs in `shaders/common.wgsl`. A test checks
+//! every field offset and size against the layout naga computes.
+
+use bytemuck::{Pod, Zeroable};
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct FrameUniforms {
+    pub screen_scale: [f32; 2],
+    pub screen_offset: [f32; 2],
+    pub resolution: [u32; 2],
+    pub pixel_samples: [u32; 2],
+    pub clipping: [f32; 2],
+    pub filter_width: [f32; 2],
+    pub perspective: u32,
+    pub projection_scale: f32,
+    pub cull_margin: f32,
+    pub hole_factor: f32,
+    pub eye_splits: u32,
+    pub bound_formula: u32,
+    pub single_dice_size: u32,
+    pub queue_capacity: u32,
+    pub num_patches: u32,
+    pub raster_pass: u32,
+    pub num_workgroups: u32,
+    pub filter_kind: u32,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct GpuPatch {
+    pub cp: [[f32; 4]; 16],
+    pub uv: [f32; 4],
+    pub attributes: u32,
+    pub pad: [u32; 3],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct GpuMaterial {
+    pub color: [f32; 4],
+    pub opacity: [f32; 4],
+    pub specular: [f32; 4],
+    pub coefficients: [f32; 4],
+    pub surface: u32,
+    pub light_start: u32,
+    pub light_count: u32,
+    pub pad: u32,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct GpuLight {
+    pub color: [f32; 4],
+    pub position: [f32; 4],
+    pub direction: [f32; 4],
+    pub kind: u32,
+    pub pad: [u32; 3],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct WorkItem {
+    pub patch_index: u32,
+    pub info: u32,
+    pub u0: f32,
+    pub u1: f32,
+    pub v0: f32,
+    pub v1: f32,
+}
+
+pub const NUM_QUEUES: usize = 4;
+pub const NUM_STATS: usize = 16;
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct Control {
+    pub reserve: [u32; NUM_QUEUES],
+    pub claim: [u32; NUM_QUEUES],
+    pub outstanding: u32,
+    pub failure: u32,
+    pub dropped: u32,
+    pub pad0: u32,
+    pub stats: [u32; NUM_STATS],
+}
+
+/// `Control.failure` bit: a queue ran out of capacity.
+pub const FAIL_QUEUE_OVERFLOW: u32 = 1;
+
+/// Indices into `Control.stats` (common.wgsl's `ST_*`).
+pub mod stat {
+    pub const BOUNDS: usize = 0;
+    pub const SPLITS: usize = 1;
+    pub const CULLED: usize = 2;
+    pub const EYE_DROPS: usize = 3;
+    pub const GRIDS: usize = 4;
+    pub const MICROPOLYS: usize = 7;
+    pub const CLAMPED: usize = 8;
+    pub const HIST: usize = 9;
+    pub const ITERATIONS: usize = 13;
+    pub const IDLE: usize = 14;
+}
+
+/// `Material.surface` ids (common.wgsl's `SURFACE_*`).
+pub const SURFACE_PLASTIC: u32 = 0;
+pub const SURFACE_MATTE: u32 = 1;
+pub const SURFACE_CONSTANT: u32 = 2;
+pub const SURFACE_DEFAULT: u32 = 3;
+
+/// `Light.kind` ids (common.wgsl's `LIGHT_*`).
+pub const LIGHT_AMBIENT: u32 = 0;
+pub const LIGHT_DISTANT: u32 = 1;
+pub const LIGHT_POINT: u32 = 2;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gpu::shaders::{ModuleKind, Variant};
+    use crate::gpu::validate::validate;
+    use std::mem::{offset_of, size_of};
+
+    /// (size, [(member name, offset)]) of a struct as naga lays it out.
+    fn naga_layout(module: &naga::Module, name: &str) -> (u32, Vec<(String, u32)>) {
+        let mut layouter = naga::proc::Layouter::default();
+        layouter.update(module.to_ctx()).unwrap();
+        for (handle, ty) in module.types.iter() {
+            if ty.name.as_deref() == Some(name) {
+                if let naga::TypeInner::Struct { members, span } = &ty.inner {
+                    let fields = members
+                        .iter()
+                        .map(|m| (m.name.clone().unwrap_or_default(), m.offset))
+                        .collect();
+                    assert_eq!(layouter[handle].size, *span);
+                    return (*span, fields);
+                }
+            }
+        }
+        panic!("struct {name} not found in the WGSL");
+    }
+
+    macro_rules! check {
+        ($module:expr, $rust:ty, $wgsl:literal, [$($field:ident),* $(,)?]) => {{
+            let (size, fields) = naga_layout($module, $wgsl);
+            assert_eq!(size as usize, size_of::<$rust>(), "size of {}", $wgsl);
+            let rust: Vec<(String, u32)> = vec![$((stringify!($field).to_string(), offset_of!($rust, $field) as u32)),*];
+            let wgsl: Vec<(String, u32)> = fields.into_iter().filter(|(n, _)| !n.starts_with("pad")).collect();
+            assert_eq!(rust, wgsl, "fields of {}", $wgsl);
+        }};
+    }
+
+    #[test]
+    fn rust_mirrors_match_naga_layouts() {
+        let module = validate(ModuleKind::Megakernel, Variant::default()).unwrap();
+        let m = &module;
+        check!(
+            m,
+            FrameUniforms,
+            "FrameUniforms",
+            [
+                screen_scale,
+                screen_offset,
+                resolution,
+                pixel_samples,
+                clipping,
+                filter_width,
+                perspective,
+                projection_scale,
+                cull_margin,
+                hole_factor,
+                eye_splits,
+                bound_formula,
+                single_dice_size,
+                queue_capacity,
+                num_patches,
+                raster_pass,
+                num_workgroups,
+                filter_kind,
+            ]
+        );
+        check!(m, GpuPatch, "Patch", [cp, uv, attributes]);
+        check!(
+            m,
+            GpuMaterial,
+            "Material",
+            [
+                color,
+                opacity,
+                specular,
+                coefficients,
+                surface,
+                light_start,
+                light_count
+            ]
+        );
+        check!(m, GpuLight, "Light", [color, position, direction, kind]);
+        check!(m, WorkItem, "WorkItem", [patch_index, info, u0, u1, v0, v1]);
+        check!(
+            m,
+            Control,
+            "Control",
+            [reserve, claim, outstanding, failure, dropped, stats]
+        );
+    }
+}

@@ -1,0 +1,146 @@
+//! Compute pipelines and their explicit bind group layouts, built once per
+//! device.
+
+use super::context::GpuContext;
+use super::shaders::{source, ModuleKind, Variant};
+
+/// How a binding is used, for the layout.
+#[derive(Clone, Copy)]
+enum Slot {
+    Uniform,
+    Read,
+    ReadWrite,
+}
+
+fn layout(ctx: &GpuContext, label: &str, slots: &[(u32, Slot)]) -> wgpu::BindGroupLayout {
+    let entries: Vec<wgpu::BindGroupLayoutEntry> = slots
+        .iter()
+        .map(|&(binding, slot)| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::COMPUTE,
+            ty: wgpu::BindingType::Buffer {
+                ty: match slot {
+                    Slot::Uniform => wgpu::BufferBindingType::Uniform,
+                    Slot::Read => wgpu::BufferBindingType::Storage { read_only: true },
+                    Slot::ReadWrite => wgpu::BufferBindingType::Storage { read_only: false },
+                },
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        })
+        .collect();
+    ctx.device
+        .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some(label),
+            entries: &entries,
+        })
+}
+
+/// Bindings of the stage modules: uniforms, scene, queues, samples, and
+/// binding 10 (+11) that differ between megakernel and multipass.
+fn stage_slots(int64: bool, extra: &[(u32, Slot)]) -> Vec<(u32, Slot)> {
+    let mut s = vec![
+        (0, Slot::Uniform),
+        (1, Slot::Read),
+        (2, Slot::Read),
+        (3, Slot::Read),
+        (4, Slot::Read),
+        (5, Slot::ReadWrite),
+        (6, Slot::ReadWrite),
+        (7, Slot::ReadWrite),
+        (8, Slot::ReadWrite),
+    ];
+    if !int64 {
+        s.push((9, Slot::ReadWrite));
+    }
+    s.extend_from_slice(extra);
+    s
+}
+
+pub struct Pipelines {
+    pub mega_layout: wgpu::BindGroupLayout,
+    /// `prepare`'s layout: writes the indirect arguments (binding 11).
+    pub multi_layout: wgpu::BindGroupLayout,
+    /// The level dispatches' layout: without binding 11, which they read as
+    /// their indirect arguments and so may not bind.
+    pub level_layout: wgpu::BindGroupLayout,
+    pub composite_layout: wgpu::BindGroupLayout,
+    pub megakernel: wgpu::ComputePipeline,
+    pub mega_init: wgpu::ComputePipeline,
+    pub multi_init: wgpu::ComputePipeline,
+    pub prepare: wgpu::ComputePipeline,
+    pub split_level: wgpu::ComputePipeline,
+    /// dice16, dice8, dice4
+    pub dice_level: [wgpu::ComputePipeline; 3],
+    pub composite: wgpu::ComputePipeline,
+}
+
+impl Pipelines {
+    pub fn new(ctx: &GpuContext, variant: Variant) -> Pipelines {
+        let int64 = variant.int64;
+        let mega_layout = layout(
+            ctx,
+            "megakernel",
+            &stage_slots(int64, &[(10, Slot::ReadWrite)]),
+        );
+        let multi_layout = layout(
+            ctx,
+            "multipass",
+            &stage_slots(int64, &[(10, Slot::ReadWrite), (11, Slot::ReadWrite)]),
+        );
+        let level_layout = layout(ctx, "levels", &stage_slots(int64, &[(10, Slot::ReadWrite)]));
+        let mut composite_slots = vec![(0, Slot::Uniform), (8, Slot::Read)];
+        if !int64 {
+            composite_slots.push((9, Slot::Read));
+        }
+        composite_slots.push((12, Slot::ReadWrite));
+        let composite_layout = layout(ctx, "composite", &composite_slots);
+
+        let module = |kind: ModuleKind| {
+            ctx.device
+                .create_shader_module(wgpu::ShaderModuleDescriptor {
+                    label: Some(&format!("{kind:?}")),
+                    source: wgpu::ShaderSource::Wgsl(source(kind, variant).into()),
+                })
+        };
+        let mega = module(ModuleKind::Megakernel);
+        let multi = module(ModuleKind::Multipass);
+        let comp = module(ModuleKind::Composite);
+        let pipeline = |m: &wgpu::ShaderModule, bgl: &wgpu::BindGroupLayout, entry: &str| {
+            let pl = ctx
+                .device
+                .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                    label: Some(entry),
+                    bind_group_layouts: &[Some(bgl)],
+                    immediate_size: 0,
+                });
+            ctx.device
+                .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                    label: Some(entry),
+                    layout: Some(&pl),
+                    module: m,
+                    entry_point: Some(entry),
+                    compilation_options: Default::default(),
+                    cache: None,
+                })
+        };
+        Pipelines {
+            megakernel: pipeline(&mega, &mega_layout, "megakernel"),
+            mega_init: pipeline(&mega, &mega_layout, "init_frame"),
+            multi_init: pipeline(&multi, &multi_layout, "init_frame"),
+            prepare: pipeline(&multi, &multi_layout, "prepare"),
+            split_level: pipeline(&multi, &level_layout, "split_level"),
+            dice_level: [
+                pipeline(&multi, &level_layout, "dice16_level"),
+                pipeline(&multi, &level_layout, "dice8_level"),
+                pipeline(&multi, &level_layout, "dice4_level"),
+            ],
+            composite: pipeline(&comp, &composite_layout, "composite"),
+            mega_layout,
+            multi_layout,
+            level_layout,
+            composite_layout,
+        }
+    }
+}

@@ -1,0 +1,156 @@
+//! WGSL sources of the stages (one file per stage under `pipeline/shaders/`),
+//! assembled into the three shader modules the pipeline builds, with a tiny
+//! `#ifdef NAME` / `#ifndef` / `#else` / `#endif` preprocessor for the
+//! adapter-dependent variants.
+
+use std::collections::BTreeSet;
+
+const COMMON: &str = include_str!("../../shaders/common.wgsl");
+const COLOUR: &str = include_str!("../../shaders/colour.wgsl");
+const BEZIER: &str = include_str!("../../shaders/bezier.wgsl");
+const BOUND: &str = include_str!("../../shaders/bound.wgsl");
+const SHADE: &str = include_str!("../../shaders/shade.wgsl");
+const SAMPLE: &str = include_str!("../../shaders/sample.wgsl");
+const QUEUE: &str = include_str!("../../shaders/queue.wgsl");
+const SPLIT: &str = include_str!("../../shaders/split.wgsl");
+const DICE: &str = include_str!("../../shaders/dice.wgsl");
+const INIT: &str = include_str!("../../shaders/init.wgsl");
+const MEGAKERNEL: &str = include_str!("../../shaders/megakernel.wgsl");
+const MULTIPASS: &str = include_str!("../../shaders/multipass.wgsl");
+const COMPOSITE: &str = include_str!("../../shaders/composite.wgsl");
+
+/// The shader modules the pipeline builds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ModuleKind {
+    /// Entry points `megakernel` and `init_frame`.
+    Megakernel,
+    /// Entry points `prepare`, `split_level`, `dice16_level`, `dice8_level`,
+    /// `dice4_level` (and `init_frame`).
+    Multipass,
+    /// Entry point `composite`.
+    Composite,
+}
+
+impl ModuleKind {
+    pub const ALL: [ModuleKind; 3] = [
+        ModuleKind::Megakernel,
+        ModuleKind::Multipass,
+        ModuleKind::Composite,
+    ];
+
+    fn parts(self) -> &'static [(&'static str, &'static str)] {
+        const STAGES: [(&str, &str); 10] = [
+            ("common.wgsl", COMMON),
+            ("colour.wgsl", COLOUR),
+            ("bezier.wgsl", BEZIER),
+            ("bound.wgsl", BOUND),
+            ("shade.wgsl", SHADE),
+            ("sample.wgsl", SAMPLE),
+            ("queue.wgsl", QUEUE),
+            ("split.wgsl", SPLIT),
+            ("dice.wgsl", DICE),
+            ("init.wgsl", INIT),
+        ];
+        const MEGA: [(&str, &str); 11] = concat_parts(STAGES, ("megakernel.wgsl", MEGAKERNEL));
+        const MULTI: [(&str, &str); 11] = concat_parts(STAGES, ("multipass.wgsl", MULTIPASS));
+        match self {
+            ModuleKind::Megakernel => &MEGA,
+            ModuleKind::Multipass => &MULTI,
+            ModuleKind::Composite => &[
+                ("common.wgsl", COMMON),
+                ("colour.wgsl", COLOUR),
+                ("composite.wgsl", COMPOSITE),
+            ],
+        }
+    }
+}
+
+const fn concat_parts(
+    stages: [(&'static str, &'static str); 10],
+    last: (&'static str, &'static str),
+) -> [(&'static str, &'static str); 11] {
+    let mut out = [last; 11];
+    let mut i = 0;
+    while i < 10 {
+        out[i] = stages[i];
+        i += 1;
+    }
+    out
+}
+
+/// Adapter-dependent switches of the WGSL.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct Variant {
+    /// 64-bit atomic min/max for the z-test (`INT64`).
+    pub int64: bool,
+    /// `@coherent` on the queue payloads (`COHERENT`).
+    pub coherent: bool,
+}
+
+impl Variant {
+    fn defines(self) -> BTreeSet<&'static str> {
+        let mut d = BTreeSet::new();
+        if self.int64 {
+            d.insert("INT64");
+        }
+        if self.coherent {
+            d.insert("COHERENT");
+        }
+        d
+    }
+}
+
+/// The WGSL source of one module in one variant.
+pub fn source(kind: ModuleKind, variant: Variant) -> String {
+    let defines = variant.defines();
+    let mut out = String::new();
+    for (name, text) in kind.parts() {
+        out.push_str(&format!("// ---- {name}\n"));
+        out.push_str(&preprocess(text, &defines));
+        out.push('\n');
+    }
+    out
+}
+
+/// Keeps the lines whose enclosing `#ifdef`/`#ifndef` conditions hold.
+/// Directive lines become blank lines, so line numbers inside a part stay
+/// those of its file.
+fn preprocess(text: &str, defines: &BTreeSet<&str>) -> String {
+    // Each entry: (this branch is live, the enclosing context was live).
+    let mut stack: Vec<(bool, bool)> = Vec::new();
+    let mut out = String::with_capacity(text.len());
+    for line in text.lines() {
+        let trimmed = line.trim_start();
+        let live = stack.last().is_none_or(|s| s.0);
+        if let Some(name) = trimmed.strip_prefix("#ifdef ") {
+            stack.push((live && defines.contains(name.trim()), live));
+        } else if let Some(name) = trimmed.strip_prefix("#ifndef ") {
+            stack.push((live && !defines.contains(name.trim()), live));
+        } else if trimmed.starts_with("#else") {
+            let (branch, outer) = stack.pop().expect("#else without #ifdef in pipeline WGSL");
+            stack.push((outer && !branch, outer));
+        } else if trimmed.starts_with("#endif") {
+            stack.pop().expect("#endif without #ifdef in pipeline WGSL");
+        } else if live {
+            out.push_str(line);
+        }
+        out.push('\n');
+    }
+    assert!(stack.is_empty(), "unterminated #ifdef in pipeline WGSL");
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn preprocessor_selects_branches() {
+        let d: BTreeSet<&str> = ["A"].into_iter().collect();
+        let text = "x\n#ifdef A\na\n#ifdef B\nab\n#else\nanb\n#endif\n#else\nna\n#endif\ny\n";
+        let out = preprocess(text, &d);
+        let kept: Vec<&str> = out.lines().filter(|l| !l.is_empty()).collect();
+        assert_eq!(kept, ["x", "a", "anb", "y"]);
+        assert_eq!(out.lines().count(), text.lines().count());
+    }
+}

@@ -1,0 +1,333 @@
+//! Scene → GPU data: patches, materials, lights and the frame uniforms, as
+//! plain arrays (pure functions, tested without a device).
+
+use super::layout::*;
+use crate::scene::{Camera, FilterKind, Light, Projection, Scene, Surface};
+use crate::settings::{BoundFormula, RenderSettings};
+use crate::RenderError;
+
+/// Lights one primitive may see (bounds the shade loop for the slice budget).
+pub const MAX_LIGHTS_PER_PRIMITIVE: usize = 256;
+
+/// Filter support in samples per axis above which compositing is refused
+/// (bounds the composite loop).
+const MAX_FILTER_SAMPLES: f32 = 200.0;
+
+pub struct SceneData {
+    pub patches: Vec<GpuPatch>,
+    pub materials: Vec<GpuMaterial>,
+    pub lights: Vec<GpuLight>,
+    pub light_indices: Vec<u32>,
+    /// The split queue's initial content: each patch over its whole range.
+    pub initial_items: Vec<WorkItem>,
+}
+
+fn finite(values: &[f32]) -> bool {
+    values.iter().all(|v| v.is_finite())
+}
+
+pub fn scene_data(scene: &Scene) -> Result<SceneData, RenderError> {
+    let bad = |m: String| Err(RenderError::Scene(m));
+    let mut patches = Vec::with_capacity(scene.patches.len());
+    for (i, p) in scene.patches.iter().enumerate() {
+        if p.attributes as usize >= scene.attributes.len() {
+            return bad(format!(
+                "patch {i} names attributes {} of {}",
+                p.attributes,
+                scene.attributes.len()
+            ));
+        }
+        if !finite(p.points.as_flattened()) || !finite(&p.uv) {
+            return bad(format!("patch {i} has a NaN or infinite coordinate"));
+        }
+        let mut cp = [[0.0; 4]; 16];
+        for (d, s) in cp.iter_mut().zip(&p.points) {
+            *d = [s[0], s[1], s[2], 1.0];
+        }
+        patches.push(GpuPatch {
+            cp,
+            uv: p.uv,
+            attributes: p.attributes,
+            pad: [0; 3],
+        });
+    }
+    let mut materials = Vec::with_capacity(scene.attributes.len());
+    let mut light_indices = Vec::new();
+    for (i, a) in scene.attributes.iter().enumerate() {
+        if a.lights.len() > MAX_LIGHTS_PER_PRIMITIVE {
+            return bad(format!(
+                "attributes {i} switch on {} lights; at most {MAX_LIGHTS_PER_PRIMITIVE} per primitive are supported",
+                a.lights.len()
+            ));
+        }
+        if let Some(l) = a.lights.iter().find(|&&l| l as usize >= scene.lights.len()) {
+            return bad(format!(
+                "attributes {i} name light {l} of {}",
+                scene.lights.len()
+            ));
+        }
+        let (surface, specular, coefficients) = match a.surface {
+            Surface::Plastic {
+                ka,
+                kd,
+                ks,
+                roughness,
+                specular_color: c,
+            } => (
+                SURFACE_PLASTIC,
+                [c[0], c[1], c[2], roughness],
+                [ka, kd, ks, 0.0],
+            ),
+            Surface::Matte { ka, kd } => (SURFACE_MATTE, [0.0; 4], [ka, kd, 0.0, 0.0]),
+            Surface::Constant => (SURFACE_CONSTANT, [0.0; 4], [0.0; 4]),
+            Surface::DefaultSurface => (SURFACE_DEFAULT, [0.0; 4], [0.0; 4]),
+        };
+        if !finite(&specular) || !finite(&coefficients) || !finite(&a.color) || !finite(&a.opacity)
+        {
+            return bad(format!("attributes {i} have a NaN or infinite value"));
+        }
+        if !(a.shading_rate.is_finite() && a.shading_rate > 0.0) {
+            return bad(format!(
+                "attributes {i}: ShadingRate must be positive, not {}",
+                a.shading_rate
+            ));
+        }
+        materials.push(GpuMaterial {
+            color: [a.color[0], a.color[1], a.color[2], a.shading_rate],
+            opacity: [a.opacity[0], a.opacity[1], a.opacity[2], 1.0],
+            specular,
+            coefficients,
+            surface,
+            light_start: light_indices.len() as u32,
+            light_count: a.lights.len() as u32,
+            pad: 0,
+        });
+        light_indices.extend_from_slice(&a.lights);
+    }
+    let lights = scene.lights.iter().map(gpu_light).collect();
+    let initial_items = (0..scene.patches.len() as u32)
+        .map(|i| WorkItem {
+            patch_index: i,
+            info: 0,
+            u0: 0.0,
+            u1: 1.0,
+            v0: 0.0,
+            v1: 1.0,
+        })
+        .collect();
+    // Storage bindings may not be empty.
+    if materials.is_empty() {
+        materials.push(GpuMaterial::zeroed());
+    }
+    if light_indices.is_empty() {
+        light_indices.push(0);
+    }
+    let mut data = SceneData {
+        patches,
+        materials,
+        lights,
+        light_indices,
+        initial_items,
+    };
+    if data.lights.is_empty() {
+        data.lights.push(GpuLight::zeroed());
+    }
+    if data.patches.is_empty() {
+        data.patches.push(GpuPatch::zeroed());
+    }
+    Ok(data)
+}
+
+use bytemuck::Zeroable;
+
+fn gpu_light(l: &Light) -> GpuLight {
+    let scaled = |i: f32, c: [f32; 3]| [i * c[0], i * c[1], i * c[2], 0.0];
+    match *l {
+        Light::Ambient { intensity, color } => GpuLight {
+            color: scaled(intensity, color),
+            position: [0.0; 4],
+            direction: [0.0; 4],
+            kind: LIGHT_AMBIENT,
+            pad: [0; 3],
+        },
+        Light::Distant {
+            intensity,
+            color,
+            from,
+            to,
+        } => {
+            let d = glam::Vec3::from(to) - glam::Vec3::from(from);
+            let d = d.try_normalize().unwrap_or(glam::Vec3::Z);
+            GpuLight {
+                color: scaled(intensity, color),
+                position: [0.0; 4],
+                direction: [d.x, d.y, d.z, 0.0],
+                kind: LIGHT_DISTANT,
+                pad: [0; 3],
+            }
+        }
+        Light::Point {
+            intensity,
+            color,
+            from,
+        } => GpuLight {
+            color: scaled(intensity, color),
+            position: [from[0], from[1], from[2], 1.0],
+            direction: [0.0; 4],
+            kind: LIGHT_POINT,
+            pad: [0; 3],
+        },
+    }
+}
+
+/// Checks the camera and builds the uniforms (queue capacity, raster pass
+/// and workgroup count are filled in by the executor).
+pub fn frame_uniforms(
+    camera: &Camera,
+    settings: &RenderSettings,
+    num_patches: u32,
+) -> Result<FrameUniforms, RenderError> {
+    let bad = |m: String| Err(RenderError::Scene(m));
+    let [w, h] = camera.resolution;
+    let [sx, sy] = camera.pixel_samples;
+    if w == 0 || h == 0 || w > 16384 || h > 16384 {
+        return bad(format!("image size {w}x{h} is out of range (1..16384)"));
+    }
+    if sx == 0 || sy == 0 || sx > 64 || sy > 64 {
+        return bad(format!("PixelSamples {sx} {sy} out of range (1..64)"));
+    }
+    let [l, r, b, t] = camera.screen_window;
+    if !finite(&camera.screen_window) || l == r || b == t {
+        return bad(format!("degenerate ScreenWindow {l} {r} {b} {t}"));
+    }
+    let [near, far] = camera.clipping;
+    if !(near > 0.0 && far > near) {
+        return bad(format!("Clipping {near} {far}: need 0 < near < far"));
+    }
+    let fw = camera.filter.width;
+    if !(fw[0] > 0.0
+        && fw[1] > 0.0
+        && fw[0] * sx as f32 <= MAX_FILTER_SAMPLES
+        && fw[1] * sy as f32 <= MAX_FILTER_SAMPLES)
+    {
+        return bad(format!(
+            "PixelFilter width {} {} is out of range for {sx}x{sy} samples",
+            fw[0], fw[1]
+        ));
+    }
+    let (perspective, projection_scale) = match camera.projection {
+        Projection::Perspective { fov_degrees } => {
+            if !(fov_degrees > 0.0 && fov_degrees < 180.0) {
+                return bad(format!(
+                    "perspective fov {fov_degrees} must be in (0, 180) degrees"
+                ));
+            }
+            (1, 1.0 / (fov_degrees.to_radians() * 0.5).tan())
+        }
+        Projection::Orthographic => (0, 1.0),
+    };
+    let (wf, hf) = (w as f32, h as f32);
+    let filter_kind = match camera.filter.kind {
+        FilterKind::Box => 0,
+        FilterKind::Gaussian => 1,
+        FilterKind::Triangle => 2,
+        FilterKind::CatmullRom => 3,
+        FilterKind::Sinc => 4,
+    };
+    Ok(FrameUniforms {
+        screen_scale: [wf / (r - l), -hf / (t - b)],
+        screen_offset: [-l * wf / (r - l), t * hf / (t - b)],
+        resolution: [w, h],
+        pixel_samples: [sx, sy],
+        clipping: [near, far],
+        filter_width: fw,
+        perspective,
+        projection_scale,
+        // samples outside the image still reach edge pixels through the filter
+        cull_margin: 0.5 * fw[0].max(fw[1]) + 1.0 + settings.hole_factor,
+        hole_factor: settings.hole_factor,
+        eye_splits: settings.eye_splits.min(64),
+        bound_formula: match settings.bound {
+            BoundFormula::BoundingBox => 0,
+            BoundFormula::EdgeLength => 1,
+        },
+        single_dice_size: settings.single_dice_size as u32,
+        queue_capacity: 0,
+        num_patches,
+        raster_pass: 0,
+        num_workgroups: 1,
+        filter_kind,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::*;
+
+    fn flat_scene() -> Scene {
+        let mut points = [[0.0; 3]; 16];
+        for (i, p) in points.iter_mut().enumerate() {
+            *p = [(i % 4) as f32, (i / 4) as f32, 5.0];
+        }
+        Scene {
+            patches: vec![BezierPatch {
+                points,
+                attributes: 0,
+                uv: [0.0, 1.0, 0.0, 1.0],
+            }],
+            attributes: vec![Attributes::default()],
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn raster_mapping_follows_the_screen_window() {
+        let cam = Camera {
+            resolution: [640, 480],
+            ..Default::default()
+        };
+        let u = frame_uniforms(&cam, &RenderSettings::default(), 1).unwrap();
+        // screen (-4/3, 1) is the top-left corner; (4/3, -1) the bottom-right
+        let map = |x: f32, y: f32| {
+            [
+                x * u.screen_scale[0] + u.screen_offset[0],
+                y * u.screen_scale[1] + u.screen_offset[1],
+            ]
+        };
+        let tl = map(-4.0 / 3.0, 1.0);
+        let br = map(4.0 / 3.0, -1.0);
+        assert!((tl[0]).abs() < 1e-4 && tl[1].abs() < 1e-4, "{tl:?}");
+        assert!(
+            (br[0] - 640.0).abs() < 1e-3 && (br[1] - 480.0).abs() < 1e-3,
+            "{br:?}"
+        );
+    }
+
+    #[test]
+    fn bad_input_is_an_error_not_a_panic() {
+        let mut s = flat_scene();
+        s.patches[0].points[3][1] = f32::NAN;
+        assert!(scene_data(&s).is_err());
+        let mut s = flat_scene();
+        s.patches[0].attributes = 7;
+        assert!(scene_data(&s).is_err());
+        let cam = Camera {
+            clipping: [1.0, 0.5],
+            ..Default::default()
+        };
+        assert!(frame_uniforms(&cam, &RenderSettings::default(), 1).is_err());
+        let cam = Camera {
+            projection: Projection::Perspective { fov_degrees: 180.0 },
+            ..Default::default()
+        };
+        assert!(frame_uniforms(&cam, &RenderSettings::default(), 1).is_err());
+    }
+
+    #[test]
+    fn empty_scene_still_has_bindable_buffers() {
+        let d = scene_data(&Scene::default()).unwrap();
+        assert!(!d.patches.is_empty() && !d.materials.is_empty() && !d.lights.is_empty());
+        assert!(d.initial_items.is_empty());
+    }
+}

@@ -1,0 +1,63 @@
+//! Every shader module in every variant parses and validates with naga
+//! (run at test time, as vello does), so a WGSL error fails `cargo test`
+//! instead of a device at run time.
+
+use super::shaders::{source, ModuleKind, Variant};
+use naga::valid::{Capabilities, ValidationFlags, Validator};
+
+/// Parses and validates one module; the error names the module and variant.
+pub fn validate(kind: ModuleKind, variant: Variant) -> Result<naga::Module, String> {
+    let text = source(kind, variant);
+    let module = naga::front::wgsl::parse_str(&text)
+        .map_err(|e| format!("{kind:?} {variant:?}: {}", e.emit_to_string(&text)))?;
+    let mut caps = Capabilities::empty();
+    if variant.int64 {
+        caps |= Capabilities::SHADER_INT64 | Capabilities::SHADER_INT64_ATOMIC_MIN_MAX;
+    }
+    if variant.coherent {
+        caps |= Capabilities::MEMORY_DECORATION_COHERENT;
+    }
+    Validator::new(ValidationFlags::all(), caps)
+        .validate(&module)
+        .map_err(|e| format!("{kind:?} {variant:?}: {}", e.emit_to_string(&text)))?;
+    Ok(module)
+}
+
+pub fn all_variants() -> [Variant; 4] {
+    [
+        Variant {
+            int64: false,
+            coherent: false,
+        },
+        Variant {
+            int64: true,
+            coherent: false,
+        },
+        Variant {
+            int64: false,
+            coherent: true,
+        },
+        Variant {
+            int64: true,
+            coherent: true,
+        },
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_module_validates_in_every_variant() {
+        let mut errors = Vec::new();
+        for kind in ModuleKind::ALL {
+            for variant in all_variants() {
+                if let Err(e) = validate(kind, variant) {
+                    errors.push(e);
+                }
+            }
+        }
+        assert!(errors.is_empty(), "{}", errors.join("\n\n"));
+    }
+}
