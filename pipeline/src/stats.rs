@@ -32,8 +32,14 @@ pub struct RenderStats {
     /// adapter has them, else wall time around submit and wait).
     pub gpu_ms: f64,
     pub gpu_time_source: &'static str,
-    /// Wall time from the first submission to the image read back.
+    /// Of `gpu_ms`, the composite pass.
+    pub gpu_composite_ms: f64,
+    /// Wall time from the first submission to the image read back, and its
+    /// two parts: the stages (with the per-submission control read-backs)
+    /// and composite with the image read-back.
     pub wall_ms: f64,
+    pub stage_wall_ms: f64,
+    pub composite_wall_ms: f64,
     /// "megakernel" or "multipass".
     pub exec: &'static str,
     /// Megakernel workgroup steps that did work, and that found none.
@@ -87,6 +93,11 @@ impl fmt::Display for RenderStats {
             "gpu time             {:.3} ms ({})",
             self.gpu_ms, self.gpu_time_source
         )?;
-        write!(f, "wall time            {:.3} ms", self.wall_ms)
+        writeln!(f, "  of which composite {:.3} ms", self.gpu_composite_ms)?;
+        write!(
+            f,
+            "wall time            {:.3} ms (stages {:.3}, composite and read-back {:.3})",
+            self.wall_ms, self.stage_wall_ms, self.composite_wall_ms
+        )
     }
 }

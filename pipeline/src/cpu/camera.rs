@@ -4,7 +4,9 @@
 //! mapped to 0..1, y flipped so that row 0 is the top) → raster (NDC times
 //! the resolution). Pixel `(x, y)` covers raster `[x, x + 1) × [y, y + 1)`,
 //! so its centre is `(x + 0.5, y + 0.5)`. Near and far clipping are left to
-//! the caller: this only says where a point lands.
+//! the caller: this only says where a point lands. The pixel aspect ratio
+//! plays no part here: it only shapes the default screen window, which the
+//! host has already worked out.
 
 use crate::scene::{Camera, Projection};
 use glam::{DVec2, DVec3};

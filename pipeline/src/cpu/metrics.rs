@@ -102,8 +102,11 @@ fn rmse_channels(a: &Image, b: &Image, channels: usize) -> f64 {
 
 /// Whether any channel of two pixels differs by more than `tolerance`.
 pub fn pixels_differ(p: [f32; 4], q: [f32; 4], tolerance: f32) -> bool {
-    // `!(d <= tol)` so that a NaN on either side counts as a difference.
-    p.iter().zip(&q).any(|(x, y)| !((x - y).abs() <= tolerance))
+    // A NaN on either side counts as a difference (it is not <= anything).
+    p.iter().zip(&q).any(|(x, y)| {
+        let d = (x - y).abs();
+        d.is_nan() || d > tolerance
+    })
 }
 
 /// How many pixels have some channel differing by more than `tolerance`.

@@ -15,16 +15,22 @@
 //!   pixel.
 //! - A sample is the pixel centre `(x + 0.5, y + 0.5)`. Both sides of a
 //!   surface count (scenes carry no `Sides`). A triangle with any vertex at
-//!   `z <= near` is skipped (the brief's clip), counted in
-//!   [`Coverage::near_clipped`]; samples beyond the far plane are rejected.
-//! - Edges are evaluated with their endpoints in a canonical order and
-//!   tested inclusively, so a pixel centre exactly on an edge shared by two
-//!   triangles of a grid is never missed by both.
+//!   `z <= near` is dropped whole rather than clipped (counted in
+//!   [`Coverage::near_clipped`]), which moves the clipped boundary by less
+//!   than one small triangle; samples beyond the far plane are rejected.
+//! - Within a grid, shared edges cannot lose a pixel centre (see
+//!   `triangle`). Adjacent patches are tessellated independently, so where
+//!   their grids differ their common boundary is two polylines a chord
+//!   error apart (around 1e-3 pixel); only a centre inside that sliver, with
+//!   nothing behind it, could be missed.
+
+mod triangle;
 
 use super::bezier::{bernstein, Patch};
 use super::camera::Projector;
 use crate::scene::Scene;
 use glam::{DVec2, DVec3};
+use triangle::{Buffers, Vertex};
 
 /// How finely [`render_coverage`] tessellates.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -96,10 +102,14 @@ pub fn render_coverage(scene: &Scene, options: &RasterOptions) -> Coverage {
     let mut target = Target {
         projector,
         near,
-        width,
-        height,
-        mask: vec![false; pixels],
-        depth: options.depth.then(|| vec![f64::INFINITY; pixels]),
+        buffers: Buffers {
+            width,
+            height,
+            mask: vec![false; pixels],
+            depth: options.depth.then(|| vec![f64::INFINITY; pixels]),
+            perspective: projector.is_perspective(),
+            far: projector.far(),
+        },
         triangles: 0,
         near_clipped: 0,
         grid: Vec::new(),
@@ -110,19 +120,11 @@ pub fn render_coverage(scene: &Scene, options: &RasterOptions) -> Coverage {
     Coverage {
         width,
         height,
-        mask: target.mask,
-        depth: target.depth,
+        mask: target.buffers.mask,
+        depth: target.buffers.depth,
         triangles: target.triangles,
         near_clipped: target.near_clipped,
     }
-}
-
-/// A grid vertex: raster position, camera z, and whether it may be drawn.
-#[derive(Clone, Copy, Debug)]
-struct Vertex {
-    raster: DVec2,
-    z: f64,
-    visible: bool,
 }
 
 /// The frame being rendered, plus a reused grid buffer.
@@ -132,10 +134,7 @@ struct Target {
     /// plane, or the eye plane for perspective if the near plane is behind
     /// it (where nothing projects).
     near: f64,
-    width: u32,
-    height: u32,
-    mask: Vec<bool>,
-    depth: Option<Vec<f64>>,
+    buffers: Buffers,
     triangles: u64,
     near_clipped: u64,
     grid: Vec<Vertex>,
@@ -145,8 +144,10 @@ struct Target {
 enum Plan {
     Cull,
     Dice(u32, u32),
-    SplitU,
-    SplitV,
+    /// Halve in u (`true`) or in v.
+    Split {
+        in_u: bool,
+    },
 }
 
 /// A safety net: no sane patch needs this many halvings (2^-40 of its
@@ -162,17 +163,15 @@ impl Target {
             match self.plan(&patch, depth, eye_depth, options) {
                 Plan::Cull => {}
                 Plan::Dice(nu, nv) => self.dice(&patch, nu, nv),
-                Plan::SplitU => {
-                    let crossing = u32::from(self.crosses_near(&patch));
-                    let (a, b) = patch.split_u(0.5);
-                    stack.push((a, depth + 1, eye_depth + crossing));
-                    stack.push((b, depth + 1, eye_depth + crossing));
-                }
-                Plan::SplitV => {
-                    let crossing = u32::from(self.crosses_near(&patch));
-                    let (a, b) = patch.split_v(0.5);
-                    stack.push((a, depth + 1, eye_depth + crossing));
-                    stack.push((b, depth + 1, eye_depth + crossing));
+                Plan::Split { in_u } => {
+                    let eye_depth = eye_depth + u32::from(self.crosses_near(&patch));
+                    let (a, b) = if in_u {
+                        patch.split_u(0.5)
+                    } else {
+                        patch.split_v(0.5)
+                    };
+                    stack.push((a, depth + 1, eye_depth));
+                    stack.push((b, depth + 1, eye_depth));
                 }
             }
         }
@@ -196,7 +195,7 @@ impl Target {
             // shrinks the crossing part, until the split budget runs out.
             if eye_depth < options.max_eye_splits && depth < MAX_SPLIT_DEPTH {
                 let (lu, lv) = control_runs(&patch.points.map(DVec3::from));
-                return if lu >= lv { Plan::SplitU } else { Plan::SplitV };
+                return Plan::Split { in_u: lu >= lv };
             }
             // Size what is left from its control points moved onto the near
             // plane (a rough size; the pieces in front are skipped anyway).
@@ -215,17 +214,18 @@ impl Target {
             (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
             |(lo, hi), &r| (lo.min(r), hi.max(r)),
         );
-        let (w, h) = (f64::from(self.width), f64::from(self.height));
+        let (w, h) = (
+            f64::from(self.buffers.width),
+            f64::from(self.buffers.height),
+        );
         if rhi.x < 0.5 || rhi.y < 0.5 || rlo.x > w - 0.5 || rlo.y > h - 0.5 {
             return Plan::Cull;
         }
         let (nu, nv) = self.segments(control_runs(&raster.map(|r| r.extend(0.0))), options);
         if (nu <= max_grid && nv <= max_grid) || depth >= MAX_SPLIT_DEPTH {
             Plan::Dice(nu.min(max_grid), nv.min(max_grid))
-        } else if nu >= nv {
-            Plan::SplitU
         } else {
-            Plan::SplitV
+            Plan::Split { in_u: nu >= nv }
         }
     }
 
@@ -279,82 +279,20 @@ impl Target {
                 let b = grid[j * row + i + 1];
                 let c = grid[(j + 1) * row + i + 1];
                 let d = grid[(j + 1) * row + i];
-                self.triangle(a, b, c);
-                self.triangle(a, c, d);
+                self.triangle(&a, &b, &c);
+                self.triangle(&a, &c, &d);
             }
         }
         self.grid = grid;
     }
 
-    fn triangle(&mut self, a: Vertex, b: Vertex, c: Vertex) {
-        if !(a.visible && b.visible && c.visible) {
+    fn triangle(&mut self, a: &Vertex, b: &Vertex, c: &Vertex) {
+        if a.visible && b.visible && c.visible {
+            self.triangles += 1;
+            self.buffers.triangle(a, b, c);
+        } else {
             self.near_clipped += 1;
-            return;
         }
-        self.triangles += 1;
-        let lo = a.raster.min(b.raster).min(c.raster);
-        let hi = a.raster.max(b.raster).max(c.raster);
-        // Pixel x's centre is x + 0.5: the centres inside [lo, hi].
-        let x0 = (lo.x - 0.5).ceil().max(0.0);
-        let y0 = (lo.y - 0.5).ceil().max(0.0);
-        let x1 = (hi.x - 0.5).floor().min(f64::from(self.width) - 1.0);
-        let y1 = (hi.y - 0.5).floor().min(f64::from(self.height) - 1.0);
-        // Most triangles are far smaller than a pixel and hold no centre.
-        if x0 > x1 || y0 > y1 {
-            return;
-        }
-        let area = edge(a.raster, b.raster, c.raster);
-        if area == 0.0 || !area.is_finite() {
-            return;
-        }
-        // Depth: 1/z is linear in screen space under perspective, z itself
-        // under orthographic.
-        let perspective = self.projector.is_perspective();
-        let attr = |v: &Vertex| if perspective { 1.0 / v.z } else { v.z };
-        let (za, zb, zc) = (attr(&a), attr(&b), attr(&c));
-        let far = self.projector.far();
-        let width = self.width as usize;
-        for y in y0 as usize..=y1 as usize {
-            for x in x0 as usize..=x1 as usize {
-                let p = DVec2::new(x as f64 + 0.5, y as f64 + 0.5);
-                let wa = edge(b.raster, c.raster, p);
-                let wb = edge(c.raster, a.raster, p);
-                let wc = edge(a.raster, b.raster, p);
-                let inside = if area > 0.0 {
-                    wa >= 0.0 && wb >= 0.0 && wc >= 0.0
-                } else {
-                    wa <= 0.0 && wb <= 0.0 && wc <= 0.0
-                };
-                if !inside {
-                    continue;
-                }
-                let index = y * width + x;
-                match &mut self.depth {
-                    None => self.mask[index] = true,
-                    Some(depth) => {
-                        let t = (wa * za + wb * zb + wc * zc) / area;
-                        let z = if perspective { 1.0 / t } else { t };
-                        if z <= far && z < depth[index] {
-                            depth[index] = z;
-                            self.mask[index] = true;
-                        }
-                    }
-                }
-            }
-        }
-    }
-}
-
-/// Twice the signed area of triangle `(a, b, p)`, i.e. which side of the
-/// edge `a → b` the point `p` is on. The endpoints are put in a canonical
-/// order first, so the triangles on either side of a shared edge compute
-/// exactly negated values and cannot both reject a point on it.
-fn edge(a: DVec2, b: DVec2, p: DVec2) -> f64 {
-    let raw = |a: DVec2, b: DVec2| (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x);
-    if (a.x, a.y) <= (b.x, b.y) {
-        raw(a, b)
-    } else {
-        -raw(b, a)
     }
 }
 

@@ -426,14 +426,14 @@ impl FrameRun<'_> {
         ))
     }
 
-    /// Sum of the recorded pass times in milliseconds.
-    pub fn gpu_time(&self, passes: u32) -> Result<Option<f64>, RenderError> {
+    /// The recorded pass times in milliseconds, in pass order.
+    pub fn gpu_times(&self, passes: u32) -> Result<Option<Vec<f64>>, RenderError> {
         let Some((set, resolve, readback)) = &self.fb.queries else {
             return Ok(None);
         };
         let passes = passes.min(MAX_TIMED_PASSES);
         if passes == 0 {
-            return Ok(Some(0.0));
+            return Ok(Some(Vec::new()));
         }
         let mut enc = self.ctx.device.create_command_encoder(&Default::default());
         enc.resolve_query_set(set, 0..2 * passes, resolve, 0);
@@ -442,7 +442,11 @@ impl FrameRun<'_> {
         let bytes = self.ctx.read_buffer(readback)?;
         let stamps: &[u64] = cast_slice(&bytes[..16 * passes as usize]);
         let period = self.ctx.queue.get_timestamp_period() as f64;
-        let ticks: u64 = stamps.chunks(2).map(|p| p[1].saturating_sub(p[0])).sum();
-        Ok(Some(ticks as f64 * period * 1e-6))
+        Ok(Some(
+            stamps
+                .chunks(2)
+                .map(|p| p[1].saturating_sub(p[0]) as f64 * period * 1e-6)
+                .collect(),
+        ))
     }
 }

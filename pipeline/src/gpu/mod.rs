@@ -167,12 +167,12 @@ impl Renderer {
             run.clear_samples();
             let raster_passes: &[u32] = if variant.int64 { &[0] } else { &[1, 2] };
             let mut passes = 0;
-            let mut wall_ms = 0.0;
+            let mut stage_wall_ms = 0.0;
             let mut result = None;
             for &raster_pass in raster_passes {
                 uniforms.raster_pass = raster_pass;
                 let (r, ms) = run.run_stages(settings.exec, &uniforms, &mut passes)?;
-                wall_ms += ms;
+                stage_wall_ms += ms;
                 let overflowed = r.overflowed;
                 result = Some(r);
                 if overflowed {
@@ -192,19 +192,28 @@ impl Renderer {
                     .max(needed.saturating_add(needed / 4).next_power_of_two());
                 continue;
             }
-            let (rgba, composite_ms) = run.composite(&mut passes)?;
-            wall_ms += composite_ms;
-            let gpu_ms = run.gpu_time(passes)?;
+            let (rgba, composite_wall_ms) = run.composite(&mut passes)?;
+            let gpu_ms = run.gpu_times(passes)?;
             self.capacity_hint = self.capacity_hint.max(capacity);
             let [w, h] = scene.camera.resolution;
             let mut stats = stats_from(&result.control, n, capacity);
             stats.slices = result.slices;
             stats.overflow_reruns = reruns;
-            (stats.gpu_ms, stats.gpu_time_source) = match gpu_ms {
-                Some(ms) => (ms, "timestamp queries"),
-                None => (wall_ms, "wall clock"),
-            };
-            stats.wall_ms = wall_ms;
+            stats.stage_wall_ms = stage_wall_ms;
+            stats.composite_wall_ms = composite_wall_ms;
+            stats.wall_ms = stage_wall_ms + composite_wall_ms;
+            match gpu_ms {
+                Some(times) => {
+                    stats.gpu_time_source = "timestamp queries";
+                    stats.gpu_composite_ms = times.last().copied().unwrap_or(0.0);
+                    stats.gpu_ms = times.iter().sum();
+                }
+                None => {
+                    stats.gpu_time_source = "wall clock";
+                    stats.gpu_composite_ms = composite_wall_ms;
+                    stats.gpu_ms = stats.wall_ms;
+                }
+            }
             stats.adapter = self.adapter();
             stats.depth_path = if variant.int64 {
                 "64-bit atomic min"

@@ -201,3 +201,65 @@ fn big_patches_split_and_still_cover() {
     let c = render_coverage(&s, &options);
     assert_eq!(c.count(), 64 * 48);
 }
+
+#[test]
+fn plane_through_the_eye_plane() {
+    // The plane z = 1 + y over x, y in [-2, 2] runs from behind the eye
+    // (z = -1) to z = 3, with the default near plane (f32::EPSILON). The ray
+    // t·(sx, sy, 1) meets it at t = 1 / (1 - sy) (for sy < 1), where
+    // x = t·sx and y = t·sy; the part near the eye fills the lower screen.
+    let cam = camera(Projection::Perspective { fov_degrees: 90.0 });
+    let s = scene(
+        cam.clone(),
+        vec![patch([-2.0, 2.0], [-2.0, 2.0], |_, j| {
+            -1.0 + 4.0 * j as f32 / 3.0
+        })],
+    );
+    let start = std::time::Instant::now();
+    let c = render_coverage(&s, &RasterOptions::default());
+    let elapsed = start.elapsed();
+    assert!(elapsed.as_secs_f64() < 5.0, "took {elapsed:?}");
+    assert!(c.near_clipped > 0);
+    let projector = Projector::new(&cam);
+    let margin = 0.02; // in screen units (a pixel is 1/24)
+    for y in 0..48 {
+        for x in 0..64 {
+            let sc = projector.raster_to_screen(DVec2::new(x as f64 + 0.5, y as f64 + 0.5));
+            // Inside with slack m: the screen-space form of |x|, y <= 2.
+            let inside = |m: f64| sc.y < 2.0 / 3.0 - m && sc.x.abs() < 2.0 * (1.0 - sc.y) - m;
+            if inside(margin) {
+                assert!(c.covered(x, y), "({x}, {y}) should be covered");
+            } else if !inside(-margin) {
+                assert!(!c.covered(x, y), "({x}, {y}) should be empty");
+            }
+        }
+    }
+}
+
+#[test]
+fn far_plane_rejects_samples_beyond_it() {
+    // A plane tilted from z = 1 (left) to z = 5 (right), far = 3: only the
+    // left half (x < 0, where z < 3) remains, with or without depth.
+    let mut cam = camera(Projection::Orthographic);
+    cam.clipping = [0.1, 3.0];
+    let s = scene(
+        cam,
+        vec![patch([-0.5, 0.5], [-0.5, 0.5], |i, _| {
+            1.0 + 4.0 * i as f32 / 3.0
+        })],
+    );
+    for depth in [false, true] {
+        let c = render_coverage(
+            &s,
+            &RasterOptions {
+                depth,
+                ..RasterOptions::default()
+            },
+        );
+        assert_eq!(
+            c.mask,
+            rect_mask(64, 48, [20, 32], [12, 36]),
+            "depth {depth}"
+        );
+    }
+}

@@ -1,0 +1,178 @@
+//! The render benchmark: dragonhead and uteapot (from `../shared/scenes`)
+//! and the default scene at 1280x720 and 1920x1080, 1 and 16 samples per
+//! pixel, megakernel against multipass in the same run. Prints a Markdown
+//! table of median GPU ms/frame, micropolygons/s and the Table 7.6
+//! histogram.
+//!
+//! `cargo run --release -p reyes --bin reyes-bench -- [--frames N] [--quick]
+//! [--workgroups N] [--shared DIR]` from the workspace root.
+
+use reyes::scene_builder::{build, Overrides};
+use reyes_pipeline::{Exec, RenderSettings, Renderer};
+use std::path::PathBuf;
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let quick = args.iter().any(|a| a == "--quick");
+    let frames = args
+        .iter()
+        .position(|a| a == "--frames")
+        .and_then(|i| args.get(i + 1))
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(if quick { 2 } else { 7usize });
+    let workgroups: Option<u32> = args
+        .iter()
+        .position(|a| a == "--workgroups")
+        .and_then(|i| args.get(i + 1))
+        .and_then(|s| s.parse().ok());
+    // Paths relative to the current directory (the workspace root) so that
+    // a copied binary runs elsewhere; `--shared DIR` points at shared/.
+    let shared_root = args
+        .iter()
+        .position(|a| a == "--shared")
+        .and_then(|i| args.get(i + 1))
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from("../shared"));
+    let mut scenes = vec![("default", PathBuf::from("scenes/default.rib"))];
+    let shared = shared_root.join("scenes/bezier");
+    if shared.is_dir() {
+        scenes.insert(0, ("uteapot", shared.join("uteapot.rib")));
+        scenes.insert(0, ("dragonhead", shared.join("dragonhead.rib")));
+    } else {
+        eprintln!("SKIP: ../shared not found (dragonhead and uteapot are not benchmarked)");
+    }
+    let sizes: &[[u32; 2]] = if quick {
+        &[[320, 180]]
+    } else {
+        &[[1280, 720], [1920, 1080]]
+    };
+    let samples: &[[u32; 2]] = if quick {
+        &[[1, 1], [2, 2]]
+    } else {
+        &[[1, 1], [4, 4]]
+    };
+    let mut renderer = match Renderer::new() {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("reyes-bench: {e}");
+            std::process::exit(2);
+        }
+    };
+    println!("adapter: {}\n", renderer.adapter());
+    println!("| scene | size | spp | exec | GPU ms/frame | of which composite | wall ms stages | wall ms composite+read-back | micropolygons | Mmp/s | grids 16/8/4 | bbox px 0/1/2-3/4+ (%) | slices |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    for (name, path) in &scenes {
+        let src = match std::fs::read_to_string(path) {
+            Ok(s) => s,
+            Err(e) => {
+                eprintln!("reyes-bench: {}: {e}", path.display());
+                std::process::exit(1);
+            }
+        };
+        for &res in sizes {
+            for &spp in samples {
+                let overrides = Overrides {
+                    resolution: Some(res),
+                    pixel_samples: Some(spp),
+                };
+                let job = match build(&src, &path.display().to_string(), &overrides) {
+                    Ok(j) => j,
+                    Err(e) => {
+                        eprint!("{}", e.render(Some(&src)));
+                        std::process::exit(1);
+                    }
+                };
+                let prepared = match renderer.prepare(&job.scene) {
+                    Ok(p) => p,
+                    Err(e) => {
+                        eprintln!("reyes-bench: {name}: {e}");
+                        std::process::exit(1);
+                    }
+                };
+                let mut images = Vec::new();
+                for exec in [Exec::Megakernel, Exec::Multipass] {
+                    let settings = RenderSettings {
+                        exec,
+                        workgroups,
+                        ..Default::default()
+                    };
+                    let mut gpu = Vec::new();
+                    let mut wall = Vec::new();
+                    let mut comp = Vec::new();
+                    let mut comp_wall = Vec::new();
+                    let mut last = None;
+                    // one warm-up frame (pipeline JIT, buffer sizing)
+                    for i in 0..frames + 1 {
+                        match renderer.render_prepared(&prepared, &settings) {
+                            Ok(f) => {
+                                if i > 0 {
+                                    gpu.push(f.stats.gpu_ms);
+                                    wall.push(f.stats.stage_wall_ms);
+                                    comp.push(f.stats.gpu_composite_ms);
+                                    comp_wall.push(f.stats.composite_wall_ms);
+                                }
+                                last = Some(f.stats);
+                                if i == frames {
+                                    images.push(f.image);
+                                }
+                            }
+                            Err(e) => {
+                                eprintln!("reyes-bench: {name}: {e}");
+                                std::process::exit(1);
+                            }
+                        }
+                    }
+                    let s = last.expect("at least one frame");
+                    let g = median(&mut gpu);
+                    let total = s.histogram.iter().sum::<u64>().max(1) as f64;
+                    let h: Vec<String> = s
+                        .histogram
+                        .iter()
+                        .map(|&n| format!("{:.1}", 100.0 * n as f64 / total))
+                        .collect();
+                    println!(
+                        "| {name} | {}x{} | {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {} | {:.0} | {}/{}/{} | {} | {} |",
+                        res[0],
+                        res[1],
+                        spp[0] * spp[1],
+                        s.exec,
+                        g,
+                        median(&mut comp),
+                        median(&mut wall),
+                        median(&mut comp_wall),
+                        s.micropolygons,
+                        s.micropolygons as f64 / (g * 1e3),
+                        s.grids[0],
+                        s.grids[1],
+                        s.grids[2],
+                        h.join("/"),
+                        s.slices,
+                    );
+                }
+                let (a, b) = (&images[0], &images[1]);
+                let differing = a
+                    .rgba
+                    .chunks(4)
+                    .zip(b.rgba.chunks(4))
+                    .filter(|(p, q)| p != q)
+                    .count();
+                let max = a
+                    .rgba
+                    .iter()
+                    .zip(&b.rgba)
+                    .map(|(p, q)| (p - q).abs())
+                    .fold(0.0f32, f32::max);
+                println!("| {name} | {}x{} | {} | megakernel = multipass: {} pixels differ, max diff {max} | | | | | | | | | |", res[0], res[1], spp[0] * spp[1], differing);
+            }
+        }
+    }
+    println!(
+        "\nGPU time: timestamp queries around every pass where the adapter has them, \
+         else wall clock ({frames} frames after one warm-up, median)"
+    );
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(|a, b| a.total_cmp(b));
+    v.get(v.len() / 2).copied().unwrap_or(0.0)
+}

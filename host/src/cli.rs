@@ -1,0 +1,322 @@
+//! The `reyes` command line: `reyes render scene.rib [options]` reads the
+//! RIB, builds the scene, renders it on the GPU and writes the image;
+//! `reyes check scene.rib` stops after building (no GPU needed).
+//!
+//! Exit status: 0 done, 1 bad input or a failed render/write, 2 no GPU
+//! adapter (the message says how to install one).
+
+use crate::output;
+use crate::scene_builder::{self, Overrides, RenderJob};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use reyes_pipeline::{BoundFormula, Exec, RenderError, RenderSettings, Renderer};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "reyes",
+    version,
+    about = "A GPU Reyes renderer for RenderMan RIB scenes"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Render a RIB file to an image.
+    Render(RenderArgs),
+    /// Read a RIB file and build its scene without rendering; prints a
+    /// summary and the warnings.
+    Check(CheckArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct CheckArgs {
+    /// The RIB file.
+    pub scene: PathBuf,
+}
+
+#[derive(Args, Debug)]
+pub struct RenderArgs {
+    /// The RIB file.
+    pub scene: PathBuf,
+    /// Output image (.png, .tif or .tiff); default: the RIB's Display name,
+    /// relative to the current directory.
+    #[arg(short, long, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    /// Image resolution, replacing the RIB's Format (its pixel aspect stays).
+    #[arg(long, num_args = 2, value_names = ["W", "H"], value_parser = clap::value_parser!(u32).range(1..=65536))]
+    pub res: Option<Vec<u32>>,
+    /// Samples per pixel, replacing PixelSamples: N = x*y with x >= y and
+    /// the factors as close as possible (4 -> 2x2, 8 -> 4x2, 7 -> 7x1).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=4096))]
+    pub samples: Option<u32>,
+    /// How the Reyes stages are scheduled on the GPU.
+    #[arg(long, value_enum, default_value_t = ExecArg::Mega)]
+    pub exec: ExecArg,
+    /// Print the render statistics.
+    #[arg(long)]
+    pub stats: bool,
+    /// Micropolygon enlargement factor that closes cracks.
+    #[arg(long, value_name = "F", default_value_t = RenderSettings::default().hole_factor)]
+    pub hole_factor: f32,
+    /// The split/dice test: the raster bounding box or the edge lengths.
+    #[arg(long, value_enum, default_value_t = BoundArg::Edge)]
+    pub bound: BoundArg,
+    /// Write 32-bit float samples (TIFF only).
+    #[arg(long)]
+    pub float: bool,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ExecArg {
+    /// One persistent megakernel.
+    Mega,
+    /// One dispatch per stage and split level.
+    Multipass,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum BoundArg {
+    /// Raster bounding box of the control points (the thesis's).
+    Bbox,
+    /// Longest control-polygon edge run in u and v.
+    Edge,
+}
+
+/// `N` samples per pixel as `[x, y]` with `x * y = N`, `x >= y` and `y` the
+/// largest divisor of N not above √N (a square grid when N is a square).
+pub fn pixel_samples_for(n: u32) -> [u32; 2] {
+    let n = n.max(1);
+    let y = (1..=n)
+        .take_while(|d| d * d <= n)
+        .filter(|&d| n.is_multiple_of(d))
+        .last()
+        .unwrap_or(1);
+    [n / y, y]
+}
+
+impl RenderArgs {
+    pub fn overrides(&self) -> Overrides {
+        Overrides {
+            resolution: self.res.as_ref().map(|r| [r[0], r[1]]),
+            pixel_samples: self.samples.map(pixel_samples_for),
+        }
+    }
+
+    pub fn settings(&self) -> RenderSettings {
+        RenderSettings {
+            exec: match self.exec {
+                ExecArg::Mega => Exec::Megakernel,
+                ExecArg::Multipass => Exec::Multipass,
+            },
+            bound: match self.bound {
+                BoundArg::Bbox => BoundFormula::BoundingBox,
+                BoundArg::Edge => BoundFormula::EdgeLength,
+            },
+            hole_factor: self.hole_factor,
+            ..RenderSettings::default()
+        }
+    }
+}
+
+/// Where the image goes: `-o`, else the `Display` name (a name without an
+/// extension gets `.tif`, as RenderMan's "file" display writes TIFF), else
+/// the RIB's file stem with `.tif`.
+pub fn output_path(explicit: Option<&Path>, job: &RenderJob, scene: &Path) -> PathBuf {
+    if let Some(p) = explicit {
+        return p.to_path_buf();
+    }
+    let mut path = match &job.display_name {
+        Some(name) if !name.is_empty() => PathBuf::from(name),
+        _ => PathBuf::from(scene.file_stem().unwrap_or_default()),
+    };
+    if path.extension().is_none() {
+        path.set_extension("tif");
+    }
+    path
+}
+
+/// Fails before rendering if the image could not be written afterwards.
+pub fn check_output(path: &Path, float: bool) -> Result<(), String> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("tif" | "tiff") => Ok(()),
+        Some("png") if !float => Ok(()),
+        Some("png") => Err(format!(
+            "{}: PNG has no float samples; use .tif with --float",
+            path.display()
+        )),
+        _ => Err(format!(
+            "{}: unsupported image file type (use .png, .tif or .tiff)",
+            path.display()
+        )),
+    }
+}
+
+/// Reads and builds a RIB file, printing its diagnostics to stderr.
+/// `Err` carries the exit code.
+pub fn load(path: &Path, overrides: &Overrides) -> Result<RenderJob, ExitCode> {
+    let bytes = std::fs::read(path).map_err(|e| {
+        eprintln!("reyes: cannot read {}: {e}", path.display());
+        ExitCode::from(1)
+    })?;
+    let name = path.display().to_string();
+    let src = match String::from_utf8(bytes) {
+        Ok(s) => s,
+        Err(e) => {
+            // Locate the first bad byte so that the user can find it.
+            let good = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+            let good = std::str::from_utf8(good).unwrap_or_default();
+            let line = good.matches('\n').count() + 1;
+            let col = good.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+            eprintln!("{name}:{line}:{col}: error: the file is not UTF-8 text (binary RIB is not supported)");
+            return Err(ExitCode::from(1));
+        }
+    };
+    match scene_builder::build(&src, &name, overrides) {
+        Ok(job) => {
+            eprint!("{}", scene_builder::render_all(&job.warnings, Some(&src)));
+            Ok(job)
+        }
+        Err(e) => {
+            eprint!("{}", e.render(Some(&src)));
+            Err(ExitCode::from(1))
+        }
+    }
+}
+
+fn render_error(e: &RenderError) -> ExitCode {
+    eprintln!("reyes: {e}");
+    match e {
+        RenderError::NoAdapter(_) => ExitCode::from(2),
+        _ => ExitCode::from(1),
+    }
+}
+
+pub fn render(args: &RenderArgs) -> ExitCode {
+    let job = match load(&args.scene, &args.overrides()) {
+        Ok(job) => job,
+        Err(code) => return code,
+    };
+    let out = output_path(args.output.as_deref(), &job, &args.scene);
+    if let Err(e) = check_output(&out, args.float) {
+        eprintln!("reyes: {e}");
+        return ExitCode::from(1);
+    }
+    let mut renderer = match Renderer::new() {
+        Ok(r) => r,
+        Err(e) => return render_error(&e),
+    };
+    let frame = match renderer.render(&job.scene, &args.settings()) {
+        Ok(f) => f,
+        Err(e) => return render_error(&e),
+    };
+    if let Err(e) = output::write_image(&out, &frame.image, &job.display_mode, args.float) {
+        eprintln!("reyes: {e}");
+        return ExitCode::from(1);
+    }
+    if args.stats {
+        println!("{}", frame.stats);
+    }
+    ExitCode::SUCCESS
+}
+
+pub fn check(args: &CheckArgs) -> ExitCode {
+    match load(&args.scene, &Overrides::default()) {
+        Ok(job) => {
+            let c = &job.scene.camera;
+            println!(
+                "{}: {} patches, {} lights, {} attribute sets, {}x{}, {:?}, {} warnings",
+                args.scene.display(),
+                job.scene.patches.len(),
+                job.scene.lights.len(),
+                job.scene.attributes.len(),
+                c.resolution[0],
+                c.resolution[1],
+                c.projection,
+                job.warnings.len()
+            );
+            ExitCode::SUCCESS
+        }
+        Err(code) => code,
+    }
+}
+
+pub fn run(cli: &Cli) -> ExitCode {
+    match &cli.command {
+        Command::Render(args) => render(args),
+        Command::Check(args) => check(args),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn samples_factorization() {
+        let cases = [
+            (1, [1, 1]),
+            (4, [2, 2]),
+            (8, [4, 2]),
+            (16, [4, 4]),
+            (6, [3, 2]),
+            (7, [7, 1]),
+            (12, [4, 3]),
+        ];
+        for (n, want) in cases {
+            assert_eq!(pixel_samples_for(n), want, "{n}");
+        }
+    }
+
+    #[test]
+    fn parses_render_flags() {
+        let cli = Cli::try_parse_from([
+            "reyes",
+            "render",
+            "a.rib",
+            "-o",
+            "x.png",
+            "--res",
+            "320",
+            "200",
+            "--samples",
+            "9",
+            "--exec",
+            "multipass",
+            "--stats",
+            "--hole-factor",
+            "0.2",
+            "--bound",
+            "bbox",
+        ])
+        .unwrap();
+        let Command::Render(args) = cli.command else {
+            panic!("not render")
+        };
+        assert_eq!(args.overrides().resolution, Some([320, 200]));
+        assert_eq!(args.overrides().pixel_samples, Some([3, 3]));
+        let s = args.settings();
+        assert_eq!(
+            (s.exec, s.bound, s.hole_factor),
+            (Exec::Multipass, BoundFormula::BoundingBox, 0.2)
+        );
+        assert!(args.stats && !args.float);
+        assert!(Cli::try_parse_from(["reyes", "render", "a.rib", "--res", "0", "5"]).is_err());
+        assert!(Cli::try_parse_from(["reyes", "render", "a.rib", "--exec", "fast"]).is_err());
+    }
+
+    #[test]
+    fn output_checks() {
+        assert!(check_output(Path::new("a.png"), false).is_ok());
+        assert!(check_output(Path::new("a.PNG"), true).is_err());
+        assert!(check_output(Path::new("a.tiff"), true).is_ok());
+        assert!(check_output(Path::new("a.jpg"), false).is_err());
+    }
+}

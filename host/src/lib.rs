@@ -1,0 +1,9 @@
+//! The reyes host: reads RIB, builds the pipeline's scene, renders it with
+//! the GPU pipeline and writes images. The binary is a thin `cli` wrapper.
+
+pub mod basis;
+pub mod cli;
+pub mod diag;
+pub mod output;
+pub mod rib;
+pub mod scene_builder;

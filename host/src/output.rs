@@ -1,0 +1,178 @@
+//! Image files: writing the rendered frame as the RIB `Display` asks, and
+//! reading PNG/TIFF back (for tests and comparisons).
+//!
+//! The pipeline's [`Image`] is linear RGBA, premultiplied by alpha. Files get
+//! the samples as they are: no gamma and no exposure (RenderMan's default
+//! `Exposure 1 1` is the identity), 8-bit samples clamped to [0, 1] and
+//! rounded. Alpha follows each format's own convention:
+//! - TIFF stores associated (premultiplied) alpha, marked `ExtraSamples = 1`,
+//!   which is what RenderMan renderers write, so samples go out unchanged.
+//! - PNG defines unassociated alpha, so colour is divided by alpha on the
+//!   way out and multiplied back on the way in.
+//!
+//! An "rgb" file holds the premultiplied colour, i.e. the frame composited
+//! over black, which is what a viewer shows for it.
+
+use reyes_pipeline::Image;
+use std::path::Path;
+
+mod png_file;
+#[cfg(test)]
+mod tests;
+mod tiff_file;
+
+/// The channels a `Display` mode asks for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Channels {
+    Rgb,
+    Rgba,
+    /// "a": alpha alone, written as a grey image.
+    Alpha,
+}
+
+impl Channels {
+    fn parse(mode: &str) -> Result<Self, String> {
+        match mode.to_ascii_lowercase().as_str() {
+            "rgb" => Ok(Channels::Rgb),
+            "rgba" => Ok(Channels::Rgba),
+            "a" => Ok(Channels::Alpha),
+            m if m.contains('z') => Err(format!(
+                "display mode \"{mode}\": depth output not supported yet"
+            )),
+            _ => Err(format!(
+                "display mode \"{mode}\" not supported (use \"rgb\", \"rgba\" or \"a\")"
+            )),
+        }
+    }
+
+    fn count(self) -> usize {
+        match self {
+            Channels::Rgb => 3,
+            Channels::Rgba => 4,
+            Channels::Alpha => 1,
+        }
+    }
+}
+
+/// The file formats, chosen by extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Format {
+    Png,
+    Tiff,
+}
+
+impl Format {
+    fn of(path: &Path) -> Result<Self, String> {
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        match ext.as_deref() {
+            Some("png") => Ok(Format::Png),
+            Some("tif" | "tiff") => Ok(Format::Tiff),
+            _ => Err(format!(
+                "{}: unsupported image file type (use .png, .tif or .tiff)",
+                path.display()
+            )),
+        }
+    }
+}
+
+/// Writes `image` to `path` in the format its extension names, with the
+/// channels of the RIB `Display` `mode` ("rgb", "rgba" or "a"). `float`
+/// asks for 32-bit float samples, which only TIFF has.
+pub fn write_image(path: &Path, image: &Image, mode: &str, float: bool) -> Result<(), String> {
+    let channels = Channels::parse(mode)?;
+    let format = Format::of(path)?;
+    let expected = image.width as usize * image.height as usize * 4;
+    if image.width == 0 || image.height == 0 {
+        return Err(format!(
+            "{}: cannot write an empty {}x{} image",
+            path.display(),
+            image.width,
+            image.height
+        ));
+    }
+    if image.rgba.len() != expected {
+        return Err(format!(
+            "{}: image data has {} floats, {}x{} RGBA needs {expected}",
+            path.display(),
+            image.rgba.len(),
+            image.width,
+            image.height
+        ));
+    }
+    let result = match (format, float) {
+        (Format::Png, true) => Err("PNG has no float samples; use .tif for float output".into()),
+        (Format::Png, false) => png_file::write(path, image, channels),
+        (Format::Tiff, _) => tiff_file::write(path, image, channels, float),
+    };
+    result.map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// Reads a PNG or TIFF (8-bit, 16-bit or float; grey, grey+alpha, RGB or
+/// RGBA) into a premultiplied [`Image`]. Integer samples map to [0, 1]; grey
+/// fills all three colour channels; a file without alpha is opaque.
+pub fn read_image(path: &Path) -> Result<Image, String> {
+    let result = match Format::of(path)? {
+        Format::Png => png_file::read(path),
+        Format::Tiff => tiff_file::read(path),
+    };
+    result.map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// The samples of `image` for `channels`, interleaved, in [0, 1]-ish f32.
+/// `straight` divides colour by alpha (for formats with unassociated alpha);
+/// where alpha is 0 the colour is left as it is (0 for a well-formed
+/// premultiplied image).
+fn samples(image: &Image, channels: Channels, straight: bool) -> Vec<f32> {
+    let mut out = Vec::with_capacity(image.rgba.len() / 4 * channels.count());
+    for p in image.rgba.chunks_exact(4) {
+        match channels {
+            Channels::Rgb => out.extend_from_slice(&p[..3]),
+            Channels::Alpha => out.push(p[3]),
+            Channels::Rgba if straight && p[3] > 0.0 => {
+                out.extend(p[..3].iter().map(|c| c / p[3]));
+                out.push(p[3]);
+            }
+            Channels::Rgba => out.extend_from_slice(p),
+        }
+    }
+    out
+}
+
+/// An 8-bit sample: clamped to [0, 1] and rounded (NaN becomes 0).
+fn to_u8(v: f32) -> u8 {
+    (v.clamp(0.0, 1.0) * 255.0).round() as u8
+}
+
+/// Builds an [`Image`] from interleaved samples with `n` channels per
+/// pixel (1 grey, 2 grey+alpha, 3 RGB, 4 RGBA). `premultiply` multiplies
+/// colour by alpha (for files with unassociated alpha).
+fn from_samples(
+    width: u32,
+    height: u32,
+    data: &[f32],
+    n: usize,
+    premultiply: bool,
+) -> Result<Image, String> {
+    let pixels = width as usize * height as usize;
+    if !(1..=4).contains(&n) || data.len() < pixels * n {
+        return Err(format!(
+            "{} samples for {width}x{height} pixels of {n} channels",
+            data.len()
+        ));
+    }
+    let mut image = Image::new(width, height);
+    for (out, p) in image.rgba.chunks_exact_mut(4).zip(data.chunks_exact(n)) {
+        let (rgb, a) = match n {
+            1 => ([p[0]; 3], 1.0),
+            2 => ([p[0]; 3], p[1]),
+            3 => ([p[0], p[1], p[2]], 1.0),
+            _ => ([p[0], p[1], p[2]], p[3]),
+        };
+        let k = if premultiply { a } else { 1.0 };
+        out.copy_from_slice(&[rgb[0] * k, rgb[1] * k, rgb[2] * k, a]);
+    }
+    Ok(image)
+}

@@ -1,0 +1,12 @@
+//! Reading ASCII RIB: tokenizer, parameter typing and a parser that drives
+//! an [`RiTarget`] with one typed call per request.
+
+pub mod lexer;
+pub mod params;
+pub mod parser;
+pub mod target;
+pub mod trace;
+
+pub use params::{Class, Decl, DeclSource, Param, ParamList, Type, Values};
+pub use parser::parse;
+pub use target::{BasisArg, LightHandle, Orientation, PatchType, RiTarget, Wrap};

@@ -1,0 +1,662 @@
+//! The RIB parser (after pbrt-v4's): reads one request at a time, types its
+//! arguments and parameter lists, and calls the matching [`RiTarget`] method.
+//!
+//! Fixed arguments may be given bare or as one array (`Color 1 .5 .3` and
+//! `Color [1 .5 .3]`), as RIB writers do both. Unknown requests are skipped
+//! up to the next request name with one warning per name.
+
+use super::lexer::{Lexer, Token, TokenKind};
+use super::params::{self, Class, DeclSource, Declarations, Param, ParamList, Type, Values};
+use super::target::{BasisArg, LightHandle, Orientation, PatchType, RiTarget, Wrap};
+use crate::basis;
+use crate::diag::{Diagnostic, Location, RiResult};
+use std::collections::{HashSet, VecDeque};
+use std::sync::Arc;
+
+/// Parses a whole RIB stream into `target`. Returns the end-of-file
+/// location, where the target can report blocks left open.
+pub fn parse<T: RiTarget + ?Sized>(src: &str, file: &str, target: &mut T) -> RiResult<Location> {
+    let file: Arc<str> = file.into();
+    let mut parser = Parser {
+        lex: Lexer::new(src, &file),
+        ahead: VecDeque::new(),
+        decls: Declarations::default(),
+        warned: HashSet::new(),
+        request: String::new(),
+        at: Location::new(&file, 1, 1),
+        target,
+    };
+    parser.run()?;
+    Ok(end_location(src, &file))
+}
+
+/// Just after the last non-blank character, so that an end-of-file error
+/// still shows a source line.
+fn end_location(src: &str, file: &Arc<str>) -> Location {
+    let text = src.trim_end();
+    let line = text.matches('\n').count() + 1;
+    let col = text.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    Location::new(file, line as u32, col as u32)
+}
+
+struct Parser<'a, 't, T: RiTarget + ?Sized> {
+    lex: Lexer<'a>,
+    ahead: VecDeque<Token<'a>>,
+    decls: Declarations,
+    /// Unknown request names already warned about.
+    warned: HashSet<String>,
+    /// The request being parsed and where it starts.
+    request: String,
+    at: Location,
+    target: &'t mut T,
+}
+
+/// Array contents: RIB arrays hold numbers or strings, never both.
+enum Array {
+    Numbers(Vec<f64>),
+    Strings(Vec<String>),
+}
+
+impl<'a, T: RiTarget + ?Sized> Parser<'a, '_, T> {
+    fn peek(&mut self, n: usize) -> RiResult<Option<&Token<'a>>> {
+        while self.ahead.len() <= n {
+            match self.lex.next_token()? {
+                Some(t) => self.ahead.push_back(t),
+                None => return Ok(None),
+            }
+        }
+        Ok(self.ahead.get(n))
+    }
+
+    fn next(&mut self) -> RiResult<Option<Token<'a>>> {
+        match self.ahead.pop_front() {
+            Some(t) => Ok(Some(t)),
+            None => self.lex.next_token(),
+        }
+    }
+
+    /// "`Req` expects WHAT, found X", at X (or at the request at end of file).
+    fn expected(&self, what: &str, found: Option<&Token<'_>>) -> Diagnostic {
+        let req = &self.request;
+        let Some(tok) = found else {
+            return Diagnostic::error(
+                &self.at,
+                format!("`{req}` expects {what}, found end of file"),
+            );
+        };
+        let msg = match &tok.kind {
+            TokenKind::BadNumber { text, why } => format!("bad number `{text}`: {why}"),
+            TokenKind::Word(_) => format!("`{req}` expects {what}, found request {}", tok.kind),
+            other => format!("`{req}` expects {what}, found {other}"),
+        };
+        Diagnostic::error(&self.lex.loc(tok), msg)
+    }
+
+    fn run(&mut self) -> RiResult {
+        while let Some(tok) = self.next()? {
+            let at = self.lex.loc(&tok);
+            let TokenKind::Word(name) = tok.kind else {
+                let mut msg = format!("expected a request name, found {}", tok.kind);
+                if !self.request.is_empty() {
+                    msg.push_str(&format!(" (too many arguments for `{}`?)", self.request));
+                }
+                return Err(Diagnostic::error(&at, msg));
+            };
+            self.request = name.to_string();
+            self.at = at;
+            self.request_body(name)?;
+        }
+        Ok(())
+    }
+
+    fn request_body(&mut self, name: &str) -> RiResult {
+        let at = self.at.clone();
+        match name {
+            "version" => {
+                let v = self.number("a version number")?;
+                self.target.version(&at, v)
+            }
+            "Declare" => {
+                let pname = self.string("a parameter name")?;
+                let decl_at = self.peek_loc()?;
+                let text = self.string("a declaration")?;
+                let decl =
+                    params::Decl::parse(&text).map_err(|m| Diagnostic::error(&decl_at, m))?;
+                self.decls.declare(&pname, decl);
+                self.target.declare(&at, &pname, &decl)
+            }
+            "Display" => {
+                let dname = self.string("a display name")?;
+                let kind = self.string("a display type")?;
+                let mode = self.string("a display mode")?;
+                let params = self.params()?;
+                self.target.display(&at, &dname, &kind, &mode, &params)
+            }
+            "Format" => {
+                let x = self.int("an x resolution")?;
+                let y = self.int("a y resolution")?;
+                let aspect = self.number("a pixel aspect ratio")?;
+                self.target.format(&at, x, y, aspect)
+            }
+            "FrameAspectRatio" => {
+                let a = self.number("an aspect ratio")?;
+                self.target.frame_aspect_ratio(&at, a)
+            }
+            "ScreenWindow" => {
+                let w = self.fixed::<4>("4 numbers (left right bottom top)")?;
+                self.target.screen_window(&at, w)
+            }
+            "Projection" => {
+                let pname = self.string("a projection name")?;
+                let params = self.params()?;
+                self.target.projection(&at, &pname, &params)
+            }
+            "Clipping" => {
+                let [near, far] = self.fixed::<2>("2 numbers (near far)")?;
+                self.target.clipping(&at, near, far)
+            }
+            "PixelSamples" => {
+                let [x, y] = self.fixed::<2>("2 numbers (xsamples ysamples)")?;
+                self.target.pixel_samples(&at, x, y)
+            }
+            "PixelFilter" => {
+                let fname = self.string("a filter name")?;
+                let [x, y] = self.fixed::<2>("2 filter widths")?;
+                self.target.pixel_filter(&at, &fname, x, y)
+            }
+            "Exposure" => {
+                let [gain, gamma] = self.fixed::<2>("2 numbers (gain gamma)")?;
+                self.target.exposure(&at, gain, gamma)
+            }
+            "Quantize" => {
+                let kind = self.string("a quantize type (\"rgba\" or \"z\")")?;
+                let one = self.int("an integer (one)")?;
+                let min = self.int("an integer (min)")?;
+                let max = self.int("an integer (max)")?;
+                let dither = self.number("a dither amplitude")?;
+                self.target.quantize(&at, &kind, one, min, max, dither)
+            }
+            "Option" => {
+                let oname = self.string("an option name")?;
+                let params = self.params()?;
+                self.target.option(&at, &oname, &params)
+            }
+            "FrameBegin" => {
+                let n = self.int("a frame number")?;
+                self.target.frame_begin(&at, n)
+            }
+            "FrameEnd" => self.target.frame_end(&at),
+            "WorldBegin" => self.target.world_begin(&at),
+            "WorldEnd" => self.target.world_end(&at),
+            "AttributeBegin" => self.target.attribute_begin(&at),
+            "AttributeEnd" => self.target.attribute_end(&at),
+            "TransformBegin" => self.target.transform_begin(&at),
+            "TransformEnd" => self.target.transform_end(&at),
+            "Identity" => self.target.identity(&at),
+            "Translate" => {
+                let d = self.fixed::<3>("3 numbers (dx dy dz)")?;
+                self.target.translate(&at, d)
+            }
+            "Rotate" => {
+                let [a, x, y, z] = self.fixed::<4>("4 numbers (angle dx dy dz)")?;
+                self.target.rotate(&at, a, [x, y, z])
+            }
+            "Scale" => {
+                let s = self.fixed::<3>("3 numbers (sx sy sz)")?;
+                self.target.scale(&at, s)
+            }
+            "ConcatTransform" => {
+                let m = self.fixed::<16>("a 4x4 matrix (16 numbers)")?;
+                self.target.concat_transform(&at, &m)
+            }
+            "Transform" => {
+                let m = self.fixed::<16>("a 4x4 matrix (16 numbers)")?;
+                self.target.transform(&at, &m)
+            }
+            "Color" => {
+                let c = self.fixed::<3>("3 numbers (an RGB color)")?;
+                self.target.color(&at, c)
+            }
+            "Opacity" => {
+                let o = self.fixed::<3>("3 numbers (an RGB opacity)")?;
+                self.target.opacity(&at, o)
+            }
+            "ShadingRate" => {
+                let r = self.number("a shading rate")?;
+                self.target.shading_rate(&at, r)
+            }
+            "Surface" => {
+                let sname = self.string("a shader name")?;
+                let params = self.params()?;
+                self.target.surface(&at, &sname, &params)
+            }
+            "LightSource" => {
+                let lname = self.string("a shader name")?;
+                let handle = self.light_handle(true)?;
+                let params = self.params()?;
+                self.target.light_source(&at, &lname, &handle, &params)
+            }
+            "Illuminate" => {
+                let handle = self.light_handle(false)?;
+                let on_at = self.peek_loc()?;
+                let on = match self.int("0 or 1")? {
+                    0 => false,
+                    1 => true,
+                    n => {
+                        return Err(Diagnostic::error(
+                            &on_at,
+                            format!("`Illuminate` expects 0 or 1, found {n}"),
+                        ))
+                    }
+                };
+                self.target.illuminate(&at, &handle, on)
+            }
+            "Attribute" => {
+                let aname = self.string("an attribute name")?;
+                let params = self.params()?;
+                self.target.attribute(&at, &aname, &params)
+            }
+            "GeometricApproximation" => {
+                let kind = self.string("an approximation type")?;
+                let v = self.number("a value")?;
+                self.target.geometric_approximation(&at, &kind, v)
+            }
+            "Sides" => {
+                let s_at = self.peek_loc()?;
+                let sides = self.int("1 or 2")?;
+                if sides != 1 && sides != 2 {
+                    return Err(Diagnostic::error(
+                        &s_at,
+                        format!("`Sides` expects 1 or 2, found {sides}"),
+                    ));
+                }
+                self.target.sides(&at, sides)
+            }
+            "Orientation" => {
+                let o_at = self.peek_loc()?;
+                let o = match self.string("an orientation")?.as_str() {
+                    "outside" => Orientation::Outside,
+                    "inside" => Orientation::Inside,
+                    "lh" => Orientation::LeftHanded,
+                    "rh" => Orientation::RightHanded,
+                    other => {
+                        return Err(Diagnostic::error(
+                            &o_at,
+                            format!("unknown orientation {other:?} (expected \"outside\", \"inside\", \"lh\" or \"rh\")"),
+                        ))
+                    }
+                };
+                self.target.orientation(&at, o)
+            }
+            "ReverseOrientation" => self.target.reverse_orientation(&at),
+            "Basis" => {
+                let u = self.basis()?;
+                let ustep = self.int("a u step")?;
+                let v = self.basis()?;
+                let vstep = self.int("a v step")?;
+                self.target.basis(&at, &u, ustep, &v, vstep)
+            }
+            "Patch" => {
+                let kind = self.patch_type()?;
+                let params = self.params()?;
+                self.target.patch(&at, kind, &params)
+            }
+            "PatchMesh" => {
+                let kind = self.patch_type()?;
+                let nu = self.int("a u point count (nu)")?;
+                let uwrap = self.wrap()?;
+                let nv = self.int("a v point count (nv)")?;
+                let vwrap = self.wrap()?;
+                let params = self.params()?;
+                self.target
+                    .patch_mesh(&at, kind, nu, uwrap, nv, vwrap, &params)
+            }
+            _ => self.skip_unknown(name),
+        }
+    }
+
+    fn skip_unknown(&mut self, name: &str) -> RiResult {
+        if self.warned.insert(name.to_string()) {
+            self.target.warn(Diagnostic::warning(
+                &self.at,
+                format!("unknown request `{name}` ignored (reported once)"),
+            ));
+        }
+        while let Some(tok) = self.peek(0)? {
+            if let TokenKind::Word(_) = tok.kind {
+                break;
+            }
+            self.next()?;
+        }
+        Ok(())
+    }
+
+    /// Where the next token starts (the request itself at end of file).
+    fn peek_loc(&mut self) -> RiResult<Location> {
+        let at = self.at.clone();
+        Ok(match self.peek(0)? {
+            Some(t) => {
+                let t = t.clone();
+                self.lex.loc(&t)
+            }
+            None => at,
+        })
+    }
+
+    fn number(&mut self, what: &str) -> RiResult<f64> {
+        let tok = self.next()?;
+        match tok.as_ref().map(|t| &t.kind) {
+            Some(TokenKind::Number { value, .. }) => Ok(*value),
+            _ => Err(self.expected(what, tok.as_ref())),
+        }
+    }
+
+    fn int(&mut self, what: &str) -> RiResult<i32> {
+        let at = self.peek_loc()?;
+        let v = self.number(what)?;
+        to_int(v).ok_or_else(|| {
+            Diagnostic::error(
+                &at,
+                format!(
+                    "`{}` expects {what}, found {v}, not an integer",
+                    self.request
+                ),
+            )
+        })
+    }
+
+    fn string(&mut self, what: &str) -> RiResult<String> {
+        let tok = self.next()?;
+        match tok {
+            Some(Token {
+                kind: TokenKind::Str(s),
+                ..
+            }) => Ok(s),
+            _ => Err(self.expected(what, tok.as_ref())),
+        }
+    }
+
+    /// `N` numbers, bare or as one array.
+    fn fixed<const N: usize>(&mut self, what: &str) -> RiResult<[f64; N]> {
+        let mut out = [0.0; N];
+        if let Some(Token {
+            kind: TokenKind::Open,
+            ..
+        }) = self.peek(0)?
+        {
+            let open = self.next()?.expect("peeked");
+            let open_at = self.lex.loc(&open);
+            match self.array(&open_at)? {
+                Array::Numbers(v) if v.len() == N => out.copy_from_slice(&v),
+                Array::Numbers(v) => {
+                    return Err(Diagnostic::error(
+                        &open_at,
+                        format!(
+                            "`{}` expects {what}, the array has {}",
+                            self.request,
+                            v.len()
+                        ),
+                    ))
+                }
+                Array::Strings(_) => {
+                    return Err(Diagnostic::error(
+                        &open_at,
+                        format!(
+                            "`{}` expects {what}, found an array of strings",
+                            self.request
+                        ),
+                    ))
+                }
+            }
+        } else {
+            for x in &mut out {
+                *x = self.number(what)?;
+            }
+        }
+        Ok(out)
+    }
+
+    /// The rest of an array after its `[`.
+    fn array(&mut self, open_at: &Location) -> RiResult<Array> {
+        let mut numbers = Vec::new();
+        let mut strings = Vec::new();
+        loop {
+            let Some(tok) = self.next()? else {
+                return Err(Diagnostic::error(
+                    open_at,
+                    "unclosed `[`: end of file before `]`",
+                ));
+            };
+            match tok.kind {
+                TokenKind::Close => break,
+                TokenKind::Number { value, .. } if strings.is_empty() => numbers.push(value),
+                TokenKind::Str(s) if numbers.is_empty() => strings.push(s),
+                TokenKind::Number { .. } | TokenKind::Str(_) => {
+                    return Err(Diagnostic::error(
+                        &self.lex.loc(&tok),
+                        format!("array mixes numbers and strings at {}", tok.kind),
+                    ))
+                }
+                TokenKind::BadNumber { text, why } => {
+                    return Err(Diagnostic::error(
+                        &self.lex.loc(&tok),
+                        format!("bad number `{text}`: {why}"),
+                    ))
+                }
+                TokenKind::Open => {
+                    return Err(Diagnostic::error(
+                        &self.lex.loc(&tok),
+                        "arrays cannot be nested",
+                    ));
+                }
+                TokenKind::Word(w) => {
+                    return Err(Diagnostic::error(
+                        open_at,
+                        format!("unclosed `[`: found request `{w}` before `]`"),
+                    ))
+                }
+            }
+        }
+        Ok(if strings.is_empty() {
+            Array::Numbers(numbers)
+        } else {
+            Array::Strings(strings)
+        })
+    }
+
+    fn light_handle(&mut self, after_name: bool) -> RiResult<LightHandle> {
+        let at = self.peek_loc()?;
+        let first = self.peek(0)?.map(|t| t.kind.clone());
+        match first {
+            Some(TokenKind::Number { value, .. }) => {
+                self.next()?;
+                let n = to_int(value).ok_or_else(|| {
+                    Diagnostic::error(&at, format!("light handle {value} is not an integer"))
+                })?;
+                Ok(LightHandle::Number(i64::from(n)))
+            }
+            Some(TokenKind::Str(s)) => {
+                // A string followed by a value is a parameter name: the
+                // handle was left out (pre-3.2 RIB has none).
+                let second = self.peek(1)?.map(|t| t.kind.clone());
+                let is_param = matches!(
+                    second,
+                    Some(TokenKind::Number { .. } | TokenKind::BadNumber { .. } | TokenKind::Open)
+                );
+                if after_name && is_param {
+                    return Err(Diagnostic::error(
+                        &at,
+                        format!("`LightSource` needs a light handle (a number or a string) before the parameter {s:?}"),
+                    ));
+                }
+                self.next()?;
+                Ok(LightHandle::Name(s))
+            }
+            _ => {
+                let tok = self.next()?;
+                Err(self.expected("a light handle (a number or a string)", tok.as_ref()))
+            }
+        }
+    }
+
+    fn basis(&mut self) -> RiResult<BasisArg> {
+        let at = self.peek_loc()?;
+        if let Some(Token {
+            kind: TokenKind::Str(_),
+            ..
+        }) = self.peek(0)?
+        {
+            let name = self.string("a basis")?;
+            let Some((matrix, _)) = basis::named(&name) else {
+                return Err(Diagnostic::error(
+                    &at,
+                    format!(
+                        "unknown basis {name:?} (expected {} or 16 numbers)",
+                        basis::NAMES
+                    ),
+                ));
+            };
+            return Ok(BasisArg {
+                name: Some(name),
+                matrix,
+            });
+        }
+        let m = self.fixed::<16>("a basis name or a 4x4 basis matrix (16 numbers)")?;
+        let mut matrix = [[0.0; 4]; 4];
+        for (i, row) in matrix.iter_mut().enumerate() {
+            row.copy_from_slice(&m[i * 4..i * 4 + 4]);
+        }
+        Ok(BasisArg { name: None, matrix })
+    }
+
+    fn patch_type(&mut self) -> RiResult<PatchType> {
+        let at = self.peek_loc()?;
+        match self.string("a patch type")?.as_str() {
+            "bicubic" => Ok(PatchType::Bicubic),
+            "bilinear" => Ok(PatchType::Bilinear),
+            other => Err(Diagnostic::error(
+                &at,
+                format!("unknown patch type {other:?} (expected \"bicubic\" or \"bilinear\")"),
+            )),
+        }
+    }
+
+    fn wrap(&mut self) -> RiResult<Wrap> {
+        let at = self.peek_loc()?;
+        match self.string("\"periodic\" or \"nonperiodic\"")?.as_str() {
+            "periodic" => Ok(Wrap::Periodic),
+            "nonperiodic" => Ok(Wrap::Nonperiodic),
+            other => Err(Diagnostic::error(
+                &at,
+                format!("unknown wrap mode {other:?} (expected \"periodic\" or \"nonperiodic\")"),
+            )),
+        }
+    }
+
+    /// `"name" value` pairs up to the next request.
+    fn params(&mut self) -> RiResult<ParamList> {
+        let mut list = ParamList::default();
+        while let Some(Token {
+            kind: TokenKind::Str(_),
+            ..
+        }) = self.peek(0)?
+        {
+            let tok = self.next()?.expect("peeked");
+            let loc = self.lex.loc(&tok);
+            let TokenKind::Str(text) = tok.kind else {
+                unreachable!("peeked a string")
+            };
+            let value = self.next()?;
+            let array = match value.as_ref().map(|t| &t.kind) {
+                Some(TokenKind::Open) => {
+                    let open_at = self.lex.loc(value.as_ref().expect("matched"));
+                    self.array(&open_at)?
+                }
+                Some(TokenKind::Number { value, .. }) => Array::Numbers(vec![*value]),
+                Some(TokenKind::Str(s)) => Array::Strings(vec![s.clone()]),
+                Some(TokenKind::BadNumber { .. }) => return Err(self.expected("", value.as_ref())),
+                _ => {
+                    return Err(Diagnostic::error(
+                        &loc,
+                        format!("parameter {text:?} of `{}` has no value", self.request),
+                    ))
+                }
+            };
+            list.params.push(self.typed(&text, loc, array)?);
+        }
+        Ok(list)
+    }
+
+    /// Gives a parameter its declared type and checks the values against it.
+    fn typed(&self, text: &str, loc: Location, array: Array) -> RiResult<Param> {
+        let err = |m: String| Diagnostic::error(&loc, m);
+        let inline = params::parse_inline(text)
+            .map_err(|m| err(format!("bad inline declaration {text:?}: {m}")))?;
+        let (name, decl, source) = match inline {
+            Some((decl, name)) => (name.to_string(), decl, DeclSource::Inline),
+            None => match self.decls.lookup(text) {
+                Some(decl) => (text.to_string(), decl, DeclSource::Declared),
+                None => {
+                    let ty = match array {
+                        Array::Numbers(_) => Type::Float,
+                        Array::Strings(_) => Type::String,
+                    };
+                    (
+                        text.to_string(),
+                        params::Decl::new(Class::Uniform, ty),
+                        DeclSource::Inferred,
+                    )
+                }
+            },
+        };
+        let values = match (array, decl.ty) {
+            (Array::Strings(s), Type::String) => Values::Strings(s),
+            (Array::Numbers(v), Type::Integer) => {
+                let ints: Option<Vec<i32>> = v.iter().map(|&x| to_int(x)).collect();
+                Values::Integers(ints.ok_or_else(|| {
+                    err(format!(
+                        "parameter {name:?} is declared `{decl}` but has a non-integer value"
+                    ))
+                })?)
+            }
+            (Array::Numbers(v), ty) if ty.is_numeric() => Values::Floats(v),
+            (Array::Strings(_), _) => {
+                return Err(err(format!(
+                    "parameter {name:?} is declared `{decl}` but has string values"
+                )))
+            }
+            (Array::Numbers(_), _) => {
+                return Err(err(format!(
+                    "parameter {name:?} is declared `{decl}` but has numeric values"
+                )))
+            }
+        };
+        let n = values.len();
+        let stride = decl.stride();
+        if n == 0 {
+            return Err(err(format!("parameter {name:?} has no values")));
+        }
+        if n % stride != 0 {
+            return Err(err(format!(
+                "parameter {name:?} is declared `{decl}`: it needs a multiple of {stride} values, got {n}"
+            )));
+        }
+        if decl.class == Class::Constant && n != stride {
+            return Err(err(format!(
+                "parameter {name:?} is declared `{decl}`: it needs exactly {stride} values, got {n}"
+            )));
+        }
+        Ok(Param {
+            name,
+            decl,
+            source,
+            values,
+            loc,
+        })
+    }
+}
+
+/// Integral values in `i32` range; RIB has no separate integer syntax.
+fn to_int(v: f64) -> Option<i32> {
+    (v.fract() == 0.0 && v >= f64::from(i32::MIN) && v <= f64::from(i32::MAX)).then_some(v as i32)
+}

@@ -1,0 +1,146 @@
+//! The interface the parser drives: one method per RIB request, each given
+//! the request's location and its arguments already typed.
+
+use super::params::{Decl, ParamList};
+use crate::basis::Matrix4;
+use crate::diag::{Diagnostic, Location, RiResult};
+use std::fmt;
+
+/// A `Basis` argument: a RISpec name (already resolved) or a matrix.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BasisArg {
+    /// `None` for an explicit 16-float matrix.
+    pub name: Option<String>,
+    pub matrix: Matrix4,
+}
+
+/// A `LightSource` handle: RISpec 3.2 sequence numbers or later string names.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum LightHandle {
+    Number(i64),
+    Name(String),
+}
+
+impl fmt::Display for LightHandle {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            LightHandle::Number(n) => write!(f, "{n}"),
+            LightHandle::Name(s) => write!(f, "{s:?}"),
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PatchType {
+    Bilinear,
+    Bicubic,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Wrap {
+    Periodic,
+    Nonperiodic,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Orientation {
+    Outside,
+    Inside,
+    LeftHanded,
+    RightHanded,
+}
+
+/// Receives the requests of a RIB stream in order. An `Err` stops parsing.
+/// The target is also the warning sink, so that the parser's warnings and
+/// its own come out in source order.
+pub trait RiTarget {
+    /// Receives a warning (the parser's or one produced while parsing).
+    fn warn(&mut self, warning: Diagnostic);
+
+    fn version(&mut self, at: &Location, version: f64) -> RiResult;
+    fn declare(&mut self, at: &Location, name: &str, decl: &Decl) -> RiResult;
+
+    fn display(
+        &mut self,
+        at: &Location,
+        name: &str,
+        kind: &str,
+        mode: &str,
+        params: &ParamList,
+    ) -> RiResult;
+    fn format(&mut self, at: &Location, xres: i32, yres: i32, pixel_aspect: f64) -> RiResult;
+    fn frame_aspect_ratio(&mut self, at: &Location, aspect: f64) -> RiResult;
+    /// Left, right, bottom, top.
+    fn screen_window(&mut self, at: &Location, window: [f64; 4]) -> RiResult;
+    fn projection(&mut self, at: &Location, name: &str, params: &ParamList) -> RiResult;
+    fn clipping(&mut self, at: &Location, near: f64, far: f64) -> RiResult;
+    fn pixel_samples(&mut self, at: &Location, x: f64, y: f64) -> RiResult;
+    fn pixel_filter(&mut self, at: &Location, name: &str, xwidth: f64, ywidth: f64) -> RiResult;
+    fn exposure(&mut self, at: &Location, gain: f64, gamma: f64) -> RiResult;
+    fn quantize(
+        &mut self,
+        at: &Location,
+        kind: &str,
+        one: i32,
+        min: i32,
+        max: i32,
+        dither: f64,
+    ) -> RiResult;
+    fn option(&mut self, at: &Location, name: &str, params: &ParamList) -> RiResult;
+
+    fn frame_begin(&mut self, at: &Location, frame: i32) -> RiResult;
+    fn frame_end(&mut self, at: &Location) -> RiResult;
+    fn world_begin(&mut self, at: &Location) -> RiResult;
+    fn world_end(&mut self, at: &Location) -> RiResult;
+    fn attribute_begin(&mut self, at: &Location) -> RiResult;
+    fn attribute_end(&mut self, at: &Location) -> RiResult;
+    fn transform_begin(&mut self, at: &Location) -> RiResult;
+    fn transform_end(&mut self, at: &Location) -> RiResult;
+
+    fn identity(&mut self, at: &Location) -> RiResult;
+    fn translate(&mut self, at: &Location, d: [f64; 3]) -> RiResult;
+    fn rotate(&mut self, at: &Location, degrees: f64, axis: [f64; 3]) -> RiResult;
+    fn scale(&mut self, at: &Location, s: [f64; 3]) -> RiResult;
+    /// A row-vector matrix in RIB order (translation in elements 12..15).
+    fn concat_transform(&mut self, at: &Location, m: &[f64; 16]) -> RiResult;
+    fn transform(&mut self, at: &Location, m: &[f64; 16]) -> RiResult;
+
+    fn color(&mut self, at: &Location, c: [f64; 3]) -> RiResult;
+    fn opacity(&mut self, at: &Location, o: [f64; 3]) -> RiResult;
+    fn shading_rate(&mut self, at: &Location, rate: f64) -> RiResult;
+    fn surface(&mut self, at: &Location, name: &str, params: &ParamList) -> RiResult;
+    fn light_source(
+        &mut self,
+        at: &Location,
+        name: &str,
+        handle: &LightHandle,
+        params: &ParamList,
+    ) -> RiResult;
+    fn illuminate(&mut self, at: &Location, handle: &LightHandle, on: bool) -> RiResult;
+    fn attribute(&mut self, at: &Location, name: &str, params: &ParamList) -> RiResult;
+    fn geometric_approximation(&mut self, at: &Location, kind: &str, value: f64) -> RiResult;
+    fn sides(&mut self, at: &Location, sides: i32) -> RiResult;
+    fn orientation(&mut self, at: &Location, orientation: Orientation) -> RiResult;
+    fn reverse_orientation(&mut self, at: &Location) -> RiResult;
+    fn basis(
+        &mut self,
+        at: &Location,
+        u: &BasisArg,
+        ustep: i32,
+        v: &BasisArg,
+        vstep: i32,
+    ) -> RiResult;
+
+    fn patch(&mut self, at: &Location, kind: PatchType, params: &ParamList) -> RiResult;
+    #[allow(clippy::too_many_arguments)] // the request's own arity
+    fn patch_mesh(
+        &mut self,
+        at: &Location,
+        kind: PatchType,
+        nu: i32,
+        uwrap: Wrap,
+        nv: i32,
+        vwrap: Wrap,
+        params: &ParamList,
+    ) -> RiResult;
+}

@@ -1,0 +1,227 @@
+//! A recording [`RiTarget`]: one line per request with its location and
+//! typed arguments, for the request-trace tests and for debugging a RIB.
+
+use super::params::{Decl, ParamList};
+use super::target::{BasisArg, LightHandle, Orientation, PatchType, RiTarget, Wrap};
+use crate::diag::{Diagnostic, Location, RiResult};
+use std::fmt::Write;
+
+#[derive(Default)]
+pub struct Trace {
+    pub lines: Vec<String>,
+}
+
+impl Trace {
+    fn line(&mut self, at: &Location, text: impl AsRef<str>) -> RiResult {
+        self.lines
+            .push(format!("{}:{} {}", at.line, at.col, text.as_ref()));
+        Ok(())
+    }
+
+    fn with_params(&mut self, at: &Location, head: String, params: &ParamList) -> RiResult {
+        if params.is_empty() {
+            self.line(at, head)
+        } else {
+            self.line(at, format!("{head} {params}"))
+        }
+    }
+}
+
+fn nums(v: &[f64]) -> String {
+    let mut s = String::new();
+    for (i, x) in v.iter().enumerate() {
+        if i > 0 {
+            s.push(' ');
+        }
+        let _ = write!(s, "{x}");
+    }
+    s
+}
+
+fn basis(b: &BasisArg) -> String {
+    match &b.name {
+        Some(n) => format!("{n:?}"),
+        None => format!("[{}]", nums(&b.matrix.concat())),
+    }
+}
+
+impl RiTarget for Trace {
+    fn warn(&mut self, w: Diagnostic) {
+        self.lines.push(format!(
+            "{}:{} warning: {}",
+            w.loc.line, w.loc.col, w.message
+        ));
+    }
+    fn version(&mut self, at: &Location, v: f64) -> RiResult {
+        self.line(at, format!("version {v}"))
+    }
+    fn declare(&mut self, at: &Location, name: &str, decl: &Decl) -> RiResult {
+        self.line(at, format!("Declare {name:?} {decl}"))
+    }
+    fn display(
+        &mut self,
+        at: &Location,
+        name: &str,
+        kind: &str,
+        mode: &str,
+        params: &ParamList,
+    ) -> RiResult {
+        self.with_params(at, format!("Display {name:?} {kind:?} {mode:?}"), params)
+    }
+    fn format(&mut self, at: &Location, x: i32, y: i32, a: f64) -> RiResult {
+        self.line(at, format!("Format {x} {y} {a}"))
+    }
+    fn frame_aspect_ratio(&mut self, at: &Location, a: f64) -> RiResult {
+        self.line(at, format!("FrameAspectRatio {a}"))
+    }
+    fn screen_window(&mut self, at: &Location, w: [f64; 4]) -> RiResult {
+        self.line(at, format!("ScreenWindow {}", nums(&w)))
+    }
+    fn projection(&mut self, at: &Location, name: &str, params: &ParamList) -> RiResult {
+        self.with_params(at, format!("Projection {name:?}"), params)
+    }
+    fn clipping(&mut self, at: &Location, near: f64, far: f64) -> RiResult {
+        self.line(at, format!("Clipping {near} {far}"))
+    }
+    fn pixel_samples(&mut self, at: &Location, x: f64, y: f64) -> RiResult {
+        self.line(at, format!("PixelSamples {x} {y}"))
+    }
+    fn pixel_filter(&mut self, at: &Location, name: &str, x: f64, y: f64) -> RiResult {
+        self.line(at, format!("PixelFilter {name:?} {x} {y}"))
+    }
+    fn exposure(&mut self, at: &Location, gain: f64, gamma: f64) -> RiResult {
+        self.line(at, format!("Exposure {gain} {gamma}"))
+    }
+    fn quantize(
+        &mut self,
+        at: &Location,
+        kind: &str,
+        one: i32,
+        min: i32,
+        max: i32,
+        d: f64,
+    ) -> RiResult {
+        self.line(at, format!("Quantize {kind:?} {one} {min} {max} {d}"))
+    }
+    fn option(&mut self, at: &Location, name: &str, params: &ParamList) -> RiResult {
+        self.with_params(at, format!("Option {name:?}"), params)
+    }
+    fn frame_begin(&mut self, at: &Location, n: i32) -> RiResult {
+        self.line(at, format!("FrameBegin {n}"))
+    }
+    fn frame_end(&mut self, at: &Location) -> RiResult {
+        self.line(at, "FrameEnd")
+    }
+    fn world_begin(&mut self, at: &Location) -> RiResult {
+        self.line(at, "WorldBegin")
+    }
+    fn world_end(&mut self, at: &Location) -> RiResult {
+        self.line(at, "WorldEnd")
+    }
+    fn attribute_begin(&mut self, at: &Location) -> RiResult {
+        self.line(at, "AttributeBegin")
+    }
+    fn attribute_end(&mut self, at: &Location) -> RiResult {
+        self.line(at, "AttributeEnd")
+    }
+    fn transform_begin(&mut self, at: &Location) -> RiResult {
+        self.line(at, "TransformBegin")
+    }
+    fn transform_end(&mut self, at: &Location) -> RiResult {
+        self.line(at, "TransformEnd")
+    }
+    fn identity(&mut self, at: &Location) -> RiResult {
+        self.line(at, "Identity")
+    }
+    fn translate(&mut self, at: &Location, d: [f64; 3]) -> RiResult {
+        self.line(at, format!("Translate {}", nums(&d)))
+    }
+    fn rotate(&mut self, at: &Location, a: f64, axis: [f64; 3]) -> RiResult {
+        self.line(at, format!("Rotate {a} {}", nums(&axis)))
+    }
+    fn scale(&mut self, at: &Location, s: [f64; 3]) -> RiResult {
+        self.line(at, format!("Scale {}", nums(&s)))
+    }
+    fn concat_transform(&mut self, at: &Location, m: &[f64; 16]) -> RiResult {
+        self.line(at, format!("ConcatTransform [{}]", nums(m)))
+    }
+    fn transform(&mut self, at: &Location, m: &[f64; 16]) -> RiResult {
+        self.line(at, format!("Transform [{}]", nums(m)))
+    }
+    fn color(&mut self, at: &Location, c: [f64; 3]) -> RiResult {
+        self.line(at, format!("Color {}", nums(&c)))
+    }
+    fn opacity(&mut self, at: &Location, o: [f64; 3]) -> RiResult {
+        self.line(at, format!("Opacity {}", nums(&o)))
+    }
+    fn shading_rate(&mut self, at: &Location, r: f64) -> RiResult {
+        self.line(at, format!("ShadingRate {r}"))
+    }
+    fn surface(&mut self, at: &Location, name: &str, params: &ParamList) -> RiResult {
+        self.with_params(at, format!("Surface {name:?}"), params)
+    }
+    fn light_source(
+        &mut self,
+        at: &Location,
+        name: &str,
+        h: &LightHandle,
+        params: &ParamList,
+    ) -> RiResult {
+        self.with_params(at, format!("LightSource {name:?} {h}"), params)
+    }
+    fn illuminate(&mut self, at: &Location, h: &LightHandle, on: bool) -> RiResult {
+        self.line(at, format!("Illuminate {h} {}", u8::from(on)))
+    }
+    fn attribute(&mut self, at: &Location, name: &str, params: &ParamList) -> RiResult {
+        self.with_params(at, format!("Attribute {name:?}"), params)
+    }
+    fn geometric_approximation(&mut self, at: &Location, kind: &str, v: f64) -> RiResult {
+        self.line(at, format!("GeometricApproximation {kind:?} {v}"))
+    }
+    fn sides(&mut self, at: &Location, n: i32) -> RiResult {
+        self.line(at, format!("Sides {n}"))
+    }
+    fn orientation(&mut self, at: &Location, o: Orientation) -> RiResult {
+        self.line(at, format!("Orientation {o:?}"))
+    }
+    fn reverse_orientation(&mut self, at: &Location) -> RiResult {
+        self.line(at, "ReverseOrientation")
+    }
+    fn basis(&mut self, at: &Location, u: &BasisArg, us: i32, v: &BasisArg, vs: i32) -> RiResult {
+        self.line(at, format!("Basis {} {us} {} {vs}", basis(u), basis(v)))
+    }
+    fn patch(&mut self, at: &Location, kind: PatchType, params: &ParamList) -> RiResult {
+        self.with_params(at, format!("Patch {kind:?}"), params)
+    }
+    fn patch_mesh(
+        &mut self,
+        at: &Location,
+        kind: PatchType,
+        nu: i32,
+        uwrap: Wrap,
+        nv: i32,
+        vwrap: Wrap,
+        params: &ParamList,
+    ) -> RiResult {
+        self.with_params(
+            at,
+            format!("PatchMesh {kind:?} {nu} {uwrap:?} {nv} {vwrap:?}"),
+            params,
+        )
+    }
+}
+
+/// The trace of `src`, ending with the rendered error if parsing failed.
+pub fn trace(src: &str, file: &str) -> String {
+    let mut t = Trace::default();
+    let result = super::parse(src, file, &mut t);
+    let mut out = t.lines.join("\n");
+    if !out.is_empty() {
+        out.push('\n');
+    }
+    if let Err(e) = result {
+        out.push_str(&e.render(Some(src)));
+        out.push('\n');
+    }
+    out
+}

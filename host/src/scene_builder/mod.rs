@@ -1,0 +1,420 @@
+//! Builds a [`reyes_pipeline::Scene`] from RIB requests: the RISpec 3.2
+//! options, graphics state stack and transforms, with every primitive
+//! converted to bicubic Bezier patches in camera space.
+//!
+//! Matrices are glam `DMat4`s in glam's column-vector convention: a RIB
+//! row-vector matrix `M` is stored as `Mᵀ` (`DMat4::from_cols_array` of the
+//! RIB numbers), so "premultiply the CTM" (RISpec) is `ctm = ctm * t` here,
+//! and `t` applies to points first.
+
+mod options;
+mod patches;
+mod shaders;
+mod state;
+
+use crate::diag::{Diagnostic, Location, RiResult};
+use crate::rib::{
+    self, BasisArg, Decl, LightHandle, Orientation, ParamList, PatchType, RiTarget, Wrap,
+};
+use glam::DMat4;
+use options::Options;
+use reyes_pipeline::Scene;
+use state::{Block, GraphicsState};
+use std::collections::{HashMap, HashSet};
+
+pub use options::{DisplaySpec, QuantizeSpec};
+
+/// Command-line settings that replace the RIB's options.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Overrides {
+    /// Replaces `Format`'s resolution (the pixel aspect ratio stays). The
+    /// default screen window follows it; an explicit `ScreenWindow` or
+    /// `FrameAspectRatio` in the RIB is kept as written.
+    pub resolution: Option<[u32; 2]>,
+    /// Replaces `PixelSamples`.
+    pub pixel_samples: Option<[u32; 2]>,
+}
+
+/// A scene ready to render and what to do with the image.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RenderJob {
+    pub scene: Scene,
+    /// The primary `Display`'s name; `None` when the RIB has no `Display`.
+    pub display_name: Option<String>,
+    /// `"file"`, `"framebuffer"`, ... (`"file"` when not given).
+    pub display_type: String,
+    /// `"rgb"`, `"rgba"`, ... (`"rgba"` when not given).
+    pub display_mode: String,
+    /// `Exposure` gain and gamma.
+    pub exposure: [f64; 2],
+    /// `Quantize` requests in order (later ones of a type win).
+    pub quantize: Vec<QuantizeSpec>,
+    /// `Option` requests, in order, for later consumers.
+    pub options: Vec<(String, ParamList)>,
+    /// Warnings in source order.
+    pub warnings: Vec<Diagnostic>,
+}
+
+/// Building failed: the error, and the warnings that came before it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BuildError {
+    pub warnings: Vec<Diagnostic>,
+    pub error: Diagnostic,
+}
+
+impl BuildError {
+    /// Warnings then the error, each with its source line and caret.
+    pub fn render(&self, source: Option<&str>) -> String {
+        let mut all: Vec<&Diagnostic> = self.warnings.iter().collect();
+        all.push(&self.error);
+        render_all(all, source)
+    }
+}
+
+/// Renders diagnostics one after another, newline-separated.
+pub fn render_all<'d>(
+    diags: impl IntoIterator<Item = &'d Diagnostic>,
+    source: Option<&str>,
+) -> String {
+    let mut out = String::new();
+    for d in diags {
+        out.push_str(&d.render(source));
+        out.push('\n');
+    }
+    out
+}
+
+/// Parses `src` (named `file` in messages) and builds the job.
+pub fn build(src: &str, file: &str, overrides: &Overrides) -> Result<RenderJob, BuildError> {
+    let mut builder = SceneBuilder::new(overrides.clone());
+    let result = rib::parse(src, file, &mut builder).and_then(|eof| builder.check_end(&eof));
+    match result {
+        Ok(()) => Ok(builder.into_job()),
+        Err(error) => Err(BuildError {
+            warnings: builder.warnings,
+            error,
+        }),
+    }
+}
+
+/// Where we are in the RISpec's block structure.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Phase {
+    /// Options and the camera transform.
+    BeforeWorld,
+    /// Inside the (first) world block.
+    World,
+    /// The first world block has ended; later frames are ignored.
+    AfterWorld,
+}
+
+/// The [`RiTarget`] that builds the scene. Use [`build`] unless you drive
+/// the parser yourself.
+pub struct SceneBuilder {
+    overrides: Overrides,
+    options: Options,
+    state: GraphicsState,
+    stack: Vec<Block>,
+    phase: Phase,
+    /// Inside a second world block, whose contents are skipped.
+    ignoring_world: bool,
+    /// World to camera, fixed at `WorldBegin` (identity before it, so that
+    /// `object_to_camera` also works for lights declared before the world).
+    world_to_camera: DMat4,
+    scene: Scene,
+    /// `Debug` text of each `Attributes` entry → its index (deduplication).
+    attribute_index: HashMap<String, u32>,
+    /// Light handles → index into `scene.lights`; `None` for lights whose
+    /// shader we do not know (so that `Illuminate` on them stays quiet).
+    light_handles: HashMap<LightHandle, Option<u32>>,
+    /// Keys of once-only warnings already given.
+    warned: HashSet<String>,
+    warnings: Vec<Diagnostic>,
+    /// The options frozen at the first `WorldBegin`.
+    frozen: Option<Options>,
+}
+
+impl SceneBuilder {
+    pub fn new(overrides: Overrides) -> SceneBuilder {
+        SceneBuilder {
+            overrides,
+            options: Options::default(),
+            state: GraphicsState::default(),
+            stack: Vec::new(),
+            phase: Phase::BeforeWorld,
+            ignoring_world: false,
+            world_to_camera: DMat4::IDENTITY,
+            scene: Scene::default(),
+            attribute_index: HashMap::new(),
+            light_handles: HashMap::new(),
+            warned: HashSet::new(),
+            warnings: Vec::new(),
+            frozen: None,
+        }
+    }
+
+    /// Warns once per `key` (a request, shader or parameter name).
+    fn warn_once(&mut self, key: String, at: &Location, message: String) {
+        if self.warned.insert(key) {
+            self.warnings.push(Diagnostic::warning(at, message));
+        }
+    }
+
+    /// The errors only visible at end of file: open blocks, no world.
+    pub fn check_end(&self, eof: &Location) -> RiResult {
+        if let Some(open) = self.stack.last() {
+            return Err(Diagnostic::error(
+                &open.at,
+                format!(
+                    "`{}` is not closed before the end of the file",
+                    open.kind.begin()
+                ),
+            ));
+        }
+        if self.frozen.is_none() {
+            return Err(Diagnostic::error(
+                eof,
+                "the file has no WorldBegin/WorldEnd block: nothing to render",
+            ));
+        }
+        Ok(())
+    }
+
+    pub fn into_job(self) -> RenderJob {
+        let options = self.frozen.unwrap_or(self.options);
+        let display = options.display.clone();
+        RenderJob {
+            scene: self.scene,
+            display_name: display.as_ref().map(|d| d.name.clone()),
+            display_type: display.as_ref().map_or("file".into(), |d| d.kind.clone()),
+            display_mode: display.as_ref().map_or("rgba".into(), |d| d.mode.clone()),
+            exposure: options.exposure,
+            quantize: options.quantize.clone(),
+            options: options.user.clone(),
+            warnings: self.warnings,
+        }
+    }
+}
+
+impl RiTarget for SceneBuilder {
+    fn warn(&mut self, warning: Diagnostic) {
+        self.warnings.push(warning);
+    }
+    fn version(&mut self, _at: &Location, _version: f64) -> RiResult {
+        Ok(())
+    }
+    fn declare(&mut self, _at: &Location, _name: &str, _decl: &Decl) -> RiResult {
+        // The parser keeps the declarations; nothing is scene state.
+        Ok(())
+    }
+    fn display(
+        &mut self,
+        at: &Location,
+        name: &str,
+        kind: &str,
+        mode: &str,
+        params: &ParamList,
+    ) -> RiResult {
+        self.display_request(at, name, kind, mode, params)
+    }
+    fn format(&mut self, at: &Location, xres: i32, yres: i32, pixel_aspect: f64) -> RiResult {
+        self.format_request(at, xres, yres, pixel_aspect)
+    }
+    fn frame_aspect_ratio(&mut self, at: &Location, aspect: f64) -> RiResult {
+        self.frame_aspect_request(at, aspect)
+    }
+    fn screen_window(&mut self, at: &Location, w: [f64; 4]) -> RiResult {
+        self.screen_window_request(at, w)
+    }
+    fn projection(&mut self, at: &Location, name: &str, params: &ParamList) -> RiResult {
+        self.projection_request(at, name, params)
+    }
+    fn clipping(&mut self, at: &Location, near: f64, far: f64) -> RiResult {
+        self.clipping_request(at, near, far)
+    }
+    fn pixel_samples(&mut self, at: &Location, x: f64, y: f64) -> RiResult {
+        self.pixel_samples_request(at, x, y)
+    }
+    fn pixel_filter(&mut self, at: &Location, name: &str, x: f64, y: f64) -> RiResult {
+        self.pixel_filter_request(at, name, x, y)
+    }
+    fn exposure(&mut self, at: &Location, gain: f64, gamma: f64) -> RiResult {
+        self.exposure_request(at, gain, gamma)
+    }
+    fn quantize(
+        &mut self,
+        at: &Location,
+        kind: &str,
+        one: i32,
+        min: i32,
+        max: i32,
+        dither: f64,
+    ) -> RiResult {
+        self.quantize_request(at, kind, one, min, max, dither)
+    }
+    fn option(&mut self, at: &Location, name: &str, params: &ParamList) -> RiResult {
+        self.option_request(at, name, params)
+    }
+    fn frame_begin(&mut self, at: &Location, _frame: i32) -> RiResult {
+        self.frame_begin_request(at)
+    }
+    fn frame_end(&mut self, at: &Location) -> RiResult {
+        self.frame_end_request(at)
+    }
+    fn world_begin(&mut self, at: &Location) -> RiResult {
+        self.world_begin_request(at)
+    }
+    fn world_end(&mut self, at: &Location) -> RiResult {
+        self.world_end_request(at)
+    }
+    fn attribute_begin(&mut self, at: &Location) -> RiResult {
+        self.attribute_begin_request(at)
+    }
+    fn attribute_end(&mut self, at: &Location) -> RiResult {
+        self.attribute_end_request(at)
+    }
+    fn transform_begin(&mut self, at: &Location) -> RiResult {
+        self.transform_begin_request(at)
+    }
+    fn transform_end(&mut self, at: &Location) -> RiResult {
+        self.transform_end_request(at)
+    }
+    fn identity(&mut self, _at: &Location) -> RiResult {
+        // Inside the world this is world space: `ctm` is object-to-world.
+        self.state.ctm = DMat4::IDENTITY;
+        Ok(())
+    }
+    fn translate(&mut self, _at: &Location, d: [f64; 3]) -> RiResult {
+        self.concat(DMat4::from_translation(d.into()));
+        Ok(())
+    }
+    fn rotate(&mut self, at: &Location, degrees: f64, axis: [f64; 3]) -> RiResult {
+        let axis = glam::DVec3::from(axis);
+        if axis.length_squared() == 0.0 {
+            return Err(Diagnostic::error(at, "`Rotate` axis is zero"));
+        }
+        // glam's axis-angle matrix is glRotate's; stored transposed, it is
+        // the RISpec's row-vector rotation.
+        self.concat(DMat4::from_axis_angle(
+            axis.normalize(),
+            degrees.to_radians(),
+        ));
+        Ok(())
+    }
+    fn scale(&mut self, _at: &Location, s: [f64; 3]) -> RiResult {
+        self.concat(DMat4::from_scale(s.into()));
+        Ok(())
+    }
+    fn concat_transform(&mut self, _at: &Location, m: &[f64; 16]) -> RiResult {
+        self.concat(DMat4::from_cols_array(m));
+        Ok(())
+    }
+    fn transform(&mut self, _at: &Location, m: &[f64; 16]) -> RiResult {
+        self.state.ctm = DMat4::from_cols_array(m);
+        Ok(())
+    }
+    fn color(&mut self, _at: &Location, c: [f64; 3]) -> RiResult {
+        self.state.color = c;
+        Ok(())
+    }
+    fn opacity(&mut self, _at: &Location, o: [f64; 3]) -> RiResult {
+        self.state.opacity = o;
+        Ok(())
+    }
+    fn shading_rate(&mut self, at: &Location, rate: f64) -> RiResult {
+        if rate <= 0.0 {
+            return Err(Diagnostic::error(
+                at,
+                format!("`ShadingRate` must be positive, got {rate}"),
+            ));
+        }
+        self.state.shading_rate = rate;
+        Ok(())
+    }
+    fn surface(&mut self, at: &Location, name: &str, params: &ParamList) -> RiResult {
+        self.surface_request(at, name, params)
+    }
+    fn light_source(
+        &mut self,
+        at: &Location,
+        name: &str,
+        handle: &LightHandle,
+        params: &ParamList,
+    ) -> RiResult {
+        self.light_source_request(at, name, handle, params)
+    }
+    fn illuminate(&mut self, at: &Location, handle: &LightHandle, on: bool) -> RiResult {
+        self.illuminate_request(at, handle, on)
+    }
+    fn attribute(&mut self, _at: &Location, name: &str, params: &ParamList) -> RiResult {
+        self.state.set_user_attribute(name, params);
+        Ok(())
+    }
+    fn geometric_approximation(&mut self, _at: &Location, kind: &str, value: f64) -> RiResult {
+        self.state.approximation.retain(|(k, _)| k != kind);
+        self.state.approximation.push((kind.to_string(), value));
+        Ok(())
+    }
+    fn sides(&mut self, _at: &Location, sides: i32) -> RiResult {
+        self.state.sides = sides;
+        Ok(())
+    }
+    fn orientation(&mut self, _at: &Location, o: Orientation) -> RiResult {
+        self.state.orientation = o;
+        Ok(())
+    }
+    fn reverse_orientation(&mut self, _at: &Location) -> RiResult {
+        self.state.reverse_orientation();
+        Ok(())
+    }
+    fn basis(
+        &mut self,
+        at: &Location,
+        u: &BasisArg,
+        ustep: i32,
+        v: &BasisArg,
+        vstep: i32,
+    ) -> RiResult {
+        for step in [ustep, vstep] {
+            if step < 1 {
+                return Err(Diagnostic::error(
+                    at,
+                    format!("`Basis` steps must be at least 1, got {step}"),
+                ));
+            }
+        }
+        self.state.ubasis = u.matrix;
+        self.state.vbasis = v.matrix;
+        self.state.ustep = ustep as u32;
+        self.state.vstep = vstep as u32;
+        Ok(())
+    }
+    fn patch(&mut self, at: &Location, kind: PatchType, params: &ParamList) -> RiResult {
+        let n = match kind {
+            PatchType::Bicubic => 4,
+            PatchType::Bilinear => 2,
+        };
+        self.mesh(
+            at,
+            "Patch",
+            kind,
+            n,
+            Wrap::Nonperiodic,
+            n,
+            Wrap::Nonperiodic,
+            params,
+        )
+    }
+    fn patch_mesh(
+        &mut self,
+        at: &Location,
+        kind: PatchType,
+        nu: i32,
+        uwrap: Wrap,
+        nv: i32,
+        vwrap: Wrap,
+        params: &ParamList,
+    ) -> RiResult {
+        self.mesh(at, "PatchMesh", kind, nu, uwrap, nv, vwrap, params)
+    }
+}

@@ -1,0 +1,365 @@
+//! RISpec options (camera, display, imaging) with their defaults, and the
+//! camera they make at `WorldBegin`.
+
+use super::{Overrides, SceneBuilder};
+use crate::diag::{Diagnostic, Location, RiResult};
+use crate::rib::{ParamList, Values};
+use glam::DMat4;
+use reyes_pipeline::{Camera, FilterKind, PixelFilter, Projection};
+
+/// The primary `Display`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DisplaySpec {
+    pub name: String,
+    pub kind: String,
+    pub mode: String,
+}
+
+/// One `Quantize` request.
+#[derive(Clone, Debug, PartialEq)]
+pub struct QuantizeSpec {
+    pub kind: String,
+    pub one: i32,
+    pub min: i32,
+    pub max: i32,
+    pub dither: f64,
+}
+
+/// Frame options; `FrameBegin`/`FrameEnd` save and restore them.
+#[derive(Clone, Debug)]
+pub(super) struct Options {
+    pub resolution: [u32; 2],
+    pub pixel_aspect: f64,
+    /// `None` until `FrameAspectRatio`: then it follows the resolution.
+    pub frame_aspect: Option<f64>,
+    /// `None` until `ScreenWindow`: then it follows the frame aspect.
+    pub screen_window: Option<[f64; 4]>,
+    pub projection: Projection,
+    pub clipping: [f64; 2],
+    pub pixel_samples: [u32; 2],
+    pub filter: PixelFilter,
+    pub display: Option<DisplaySpec>,
+    pub exposure: [f64; 2],
+    pub quantize: Vec<QuantizeSpec>,
+    pub user: Vec<(String, ParamList)>,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        let camera = Camera::default();
+        Options {
+            resolution: camera.resolution,
+            pixel_aspect: f64::from(camera.pixel_aspect),
+            frame_aspect: None,
+            screen_window: None,
+            projection: Projection::Orthographic,
+            clipping: camera.clipping.map(f64::from),
+            pixel_samples: camera.pixel_samples,
+            filter: camera.filter,
+            display: None,
+            exposure: [1.0, 1.0],
+            quantize: Vec::new(),
+            user: Vec::new(),
+        }
+    }
+}
+
+/// RISpec: aspect >= 1 spans [-a, a] x [-1, 1], else [-1, 1] x [-1/a, 1/a].
+pub fn default_screen_window(frame_aspect: f64) -> [f64; 4] {
+    if frame_aspect >= 1.0 {
+        [-frame_aspect, frame_aspect, -1.0, 1.0]
+    } else {
+        [-1.0, 1.0, -1.0 / frame_aspect, 1.0 / frame_aspect]
+    }
+}
+
+impl Options {
+    pub fn camera(&self, overrides: &Overrides) -> Camera {
+        let resolution = overrides.resolution.unwrap_or(self.resolution);
+        let frame_aspect = self
+            .frame_aspect
+            .unwrap_or(f64::from(resolution[0]) * self.pixel_aspect / f64::from(resolution[1]));
+        let window = self
+            .screen_window
+            .unwrap_or_else(|| default_screen_window(frame_aspect));
+        Camera {
+            resolution,
+            pixel_aspect: self.pixel_aspect as f32,
+            screen_window: window.map(|x| x as f32),
+            projection: self.projection,
+            // RI_INFINITY (1e38 or more) and tiny RI_EPSILONs must stay
+            // representable and non-zero in f32.
+            clipping: self
+                .clipping
+                .map(|x| x.clamp(f64::from(f32::MIN_POSITIVE), f64::from(f32::MAX)) as f32),
+            pixel_samples: overrides.pixel_samples.unwrap_or(self.pixel_samples),
+            filter: self.filter,
+        }
+    }
+}
+
+impl SceneBuilder {
+    /// RISpec: options are frame-wide and may not change inside the world.
+    /// Returns `false` (after a warning) where the request is to be ignored.
+    fn option_allowed(&mut self, at: &Location, request: &str) -> bool {
+        if self.in_world() || self.ignoring_world {
+            self.warnings.push(Diagnostic::warning(
+                at,
+                format!("`{request}` is an option and cannot change inside WorldBegin/WorldEnd; ignored"),
+            ));
+            return false;
+        }
+        true
+    }
+
+    pub(super) fn display_request(
+        &mut self,
+        at: &Location,
+        name: &str,
+        kind: &str,
+        mode: &str,
+        _params: &ParamList,
+    ) -> RiResult {
+        if !self.option_allowed(at, "Display") {
+            return Ok(());
+        }
+        if name.starts_with('+') {
+            self.warn_once(
+                "Display+".into(),
+                at,
+                format!("additional display {name:?} is not supported; ignored (reported once)"),
+            );
+            return Ok(());
+        }
+        self.options.display = Some(DisplaySpec {
+            name: name.to_string(),
+            kind: kind.to_string(),
+            mode: mode.to_string(),
+        });
+        Ok(())
+    }
+
+    pub(super) fn format_request(
+        &mut self,
+        at: &Location,
+        x: i32,
+        y: i32,
+        aspect: f64,
+    ) -> RiResult {
+        if !self.option_allowed(at, "Format") {
+            return Ok(());
+        }
+        if x < 1 || y < 1 || x > 65536 || y > 65536 {
+            return Err(Diagnostic::error(
+                at,
+                format!("`Format` resolution must be 1 to 65536 pixels, got {x} x {y}"),
+            ));
+        }
+        // RISpec: a non-positive pixel aspect ratio means "the device's",
+        // and a file's pixels are square.
+        self.options.pixel_aspect = if aspect > 0.0 { aspect } else { 1.0 };
+        self.options.resolution = [x as u32, y as u32];
+        Ok(())
+    }
+
+    pub(super) fn frame_aspect_request(&mut self, at: &Location, aspect: f64) -> RiResult {
+        if !self.option_allowed(at, "FrameAspectRatio") {
+            return Ok(());
+        }
+        if aspect <= 0.0 {
+            return Err(Diagnostic::error(
+                at,
+                format!("`FrameAspectRatio` must be positive, got {aspect}"),
+            ));
+        }
+        self.options.frame_aspect = Some(aspect);
+        Ok(())
+    }
+
+    pub(super) fn screen_window_request(&mut self, at: &Location, w: [f64; 4]) -> RiResult {
+        if !self.option_allowed(at, "ScreenWindow") {
+            return Ok(());
+        }
+        if w[0] == w[1] || w[2] == w[3] {
+            return Err(Diagnostic::error(
+                at,
+                "`ScreenWindow` has zero width or height",
+            ));
+        }
+        self.options.screen_window = Some(w);
+        Ok(())
+    }
+
+    pub(super) fn projection_request(
+        &mut self,
+        at: &Location,
+        name: &str,
+        params: &ParamList,
+    ) -> RiResult {
+        if !self.option_allowed(at, "Projection") {
+            return Ok(());
+        }
+        self.options.projection = match name {
+            "perspective" => {
+                let mut fov = 90.0;
+                if let Some(p) = params.get("fov") {
+                    fov = match (&p.values, p.values.len()) {
+                        (Values::Floats(v), 1) => v[0],
+                        _ => {
+                            return Err(Diagnostic::error(
+                                &p.loc,
+                                "\"fov\" takes one number (degrees)",
+                            ));
+                        }
+                    };
+                    if !(fov > 0.0 && fov < 180.0) {
+                        return Err(Diagnostic::error(
+                            &p.loc,
+                            format!("\"fov\" must be between 0 and 180 degrees, got {fov}"),
+                        ));
+                    }
+                }
+                Projection::Perspective {
+                    fov_degrees: fov as f32,
+                }
+            }
+            "orthographic" | "null" | "" => Projection::Orthographic,
+            other => {
+                self.warn_once(
+                    format!("projection {other}"),
+                    at,
+                    format!("unknown projection {other:?}: using orthographic (RISpec)"),
+                );
+                Projection::Orthographic
+            }
+        };
+        // RISpec: the current transformation becomes the identity, so that
+        // what follows defines the camera transformation.
+        self.state.ctm = DMat4::IDENTITY;
+        Ok(())
+    }
+
+    pub(super) fn clipping_request(&mut self, at: &Location, near: f64, far: f64) -> RiResult {
+        if !self.option_allowed(at, "Clipping") {
+            return Ok(());
+        }
+        if near <= 0.0 || far <= near {
+            return Err(Diagnostic::error(
+                at,
+                format!("`Clipping` needs 0 < near < far, got {near} {far}"),
+            ));
+        }
+        self.options.clipping = [near, far];
+        Ok(())
+    }
+
+    pub(super) fn pixel_samples_request(&mut self, at: &Location, x: f64, y: f64) -> RiResult {
+        if !self.option_allowed(at, "PixelSamples") {
+            return Ok(());
+        }
+        if x < 1.0 || y < 1.0 || x > 64.0 || y > 64.0 {
+            return Err(Diagnostic::error(
+                at,
+                format!("`PixelSamples` must be 1 to 64 in each direction, got {x} {y}"),
+            ));
+        }
+        // RIB gives floats; the sampler takes whole samples per direction.
+        self.options.pixel_samples = [x.round() as u32, y.round() as u32];
+        Ok(())
+    }
+
+    pub(super) fn pixel_filter_request(
+        &mut self,
+        at: &Location,
+        name: &str,
+        x: f64,
+        y: f64,
+    ) -> RiResult {
+        if !self.option_allowed(at, "PixelFilter") {
+            return Ok(());
+        }
+        if x <= 0.0 || y <= 0.0 {
+            return Err(Diagnostic::error(
+                at,
+                format!("`PixelFilter` widths must be positive, got {x} {y}"),
+            ));
+        }
+        let kind = match name {
+            "box" => FilterKind::Box,
+            "gaussian" => FilterKind::Gaussian,
+            "triangle" => FilterKind::Triangle,
+            "catmull-rom" => FilterKind::CatmullRom,
+            "sinc" => FilterKind::Sinc,
+            other => {
+                self.warn_once(
+                    format!("filter {other}"),
+                    at,
+                    format!(
+                        "unknown pixel filter {other:?}: using gaussian (known: box, gaussian, triangle, catmull-rom, sinc)"
+                    ),
+                );
+                FilterKind::Gaussian
+            }
+        };
+        self.options.filter = PixelFilter {
+            kind,
+            width: [x as f32, y as f32],
+        };
+        Ok(())
+    }
+
+    pub(super) fn exposure_request(&mut self, at: &Location, gain: f64, gamma: f64) -> RiResult {
+        if !self.option_allowed(at, "Exposure") {
+            return Ok(());
+        }
+        if gamma <= 0.0 {
+            return Err(Diagnostic::error(
+                at,
+                format!("`Exposure` gamma must be positive, got {gamma}"),
+            ));
+        }
+        self.options.exposure = [gain, gamma];
+        Ok(())
+    }
+
+    pub(super) fn quantize_request(
+        &mut self,
+        at: &Location,
+        kind: &str,
+        one: i32,
+        min: i32,
+        max: i32,
+        dither: f64,
+    ) -> RiResult {
+        if !self.option_allowed(at, "Quantize") {
+            return Ok(());
+        }
+        if min > max {
+            return Err(Diagnostic::error(
+                at,
+                format!("`Quantize` min {min} is above max {max}"),
+            ));
+        }
+        self.options.quantize.push(QuantizeSpec {
+            kind: kind.to_string(),
+            one,
+            min,
+            max,
+            dither,
+        });
+        Ok(())
+    }
+
+    pub(super) fn option_request(
+        &mut self,
+        at: &Location,
+        name: &str,
+        params: &ParamList,
+    ) -> RiResult {
+        if !self.option_allowed(at, "Option") {
+            return Ok(());
+        }
+        self.options.user.push((name.to_string(), params.clone()));
+        Ok(())
+    }
+}

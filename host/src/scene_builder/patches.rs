@@ -1,0 +1,440 @@
+//! `Patch` and `PatchMesh`: every sub-patch becomes a bicubic Bezier patch
+//! in camera space, with its (u, v) range within the mesh.
+//!
+//! Bicubic sub-patches are converted from the current `Basis` exactly
+//! (`C_v · G · C_uᵀ`, see `basis.rs`); bilinear ones are degree-elevated,
+//! which is exact too. A `Patch` is a one-patch mesh (4x4 or 2x2 points).
+
+use super::SceneBuilder;
+use crate::basis::{self, Matrix4};
+use crate::diag::{Diagnostic, Location, RiResult};
+use crate::rib::{Class, DeclSource, Param, ParamList, PatchType, Type, Wrap};
+use glam::{DMat4, DVec3};
+use reyes_pipeline::{Attributes, BezierPatch};
+
+/// The variables a patch understands; others are warned about once.
+const POSITIONS: [&str; 3] = ["P", "Pw", "Pz"];
+
+/// The counts a mesh's primitive variables must match (RISpec §5.2).
+struct Shape {
+    kind: PatchType,
+    nu: usize,
+    nv: usize,
+    uwrap: Wrap,
+    vwrap: Wrap,
+    ustep: usize,
+    vstep: usize,
+    upatches: usize,
+    vpatches: usize,
+}
+
+impl Shape {
+    /// How many elements a variable of `class` has, and what they are.
+    fn expected(&self, class: Class) -> (usize, &'static str) {
+        let varying = |patches: usize, wrap: Wrap| match wrap {
+            Wrap::Nonperiodic => patches + 1,
+            Wrap::Periodic => patches,
+        };
+        match class {
+            Class::Constant => (1, "one for the primitive"),
+            Class::Uniform => (self.upatches * self.vpatches, "one per patch"),
+            Class::Varying | Class::FaceVarying => (
+                varying(self.upatches, self.uwrap) * varying(self.vpatches, self.vwrap),
+                "one per patch corner",
+            ),
+            Class::Vertex | Class::FaceVertex => (self.nu * self.nv, "one per control point"),
+        }
+    }
+}
+
+/// Sub-patches along one direction of `n` points (RISpec `PatchMesh`).
+fn patch_count(
+    kind: PatchType,
+    n: usize,
+    wrap: Wrap,
+    step: usize,
+    dir: char,
+) -> Result<usize, String> {
+    match (kind, wrap) {
+        (PatchType::Bicubic, Wrap::Nonperiodic) if n >= 4 && (n - 4).is_multiple_of(step) => Ok((n - 4) / step + 1),
+        (PatchType::Bicubic, Wrap::Nonperiodic) => Err(format!(
+            "n{dir} = {n} does not fit the {dir} basis step {step}: a nonperiodic bicubic mesh needs 4 + k*{step} points"
+        )),
+        (PatchType::Bicubic, Wrap::Periodic) if n.is_multiple_of(step) => Ok(n / step),
+        (PatchType::Bicubic, Wrap::Periodic) => Err(format!(
+            "n{dir} = {n} does not fit the {dir} basis step {step}: a periodic bicubic mesh needs a multiple of {step} points"
+        )),
+        (PatchType::Bilinear, _) if n < 2 => Err(format!("n{dir} = {n}: a bilinear mesh needs at least 2 points")),
+        (PatchType::Bilinear, Wrap::Nonperiodic) => Ok(n - 1),
+        (PatchType::Bilinear, Wrap::Periodic) => Ok(n),
+    }
+}
+
+/// Control-point positions: points, or heights over (u, v) for `Pz`.
+enum Positions {
+    Points(Vec<[f64; 3]>),
+    Heights(Vec<f64>),
+}
+
+/// A primitive's own `Cs` or `Os`, replacing `Color` or `Opacity`.
+enum PrimColor {
+    Constant([f64; 3]),
+    PerPatch(Vec<[f64; 3]>),
+}
+
+impl PrimColor {
+    fn get(this: &Option<PrimColor>, patch: usize, default: [f64; 3]) -> [f64; 3] {
+        match this {
+            None => default,
+            Some(PrimColor::Constant(c)) => *c,
+            Some(PrimColor::PerPatch(v)) => v[patch],
+        }
+    }
+}
+
+fn triples(v: &[f64]) -> Vec<[f64; 3]> {
+    v.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect()
+}
+
+fn type_name(kind: PatchType) -> &'static str {
+    match kind {
+        PatchType::Bicubic => "bicubic",
+        PatchType::Bilinear => "bilinear",
+    }
+}
+
+/// Exact degree elevation of a bilinear patch (corners `c[v][u]`) to
+/// bicubic Bezier: the control points sit at thirds of the bilinear map.
+fn elevate<const N: usize>(c: [[[f64; N]; 2]; 2]) -> [[f64; N]; 16] {
+    let mut out = [[0.0; N]; 16];
+    for j in 0..4 {
+        for i in 0..4 {
+            let (s, t) = (i as f64 / 3.0, j as f64 / 3.0);
+            for d in 0..N {
+                out[j * 4 + i][d] = (1.0 - s) * (1.0 - t) * c[0][0][d]
+                    + s * (1.0 - t) * c[0][1][d]
+                    + (1.0 - s) * t * c[1][0][d]
+                    + s * t * c[1][1][d];
+            }
+        }
+    }
+    out
+}
+
+impl SceneBuilder {
+    #[allow(clippy::too_many_arguments)] // PatchMesh's own arity
+    pub(super) fn mesh(
+        &mut self,
+        at: &Location,
+        req: &str,
+        kind: PatchType,
+        nu: i32,
+        uwrap: Wrap,
+        nv: i32,
+        vwrap: Wrap,
+        params: &ParamList,
+    ) -> RiResult {
+        if self.ignoring_world {
+            return Ok(());
+        }
+        let what = format!("`{req} \"{}\"`", type_name(kind));
+        if !self.in_world() {
+            return Err(Diagnostic::error(
+                at,
+                format!("{what} outside WorldBegin/WorldEnd"),
+            ));
+        }
+        if nu < 1 || nv < 1 {
+            return Err(Diagnostic::error(
+                at,
+                format!("{what}: point counts must be positive, got {nu} x {nv}"),
+            ));
+        }
+        let (ustep, vstep) = match kind {
+            PatchType::Bicubic => (self.state.ustep as usize, self.state.vstep as usize),
+            PatchType::Bilinear => (1, 1),
+        };
+        let (nu, nv) = (nu as usize, nv as usize);
+        let err = |m: String| Diagnostic::error(at, format!("{what}: {m}"));
+        let upatches = patch_count(kind, nu, uwrap, ustep, 'u').map_err(err)?;
+        let vpatches = patch_count(kind, nv, vwrap, vstep, 'v').map_err(err)?;
+        let shape = Shape {
+            kind,
+            nu,
+            nv,
+            uwrap,
+            vwrap,
+            ustep,
+            vstep,
+            upatches,
+            vpatches,
+        };
+        self.check_counts(&what, &shape, params)?;
+        let positions = positions(at, &what, params)?;
+        let cs = self.prim_color(params, "Cs")?;
+        let os = self.prim_color(params, "Os")?;
+        let m = self.object_to_camera(at, "a patch")?;
+        let (cu, cv) = (
+            basis::to_bezier(&self.state.ubasis),
+            basis::to_bezier(&self.state.vbasis),
+        );
+        let (color, opacity) = (self.state.color, self.state.opacity);
+        let shared = (cs.is_none() || matches!(cs, Some(PrimColor::Constant(_))))
+            && (os.is_none() || matches!(os, Some(PrimColor::Constant(_))));
+        let mut shared_index = None;
+        for pv in 0..vpatches {
+            for pu in 0..upatches {
+                let patch = pv * upatches + pu;
+                let uv = [
+                    pu as f64 / upatches as f64,
+                    (pu + 1) as f64 / upatches as f64,
+                    pv as f64 / vpatches as f64,
+                    (pv + 1) as f64 / vpatches as f64,
+                ];
+                let control = sub_patch(&shape, &positions, pu, pv, uv, &cu, &cv);
+                let points = to_camera(at, &m, &control)?;
+                let attributes = match shared_index {
+                    Some(i) => i,
+                    None => {
+                        let i = self.attributes_index(
+                            PrimColor::get(&cs, patch, color),
+                            PrimColor::get(&os, patch, opacity),
+                        );
+                        if shared {
+                            shared_index = Some(i);
+                        }
+                        i
+                    }
+                };
+                self.scene.patches.push(BezierPatch {
+                    points,
+                    attributes,
+                    uv: uv.map(|x| x as f32),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Every declared variable must have as many elements as its class says.
+    fn check_counts(&mut self, what: &str, shape: &Shape, params: &ParamList) -> RiResult {
+        for p in &params.params {
+            if p.source == DeclSource::Inferred {
+                self.warn_once(
+                    format!("primvar {}", p.name),
+                    &p.loc,
+                    format!(
+                        "undeclared primitive variable {:?} ignored (use Declare; reported once)",
+                        p.name
+                    ),
+                );
+                continue;
+            }
+            let (n, why) = shape.expected(p.decl.class);
+            if p.elements() != n {
+                return Err(Diagnostic::error(
+                    &p.loc,
+                    format!(
+                        "{what} needs {n} {:?} value{} ({}: {why}), got {}",
+                        p.name,
+                        if n == 1 { "" } else { "s" },
+                        p.decl,
+                        p.elements()
+                    ),
+                ));
+            }
+            if !POSITIONS.contains(&p.name.as_str()) && p.name != "Cs" && p.name != "Os" {
+                self.warn_once(
+                    format!("primvar {}", p.name),
+                    &p.loc,
+                    format!(
+                        "primitive variable {:?} is not supported yet; ignored (reported once)",
+                        p.name
+                    ),
+                );
+            }
+        }
+        Ok(())
+    }
+
+    fn prim_color(&mut self, params: &ParamList, name: &str) -> RiResult<Option<PrimColor>> {
+        let Some(p) = params
+            .get(name)
+            .filter(|p| p.source != DeclSource::Inferred)
+        else {
+            return Ok(None);
+        };
+        let Some(values) = p
+            .floats()
+            .filter(|_| p.decl.ty == Type::Color && p.decl.array == 1)
+        else {
+            return Err(Diagnostic::error(
+                &p.loc,
+                format!("{name:?} must be a color, not `{}`", p.decl),
+            ));
+        };
+        Ok(match p.decl.class {
+            Class::Constant => Some(PrimColor::Constant(triples(&values)[0])),
+            Class::Uniform => Some(PrimColor::PerPatch(triples(&values))),
+            _ => {
+                self.warn_once(
+                    format!("varying {name}"),
+                    &p.loc,
+                    format!(
+                        "`{}` {name:?} is not supported yet: using the attribute {} (reported once)",
+                        p.decl,
+                        if name == "Cs" { "Color" } else { "Opacity" }
+                    ),
+                );
+                None
+            }
+        })
+    }
+
+    /// The (deduplicated) attributes entry for the current state.
+    fn attributes_index(&mut self, color: [f64; 3], opacity: [f64; 3]) -> u32 {
+        let a = Attributes {
+            surface: self.state.surface,
+            color: color.map(|x| x as f32),
+            opacity: opacity.map(|x| x as f32),
+            shading_rate: self.state.shading_rate as f32,
+            lights: self.state.lights.clone(),
+        };
+        // Debug text is an exact key: f32 Debug round-trips every value.
+        let key = format!("{a:?}");
+        if let Some(&i) = self.attribute_index.get(&key) {
+            return i;
+        }
+        let i = self.scene.attributes.len() as u32;
+        self.scene.attributes.push(a);
+        self.attribute_index.insert(key, i);
+        i
+    }
+}
+
+/// Reads `P`, `Pw` (non-rational only) or `Pz`, in that order of preference.
+fn positions(at: &Location, what: &str, params: &ParamList) -> RiResult<Positions> {
+    let find = |name: &str, ty: Type| -> RiResult<Option<(&Param, Vec<f64>)>> {
+        let Some(p) = params.get(name) else {
+            return Ok(None);
+        };
+        match p.floats() {
+            Some(v) if p.decl.ty == ty && p.decl.array == 1 && p.decl.class == Class::Vertex => {
+                Ok(Some((p, v)))
+            }
+            _ => Err(Diagnostic::error(
+                &p.loc,
+                format!(
+                    "{name:?} must be declared `vertex {}`, not `{}`",
+                    type_word(ty),
+                    p.decl
+                ),
+            )),
+        }
+    };
+    if let Some((_, v)) = find("P", Type::Point)? {
+        return Ok(Positions::Points(triples(&v)));
+    }
+    if let Some((p, v)) = find("Pw", Type::HPoint)? {
+        let w = v[3];
+        if v.chunks_exact(4).any(|c| c[3] != w) {
+            return Err(Diagnostic::error(
+                &p.loc,
+                "rational patches are not supported (the \"Pw\" points have different w)",
+            ));
+        }
+        if w == 0.0 {
+            return Err(Diagnostic::error(
+                &p.loc,
+                "\"Pw\" points with w = 0 are at infinity",
+            ));
+        }
+        return Ok(Positions::Points(
+            v.chunks_exact(4)
+                .map(|c| [c[0] / w, c[1] / w, c[2] / w])
+                .collect(),
+        ));
+    }
+    if let Some((_, v)) = find("Pz", Type::Float)? {
+        return Ok(Positions::Heights(v));
+    }
+    Err(Diagnostic::error(
+        at,
+        format!("{what} needs \"P\", \"Pw\" or \"Pz\""),
+    ))
+}
+
+fn type_word(ty: Type) -> &'static str {
+    match ty {
+        Type::Point => "point",
+        Type::HPoint => "hpoint",
+        _ => "float",
+    }
+}
+
+/// One sub-patch's Bezier control points in object space.
+fn sub_patch(
+    shape: &Shape,
+    positions: &Positions,
+    pu: usize,
+    pv: usize,
+    uv: [f64; 4],
+    cu: &Matrix4,
+    cv: &Matrix4,
+) -> [[f64; 3]; 16] {
+    // Periodic meshes wrap around; nonperiodic indices never exceed n - 1.
+    let index = |i: usize, j: usize| {
+        let u = (pu * shape.ustep + i) % shape.nu;
+        let v = (pv * shape.vstep + j) % shape.nv;
+        v * shape.nu + u
+    };
+    let heights = |z: [[f64; 1]; 16]| -> [[f64; 3]; 16] {
+        // `Pz`: x and y are the mesh's u and v, linear in Bezier form.
+        let mut out = [[0.0; 3]; 16];
+        for j in 0..4 {
+            for i in 0..4 {
+                out[j * 4 + i] = [
+                    uv[0] + (uv[1] - uv[0]) * i as f64 / 3.0,
+                    uv[2] + (uv[3] - uv[2]) * j as f64 / 3.0,
+                    z[j * 4 + i][0],
+                ];
+            }
+        }
+        out
+    };
+    match (shape.kind, positions) {
+        (PatchType::Bicubic, Positions::Points(p)) => {
+            let g = std::array::from_fn(|k| p[index(k % 4, k / 4)]);
+            basis::convert_patch(&g, cu, cv)
+        }
+        (PatchType::Bicubic, Positions::Heights(h)) => {
+            let g = std::array::from_fn(|k| [h[index(k % 4, k / 4)]]);
+            heights(basis::convert_patch(&g, cu, cv))
+        }
+        (PatchType::Bilinear, Positions::Points(p)) => elevate([
+            [p[index(0, 0)], p[index(1, 0)]],
+            [p[index(0, 1)], p[index(1, 1)]],
+        ]),
+        (PatchType::Bilinear, Positions::Heights(h)) => heights(elevate([
+            [[h[index(0, 0)]], [h[index(1, 0)]]],
+            [[h[index(0, 1)]], [h[index(1, 1)]]],
+        ])),
+    }
+}
+
+fn to_camera(at: &Location, m: &DMat4, control: &[[f64; 3]; 16]) -> RiResult<[[f32; 3]; 16]> {
+    let mut out = [[0.0f32; 3]; 16];
+    for (o, p) in out.iter_mut().zip(control) {
+        *o = m
+            .transform_point3(DVec3::from(*p))
+            .to_array()
+            .map(|x| x as f32);
+        if !o.iter().all(|x| x.is_finite()) {
+            return Err(Diagnostic::error(
+                at,
+                "a patch control point is out of range in camera space",
+            ));
+        }
+    }
+    Ok(out)
+}

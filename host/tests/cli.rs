@@ -1,0 +1,95 @@
+//! The `reyes` binary's exit codes and diagnostics on paths that need no
+//! GPU (rendering itself is the pipeline's tests' business).
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn reyes(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_reyes"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run reyes")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn check_builds_a_clean_scene() {
+    let o = reyes(&["check", "tests/rib/warnings/clean.rib"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("1 patches, 1 lights"), "{out}");
+}
+
+#[test]
+fn bad_input_exits_1_with_a_located_diagnostic() {
+    for cmd in ["check", "render"] {
+        let o = reyes(&[cmd, "tests/rib/errors/wrong_point_count.rib"]);
+        assert_eq!(o.status.code(), Some(1));
+        let err = stderr(&o);
+        assert!(
+            err.starts_with("tests/rib/errors/wrong_point_count.rib:2:17: error:"),
+            "{err}"
+        );
+        assert!(err.contains("\n                ^"), "{err}");
+    }
+}
+
+#[test]
+fn warnings_go_to_stderr_and_do_not_fail() {
+    let o = reyes(&["check", "tests/rib/warnings/stray_lines.rib"]);
+    assert_eq!(o.status.code(), Some(0));
+    assert!(stderr(&o).contains("stray_lines.rib:1:1: warning: unknown request `set`"));
+}
+
+#[test]
+fn unusable_outputs_fail_before_rendering() {
+    let o = reyes(&["render", "tests/rib/warnings/clean.rib", "-o", "out.jpg"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("unsupported image file type"),
+        "{}",
+        stderr(&o)
+    );
+    let o = reyes(&[
+        "render",
+        "tests/rib/warnings/clean.rib",
+        "-o",
+        "out.png",
+        "--float",
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(!Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("out.png")
+        .exists());
+}
+
+#[test]
+fn missing_and_binary_files_are_reported() {
+    let o = reyes(&["check", "no/such.rib"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("cannot read no/such.rib"));
+    let dir = std::env::temp_dir().join(format!("reyes-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let bin = dir.join("binary.rib");
+    std::fs::write(&bin, b"WorldBegin\nColor \xff\xfe 1\n").expect("write");
+    let o = reyes(&["check", bin.to_str().expect("utf-8 temp path")]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("binary.rib:2:7: error: the file is not UTF-8"),
+        "{}",
+        stderr(&o)
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn bad_flags_are_usage_errors() {
+    let o = reyes(&["render", "a.rib", "--samples", "0"]);
+    assert_eq!(o.status.code(), Some(2));
+    let o = reyes(&["render", "a.rib", "--bound", "sphere"]);
+    assert_eq!(o.status.code(), Some(2));
+}

@@ -1,0 +1,96 @@
+//! The test scenes in `../shared/scenes` (beside the workspace, present in
+//! CI, absent in a fresh clone: then each test prints a SKIP line).
+
+use reyes::scene_builder::{build, Overrides, RenderJob};
+use reyes_pipeline::{Light, Projection, Surface};
+use std::io::Write;
+use std::path::PathBuf;
+
+fn load(rel: &str) -> Option<(RenderJob, String)> {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../shared/scenes")
+        .join(rel);
+    let Ok(src) = std::fs::read_to_string(&path) else {
+        // Straight to stderr: libtest captures `println!` of passing tests.
+        let _ = writeln!(
+            std::io::stderr(),
+            "SKIP: ../shared not found ({} is missing)",
+            path.display()
+        );
+        return None;
+    };
+    match build(&src, rel, &Overrides::default()) {
+        Ok(job) => Some((job, src)),
+        Err(e) => panic!("{rel} does not build:\n{}", e.render(Some(&src))),
+    }
+}
+
+#[test]
+fn uteapot_builds_32_patches() {
+    let Some((job, _)) = load("bezier/uteapot.rib") else {
+        return;
+    };
+    let s = &job.scene;
+    assert_eq!(s.patches.len(), 32);
+    assert_eq!(s.camera.resolution, [640, 400]);
+    assert_eq!(s.camera.pixel_samples, [2, 2]);
+    assert_eq!(
+        s.camera.projection,
+        Projection::Perspective { fov_degrees: 25.0 }
+    );
+    assert_eq!(s.camera.screen_window, [-1.6, 1.6, -1.0, 1.0]);
+    assert_eq!(job.display_name.as_deref(), Some("uteapot.tif"));
+    assert_eq!(job.display_mode, "rgb");
+    // An ambient and three distant lights, all on for every patch.
+    assert_eq!(s.lights.len(), 4);
+    assert!(matches!(s.lights[0], Light::Ambient { .. }));
+    assert!(s.attributes.iter().all(|a| a.lights == [0, 1, 2, 3]));
+    // The later Surface "wood2" wins and falls back to defaultsurface.
+    assert!(s
+        .attributes
+        .iter()
+        .all(|a| a.surface == Surface::DefaultSurface));
+    assert_eq!(s.attributes.len(), 1);
+    assert_eq!(s.attributes[0].color, [1.0, 0.5, 0.3]);
+    // `set -x` and `wood2`: one warning each, located.
+    let w: Vec<String> = job.warnings.iter().map(|w| w.to_string()).collect();
+    assert_eq!(w.len(), 2, "{w:#?}");
+    assert!(
+        w[0].starts_with("bezier/uteapot.rib:1:1: warning: unknown request `set`"),
+        "{}",
+        w[0]
+    );
+    assert!(w[1].contains("\"wood2\""), "{}", w[1]);
+    // The teapot sits in front of the camera, about 400 units away.
+    for p in &s.patches {
+        for q in p.points {
+            assert!(q[2] > 200.0 && q[2] < 600.0, "{q:?}");
+        }
+    }
+}
+
+#[test]
+fn dragonhead_builds_1236_patches() {
+    let Some((job, _)) = load("bezier/dragonhead.rib") else {
+        return;
+    };
+    let s = &job.scene;
+    assert_eq!(s.patches.len(), 1236);
+    assert_eq!(s.lights.len(), 4);
+    assert_eq!(
+        s.camera.projection,
+        Projection::Perspective { fov_degrees: 45.0 }
+    );
+    assert_eq!(job.display_name.as_deref(), Some("dragonhead.tiff"));
+    assert_eq!(job.display_mode, "rgba");
+    assert!(job.warnings.is_empty(), "{:?}", job.warnings);
+    assert!(s
+        .attributes
+        .iter()
+        .all(|a| matches!(a.surface, Surface::Plastic { .. })));
+    // Lights before WorldBegin are in the camera space of `Translate 0 0 4`.
+    let Light::Distant { from, .. } = s.lights[1] else {
+        panic!("{:?}", s.lights[1])
+    };
+    assert_eq!(from, [-1000.0, 500.0, 1004.0]);
+}
