@@ -23,6 +23,7 @@ const ST_CLAMPED: u32 = 8u;
 const ST_HIST: u32 = 9u; // 9..12
 const ST_ITERATIONS: u32 = 13u;
 const ST_IDLE: u32 = 14u;
+const ST_CAPTURED: u32 = 15u;
 const NUM_STATS: u32 = 16u;
 
 struct FrameUniforms {
@@ -51,6 +52,23 @@ struct FrameUniforms {
     num_workgroups: u32,
     // 0 box, 1 gaussian, 2 triangle, 3 catmull-rom, 4 sinc
     filter_kind: u32,
+    // grid points to record into `captured` (tests); 0: off
+    capture_capacity: u32,
+    pad0: u32,
+    pad1: u32,
+    pad2: u32,
+}
+
+// A diced grid point as the dice stage computed it (for accuracy tests).
+struct CapturedPoint {
+    // xyz: camera-space position, w: the patch's u
+    position: vec4<f32>,
+    // xyz: unnormalized normal, w: the patch's v
+    normal: vec4<f32>,
+    patch_index: u32,
+    pad0: u32,
+    pad1: u32,
+    pad2: u32,
 }
 
 struct Patch {

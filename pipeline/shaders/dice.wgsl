@@ -3,6 +3,8 @@
 // range, shaded, and the (n-1)^2 micropolygons rasterized, one invocation
 // per grid point and then per micropolygon.
 
+@group(0) @binding(13) var<storage, read_write> captured: array<CapturedPoint>;
+
 var<workgroup> wg_point: array<vec4<f32>, 256>;
 var<workgroup> wg_colour: array<vec4<f32>, 256>;
 
@@ -37,6 +39,12 @@ fn dice_batch(lid: u32, q: u32, first: u32, count: u32) -> u32 {
         let normal = grid_normal(pi, u, v, sp);
         let mat = materials[patches[pi].attributes];
         let shaded = shade_point(mat, sp.p, normal);
+        if frame.capture_capacity != 0u {
+            let c = atomicAdd(&control.stats[ST_CAPTURED], 1u);
+            if c < frame.capture_capacity {
+                captured[c] = CapturedPoint(vec4<f32>(sp.p, u), vec4<f32>(normal, v), pi, 0u, 0u, 0u);
+            }
+        }
         iterations += mat.light_count;
         wg_point[lid] = vec4<f32>(project(sp.p), 0.0);
         wg_colour[lid] = vec4<f32>(shaded.ci, 1.0);

@@ -15,5 +15,5 @@ pub use settings::*;
 pub mod gpu;
 pub mod stats;
 
-pub use gpu::{Frame, RenderError, Renderer};
+pub use gpu::{Frame, GridPoint, PreparedScene, RenderError, Renderer};
 pub use stats::RenderStats;

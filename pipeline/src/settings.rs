@@ -44,6 +44,9 @@ pub struct RenderSettings {
     pub force_depth_fallback: bool,
     /// Megakernel workgroups; `None` picks one for the adapter.
     pub workgroups: Option<u32>,
+    /// Record up to this many diced grid points into `Frame::grid_points`
+    /// (accuracy tests; costs one atomic per point); 0 records none.
+    pub capture_grid_points: u32,
 }
 
 impl Default for RenderSettings {
@@ -57,6 +60,7 @@ impl Default for RenderSettings {
             queue_capacity: None,
             force_depth_fallback: false,
             workgroups: None,
+            capture_grid_points: 0,
         }
     }
 }

@@ -67,6 +67,9 @@ pub struct FrameBuffers {
     samples: wgpu::Buffer,
     sample_colour: Option<wgpu::Buffer>,
     image: wgpu::Buffer,
+    pub capture_capacity: u32,
+    captured: wgpu::Buffer,
+    captured_readback: Option<wgpu::Buffer>,
     control_readback: wgpu::Buffer,
     image_readback: wgpu::Buffer,
     queries: Option<(wgpu::QuerySet, wgpu::Buffer, wgpu::Buffer)>,
@@ -102,6 +105,7 @@ impl FrameBuffers {
         pixel_samples: [u32; 2],
         num_workgroups: u32,
         int64: bool,
+        capture_capacity: u32,
     ) -> Result<FrameBuffers, RenderError> {
         let pixels = resolution[0] as u64 * resolution[1] as u64;
         let num_samples = pixels * pixel_samples[0] as u64 * pixel_samples[1] as u64;
@@ -114,6 +118,10 @@ impl FrameBuffers {
             ("the queue flags", slots * 4),
             ("the sample buffer", num_samples * if int64 { 8 } else { 4 }),
             ("the image", pixels * 16),
+            (
+                "the grid capture",
+                capture_capacity as u64 * std::mem::size_of::<CapturedPoint>() as u64,
+            ),
         ];
         for (what, bytes) in sizes {
             check_size(ctx, what, bytes)?;
@@ -170,6 +178,19 @@ impl FrameBuffers {
             samples: buffer("samples", num_samples * if int64 { 8 } else { 4 }, rw),
             sample_colour: (!int64).then(|| buffer("sample colour", num_samples * 4, rw)),
             image: buffer("image", pixels * 16, rw),
+            capture_capacity,
+            captured: buffer(
+                "captured grid points",
+                capture_capacity.max(1) as u64 * std::mem::size_of::<CapturedPoint>() as u64,
+                rw,
+            ),
+            captured_readback: (capture_capacity > 0).then(|| {
+                buffer(
+                    "captured readback",
+                    capture_capacity as u64 * std::mem::size_of::<CapturedPoint>() as u64,
+                    U::MAP_READ | U::COPY_DST,
+                )
+            }),
             control_readback: buffer(
                 "control readback",
                 std::mem::size_of::<Control>() as u64,
@@ -196,6 +217,7 @@ impl FrameBuffers {
             (6, &self.ready),
             (7, &self.control),
             (8, &self.samples),
+            (13, &self.captured),
         ];
         if let Some(c) = &self.sample_colour {
             list.push((9, c));
@@ -424,6 +446,23 @@ impl FrameRun<'_> {
             cast_slice(&bytes).to_vec(),
             start.elapsed().as_secs_f64() * 1e3,
         ))
+    }
+
+    /// The grid points the dice stage recorded (at most the capacity).
+    pub fn captured(&self, count: u32) -> Result<Vec<CapturedPoint>, RenderError> {
+        let Some(readback) = &self.fb.captured_readback else {
+            return Ok(Vec::new());
+        };
+        let n = count.min(self.fb.capture_capacity) as usize;
+        if n == 0 {
+            return Ok(Vec::new());
+        }
+        let size = std::mem::size_of::<CapturedPoint>();
+        let mut enc = self.ctx.device.create_command_encoder(&Default::default());
+        enc.copy_buffer_to_buffer(&self.fb.captured, 0, readback, 0, (n * size) as u64);
+        self.ctx.queue.submit([enc.finish()]);
+        let bytes = self.ctx.read_buffer(readback)?;
+        Ok(cast_slice(&bytes[..n * size]).to_vec())
     }
 
     /// The recorded pass times in milliseconds, in pass order.

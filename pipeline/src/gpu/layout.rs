@@ -24,6 +24,17 @@ pub struct FrameUniforms {
     pub raster_pass: u32,
     pub num_workgroups: u32,
     pub filter_kind: u32,
+    pub capture_capacity: u32,
+    pub pad: [u32; 3],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct CapturedPoint {
+    pub position: [f32; 4],
+    pub normal: [f32; 4],
+    pub patch_index: u32,
+    pub pad: [u32; 3],
 }
 
 #[repr(C)]
@@ -99,6 +110,7 @@ pub mod stat {
     pub const HIST: usize = 9;
     pub const ITERATIONS: usize = 13;
     pub const IDLE: usize = 14;
+    pub const CAPTURED: usize = 15;
 }
 
 /// `Material.surface` ids (common.wgsl's `SURFACE_*`).
@@ -175,9 +187,16 @@ mod tests {
                 raster_pass,
                 num_workgroups,
                 filter_kind,
+                capture_capacity,
             ]
         );
         check!(m, GpuPatch, "Patch", [cp, uv, attributes]);
+        check!(
+            m,
+            CapturedPoint,
+            "CapturedPoint",
+            [position, normal, patch_index]
+        );
         check!(
             m,
             GpuMaterial,

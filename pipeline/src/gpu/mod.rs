@@ -22,6 +22,21 @@ use std::fmt;
 pub struct Frame {
     pub image: Image,
     pub stats: RenderStats,
+    /// Grid points recorded when `RenderSettings::capture_grid_points` > 0.
+    pub grid_points: Vec<GridPoint>,
+}
+
+/// A diced grid point, as the dice stage computed it (for accuracy tests).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GridPoint {
+    /// Index into `Scene::patches`.
+    pub patch: u32,
+    /// The point's parameters on that patch.
+    pub u: f32,
+    pub v: f32,
+    /// Camera-space position and (unnormalized) normal.
+    pub position: [f32; 3],
+    pub normal: [f32; 3],
 }
 
 #[derive(Debug)]
@@ -140,6 +155,7 @@ impl Renderer {
                     && f.pixel_samples == scene.camera.pixel_samples
                     && f.num_workgroups == num_workgroups
                     && f.int64 == variant.int64
+                    && f.capture_capacity == settings.capture_grid_points
             });
             if !fits {
                 self.frame = None;
@@ -150,6 +166,7 @@ impl Renderer {
                     scene.camera.pixel_samples,
                     num_workgroups,
                     variant.int64,
+                    settings.capture_grid_points,
                 )?);
             }
             let fb = self
@@ -164,6 +181,7 @@ impl Renderer {
             };
             uniforms.queue_capacity = capacity;
             uniforms.num_workgroups = num_workgroups;
+            uniforms.capture_capacity = settings.capture_grid_points;
             run.clear_samples();
             let raster_passes: &[u32] = if variant.int64 { &[0] } else { &[1, 2] };
             let mut passes = 0;
@@ -194,6 +212,17 @@ impl Renderer {
             }
             let (rgba, composite_wall_ms) = run.composite(&mut passes)?;
             let gpu_ms = run.gpu_times(passes)?;
+            let grid_points = run
+                .captured(result.control.stats[stat::CAPTURED])?
+                .into_iter()
+                .map(|c| GridPoint {
+                    patch: c.patch_index,
+                    u: c.position[3],
+                    v: c.normal[3],
+                    position: [c.position[0], c.position[1], c.position[2]],
+                    normal: [c.normal[0], c.normal[1], c.normal[2]],
+                })
+                .collect();
             self.capacity_hint = self.capacity_hint.max(capacity);
             let [w, h] = scene.camera.resolution;
             let mut stats = stats_from(&result.control, n, capacity);
@@ -231,6 +260,7 @@ impl Renderer {
                     rgba,
                 },
                 stats,
+                grid_points,
             });
         }
     }

@@ -38,7 +38,8 @@ fn layout(ctx: &GpuContext, label: &str, slots: &[(u32, Slot)]) -> wgpu::BindGro
 }
 
 /// Bindings of the stage modules: uniforms, scene, queues, samples, and
-/// binding 10 (+11) that differ between megakernel and multipass.
+/// grid capture (13), and binding 10 (+11) that differ between megakernel
+/// and multipass.
 fn stage_slots(int64: bool, extra: &[(u32, Slot)]) -> Vec<(u32, Slot)> {
     let mut s = vec![
         (0, Slot::Uniform),
@@ -50,6 +51,7 @@ fn stage_slots(int64: bool, extra: &[(u32, Slot)]) -> Vec<(u32, Slot)> {
         (6, Slot::ReadWrite),
         (7, Slot::ReadWrite),
         (8, Slot::ReadWrite),
+        (13, Slot::ReadWrite),
     ];
     if !int64 {
         s.push((9, Slot::ReadWrite));

@@ -257,6 +257,8 @@ pub fn frame_uniforms(
         raster_pass: 0,
         num_workgroups: 1,
         filter_kind,
+        capture_capacity: 0,
+        pad: [0; 3],
     })
 }
 
