@@ -10,9 +10,11 @@
 
 mod compare;
 mod refs;
+mod render;
 
 pub use compare::{compare_images, diff_dir, Comparison, Tolerance};
 pub use refs::{check_ref, downsample, refs_dir, updating_refs, MAX_REF_PIXELS};
+pub use render::{default_scene_path, load_scene, overrides, render, renderer};
 
 use std::io::Write;
 use std::path::{Path, PathBuf};

@@ -232,6 +232,16 @@ impl FrameBuffers {
     }
 }
 
+/// With `REYES_TRACE` set, prints host-side milestones of a frame.
+fn trace(what: &str, since: &std::time::Instant) {
+    if std::env::var_os("REYES_TRACE").is_some() {
+        eprintln!(
+            "trace {:9.3} ms  {what}",
+            since.elapsed().as_secs_f64() * 1e3
+        );
+    }
+}
+
 /// Accumulates GPU pass times from timestamp queries.
 struct PassTimer<'a> {
     queries: Option<&'a wgpu::QuerySet>,
@@ -379,8 +389,11 @@ impl FrameRun<'_> {
                 0,
                 std::mem::size_of::<Control>() as u64,
             );
+            trace("stages: encoded", &start);
             ctx.queue.submit([enc.finish()]);
+            trace("stages: submitted", &start);
             let control: Control = *bytemuck::from_bytes(&ctx.read_buffer(&fb.control_readback)?);
+            trace("stages: control read back", &start);
             let overflowed = control.failure & FAIL_QUEUE_OVERFLOW != 0;
             if control.outstanding == 0 || overflowed {
                 *timer_base = timer.next;
@@ -440,7 +453,9 @@ impl FrameRun<'_> {
         enc.copy_buffer_to_buffer(&fb.image, 0, &fb.image_readback, 0, fb.pixels * 16);
         let start = std::time::Instant::now();
         ctx.queue.submit([enc.finish()]);
+        trace("composite: submitted", &start);
         let bytes = ctx.read_buffer(&fb.image_readback)?;
+        trace("composite: image read back", &start);
         *timer_base = timer.next;
         Ok((
             cast_slice(&bytes).to_vec(),

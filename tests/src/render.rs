@@ -1,0 +1,65 @@
+//! Rendering for the end-to-end tests: one [`Renderer`] per test binary
+//! (each file in `tests/tests/` is one), shared by its tests behind a
+//! mutex, and RIB scenes built the way `reyes render` builds them.
+
+use reyes::scene_builder::{self, Overrides};
+use reyes_pipeline::{Frame, RenderSettings, Renderer, Scene};
+use std::path::Path;
+use std::sync::{Mutex, MutexGuard, OnceLock};
+
+/// The test binary's renderer, created on first use. Tests run in parallel
+/// threads; the lock serializes their frames (the GPU runs one anyway).
+///
+/// # Panics
+/// If there is no GPU adapter, with the renderer's message: these tests
+/// are never skipped for want of one (CI installs lavapipe).
+pub fn renderer() -> MutexGuard<'static, Renderer> {
+    static RENDERER: OnceLock<Mutex<Renderer>> = OnceLock::new();
+    RENDERER
+        .get_or_init(|| match Renderer::new() {
+            Ok(r) => Mutex::new(r),
+            Err(e) => panic!("no GPU adapter (CI installs lavapipe; see README): {e}"),
+        })
+        .lock()
+        // A test that panicked mid-frame poisons the lock; the renderer
+        // re-creates its frame buffers per frame as needed, so go on.
+        .unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+/// Reads and builds the RIB file at `path` with `overrides`.
+///
+/// # Panics
+/// If the file cannot be read or built, with the diagnostics.
+pub fn load_scene(path: &Path, overrides: &Overrides) -> Scene {
+    let src = std::fs::read_to_string(path)
+        .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+    let name = path.display().to_string();
+    match scene_builder::build(&src, &name, overrides) {
+        Ok(job) => job.scene,
+        Err(e) => panic!("{name} does not build:\n{}", e.render(Some(&src))),
+    }
+}
+
+/// `scene` as a [`Scene`] rendered with `settings`.
+///
+/// # Panics
+/// If the render fails, with `what` and the error.
+pub fn render(what: &str, scene: &Scene, settings: &RenderSettings) -> Frame {
+    renderer()
+        .render(scene, settings)
+        .unwrap_or_else(|e| panic!("{what}: render failed: {e}"))
+}
+
+/// Overrides for a `width` x `height` render with `samples` x `samples`
+/// pixel samples (`None` keeps the RIB's).
+pub fn overrides(resolution: Option<[u32; 2]>, samples: Option<u32>) -> Overrides {
+    Overrides {
+        resolution,
+        pixel_samples: samples.map(|n| [n, n]),
+    }
+}
+
+/// The project's default scene, `scenes/default.rib`.
+pub fn default_scene_path() -> std::path::PathBuf {
+    crate::workspace_root().join("scenes/default.rib")
+}
