@@ -221,6 +221,9 @@ pub fn render(args: &RenderArgs) -> ExitCode {
         eprintln!("reyes: {e}");
         return ExitCode::from(1);
     }
+    for w in frame.stats.warnings() {
+        eprintln!("reyes: warning: {w}");
+    }
     if args.stats {
         println!("{}", frame.stats);
     }

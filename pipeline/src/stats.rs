@@ -50,6 +50,33 @@ pub struct RenderStats {
     pub depth_path: &'static str,
 }
 
+impl RenderStats {
+    /// What the user should know about this frame: geometry that was
+    /// dropped or approximated, and frames that had to be re-run.
+    pub fn warnings(&self) -> Vec<String> {
+        let mut w = Vec::new();
+        if self.eye_split_drops > 0 {
+            w.push(format!(
+                "{} patch pieces crossing the eye plane were dropped after the eye-split limit",
+                self.eye_split_drops
+            ));
+        }
+        if self.clamped_micropolygons > 0 {
+            w.push(format!(
+                "{} micropolygons were larger than the sampler's limit and were clipped",
+                self.clamped_micropolygons
+            ));
+        }
+        if self.overflow_reruns > 0 {
+            w.push(format!(
+                "work queues overflowed; the frame was re-run {} times with larger queues ({} items each)",
+                self.overflow_reruns, self.queue_capacity[0]
+            ));
+        }
+        w
+    }
+}
+
 impl fmt::Display for RenderStats {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         writeln!(f, "adapter              {}", self.adapter)?;
