@@ -47,6 +47,10 @@ pub struct RenderSettings {
     /// Record up to this many diced grid points into `Frame::grid_points`
     /// (accuracy tests; costs one atomic per point); 0 records none.
     pub capture_grid_points: u32,
+    /// Copy the image back to `Frame::image`; a viewer that presents
+    /// `Renderer::image_buffer()` directly turns this off (the frame's image
+    /// is then empty).
+    pub read_back_image: bool,
 }
 
 impl Default for RenderSettings {
@@ -61,6 +65,7 @@ impl Default for RenderSettings {
             force_depth_fallback: false,
             workgroups: None,
             capture_grid_points: 0,
+            read_back_image: true,
         }
     }
 }

@@ -5,6 +5,7 @@ use super::shaders::Variant;
 use super::RenderError;
 
 pub struct GpuContext {
+    pub adapter: wgpu::Adapter,
     pub device: wgpu::Device,
     pub queue: wgpu::Queue,
     pub adapter_info: wgpu::AdapterInfo,
@@ -19,15 +20,23 @@ on a machine without a GPU install Mesa's software rasterizer lavapipe \
 (Debian/Ubuntu: `apt-get install mesa-vulkan-drivers libvulkan1`)";
 
 impl GpuContext {
-    pub fn new() -> Result<GpuContext, RenderError> {
+    /// The Vulkan instance the renderer uses (a viewer creates its surface
+    /// from it and passes both to [`GpuContext::new`]).
+    pub fn instance() -> wgpu::Instance {
         let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
         desc.backends = wgpu::Backends::VULKAN;
         desc.flags = wgpu::InstanceFlags::empty();
-        let instance = wgpu::Instance::new(desc);
+        wgpu::Instance::new(desc)
+    }
+
+    pub fn new(
+        instance: &wgpu::Instance,
+        surface: Option<&wgpu::Surface<'_>>,
+    ) -> Result<GpuContext, RenderError> {
         let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
             power_preference: wgpu::PowerPreference::HighPerformance,
             force_fallback_adapter: false,
-            compatible_surface: None,
+            compatible_surface: surface,
             apply_limit_buckets: false,
         }))
         .map_err(|e| RenderError::NoAdapter(format!("{NO_ADAPTER_HELP} ({e})")))?;
@@ -62,6 +71,7 @@ impl GpuContext {
             device,
             queue,
             adapter_info: adapter.get_info(),
+            adapter,
             variant,
             timestamps,
             limits,
@@ -78,6 +88,31 @@ impl GpuContext {
             .poll(wgpu::PollType::wait_indefinitely())
             .map(|_| ())
             .map_err(|e| RenderError::Device(format!("GPU wait failed: {e}")))
+    }
+
+    /// Copies `buffer` (MAP_READ) back to the host as `T`s, with one copy.
+    pub fn read_buffer_as<T: bytemuck::Pod>(
+        &self,
+        buffer: &wgpu::Buffer,
+    ) -> Result<Vec<T>, RenderError> {
+        let slice = buffer.slice(..);
+        let (tx, rx) = std::sync::mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |r| {
+            let _ = tx.send(r);
+        });
+        self.wait()?;
+        rx.recv()
+            .map_err(|_| RenderError::Device("buffer map callback dropped".into()))?
+            .map_err(|e| RenderError::Device(format!("buffer map failed: {e}")))?;
+        let view = slice
+            .get_mapped_range()
+            .map_err(|e| RenderError::Device(format!("buffer map failed: {e}")))?;
+        let mut out = vec![T::zeroed(); view.len() / std::mem::size_of::<T>()];
+        let n = out.len() * std::mem::size_of::<T>();
+        bytemuck::cast_slice_mut::<T, u8>(&mut out).copy_from_slice(&view[..n]);
+        drop(view);
+        buffer.unmap();
+        Ok(out)
     }
 
     /// Copies `buffer` (MAP_READ) back to the host.

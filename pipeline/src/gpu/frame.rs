@@ -66,7 +66,7 @@ pub struct FrameBuffers {
     indirect: wgpu::Buffer,
     samples: wgpu::Buffer,
     sample_colour: Option<wgpu::Buffer>,
-    image: wgpu::Buffer,
+    pub image: wgpu::Buffer,
     pub capture_capacity: u32,
     captured: wgpu::Buffer,
     captured_readback: Option<wgpu::Buffer>,
@@ -415,7 +415,13 @@ impl FrameRun<'_> {
     }
 
     /// Filters the samples into the image and reads it back.
-    pub fn composite(&self, timer_base: &mut u32) -> Result<(Vec<f32>, f64), RenderError> {
+    /// Filters the samples into the image buffer; reads it back when
+    /// `read_back` is set (else returns an empty vector).
+    pub fn composite(
+        &self,
+        timer_base: &mut u32,
+        read_back: bool,
+    ) -> Result<(Vec<f32>, f64), RenderError> {
         let ctx = self.ctx;
         let fb = self.fb;
         let mut entries = vec![(0, &fb.uniforms), (8, &fb.samples)];
@@ -450,17 +456,21 @@ impl FrameRun<'_> {
             pass.set_bind_group(0, &bind, &[]);
             pass.dispatch_workgroups(res[0].div_ceil(8), res[1].div_ceil(8), 1);
         }
-        enc.copy_buffer_to_buffer(&fb.image, 0, &fb.image_readback, 0, fb.pixels * 16);
+        if read_back {
+            enc.copy_buffer_to_buffer(&fb.image, 0, &fb.image_readback, 0, fb.pixels * 16);
+        }
         let start = std::time::Instant::now();
         ctx.queue.submit([enc.finish()]);
         trace("composite: submitted", &start);
-        let bytes = ctx.read_buffer(&fb.image_readback)?;
-        trace("composite: image read back", &start);
+        let rgba = if read_back {
+            ctx.read_buffer_as::<f32>(&fb.image_readback)?
+        } else {
+            ctx.wait()?;
+            Vec::new()
+        };
+        trace("composite: done", &start);
         *timer_base = timer.next;
-        Ok((
-            cast_slice(&bytes).to_vec(),
-            start.elapsed().as_secs_f64() * 1e3,
-        ))
+        Ok((rgba, start.elapsed().as_secs_f64() * 1e3))
     }
 
     /// The grid points the dice stage recorded (at most the capacity).

@@ -80,14 +80,48 @@ pub struct Renderer {
 }
 
 impl Renderer {
+    /// A renderer on the best Vulkan adapter, for offscreen rendering.
     pub fn new() -> Result<Renderer, RenderError> {
-        let ctx = GpuContext::new()?;
+        Self::for_surface(&GpuContext::instance(), None)
+    }
+
+    /// The instance a window's surface must come from to be presented by
+    /// [`Renderer::for_surface`].
+    pub fn instance() -> wgpu::Instance {
+        GpuContext::instance()
+    }
+
+    /// A renderer on an adapter that can present to `surface`.
+    pub fn for_surface(
+        instance: &wgpu::Instance,
+        surface: Option<&wgpu::Surface<'_>>,
+    ) -> Result<Renderer, RenderError> {
+        let ctx = GpuContext::new(instance, surface)?;
         Ok(Renderer {
             ctx,
             pipelines: Vec::new(),
             frame: None,
             capacity_hint: 0,
         })
+    }
+
+    pub fn device(&self) -> &wgpu::Device {
+        &self.ctx.device
+    }
+
+    pub fn queue(&self) -> &wgpu::Queue {
+        &self.ctx.queue
+    }
+
+    pub fn wgpu_adapter(&self) -> &wgpu::Adapter {
+        &self.ctx.adapter
+    }
+
+    /// The last frame's composited image on the GPU: `width * height`
+    /// premultiplied RGBA `vec4<f32>`s, rows top to bottom (for viewers that
+    /// present it without a read-back).
+    pub fn image_buffer(&self) -> Option<&wgpu::Buffer> {
+        self.frame.as_ref().map(|f| &f.image)
     }
 
     /// The adapter's name and driver, for reports.
@@ -210,7 +244,7 @@ impl Renderer {
                     .max(needed.saturating_add(needed / 4).next_power_of_two());
                 continue;
             }
-            let (rgba, composite_wall_ms) = run.composite(&mut passes)?;
+            let (rgba, composite_wall_ms) = run.composite(&mut passes, settings.read_back_image)?;
             let gpu_ms = run.gpu_times(passes)?;
             let grid_points = run
                 .captured(result.control.stats[stat::CAPTURED])?
