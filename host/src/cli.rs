@@ -68,6 +68,32 @@ pub struct RenderArgs {
     /// Write 32-bit float samples (TIFF only).
     #[arg(long)]
     pub float: bool,
+    /// What the image shows: the shaded image or a debug view.
+    #[arg(long, value_enum, default_value_t = AovArg::Shaded)]
+    pub aov: AovArg,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum AovArg {
+    /// The shaded image.
+    Shaded,
+    /// Grids by dice size: 16x16 green, 8x8 yellow, 4x4 red.
+    DiceSize,
+    /// Micropolygons by raster area: blue < 1/4 px, green 1 px, red >= 4 px.
+    MpSize,
+    /// Grids by the kind of patch they came from.
+    PatchKind,
+}
+
+impl AovArg {
+    pub fn aov(self) -> reyes_pipeline::Aov {
+        match self {
+            AovArg::Shaded => reyes_pipeline::Aov::Shaded,
+            AovArg::DiceSize => reyes_pipeline::Aov::DiceSize,
+            AovArg::MpSize => reyes_pipeline::Aov::MicropolygonSize,
+            AovArg::PatchKind => reyes_pipeline::Aov::PatchKind,
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -108,6 +134,7 @@ impl RenderArgs {
 
     pub fn settings(&self) -> RenderSettings {
         RenderSettings {
+            aov: self.aov.aov(),
             exec: match self.exec {
                 ExecArg::Mega => Exec::Megakernel,
                 ExecArg::Multipass => Exec::Multipass,

@@ -54,10 +54,17 @@ struct FrameUniforms {
     filter_kind: u32,
     // grid points to record into `captured` (tests); 0: off
     capture_capacity: u32,
-    pad0: u32,
+    // what the image shows: AOV_* below
+    aov: u32,
     pad1: u32,
     pad2: u32,
 }
+
+// Debug views (`--aov`): the shaded image, or false colours per grid.
+const AOV_SHADED: u32 = 0u;
+const AOV_DICE_SIZE: u32 = 1u;
+const AOV_MICROPOLYGON_SIZE: u32 = 2u;
+const AOV_PATCH_KIND: u32 = 3u;
 
 // A diced grid point as the dice stage computed it (for accuracy tests).
 struct CapturedPoint {

@@ -19,6 +19,26 @@ fn grid_normal(pi: u32, u: f32, v: f32, sp: SurfacePoint) -> vec3<f32> {
     return cross(inner.dpdu, inner.dpdv);
 }
 
+// False colour of one micropolygon for the debug views.
+fn debug_colour(q: u32, p0: vec4<f32>, p1: vec4<f32>, p2: vec4<f32>, p3: vec4<f32>) -> vec3<f32> {
+    switch frame.aov {
+        case AOV_DICE_SIZE: {
+            // 16x16 green, 8x8 yellow, 4x4 red
+            return array<vec3<f32>, 3>(vec3<f32>(0.2, 0.8, 0.2), vec3<f32>(0.9, 0.8, 0.1), vec3<f32>(0.9, 0.2, 0.1))[q - Q_DICE16];
+        }
+        case AOV_MICROPOLYGON_SIZE: {
+            // raster area: blue below 1/4 pixel, green at 1, red at 4 and above
+            let area = 0.5 * abs(edge(p0.xy, p1.xy, p2.xy)) + 0.5 * abs(edge(p0.xy, p2.xy, p3.xy));
+            let t = clamp(log2(max(area, 1e-6)) * 0.25 + 0.5, 0.0, 1.0);
+            return mix(mix(vec3<f32>(0.1, 0.2, 0.9), vec3<f32>(0.1, 0.8, 0.2), min(t * 2.0, 1.0)), vec3<f32>(0.9, 0.1, 0.1), max(t * 2.0 - 1.0, 0.0));
+        }
+        default: {
+            // every patch is a Bezier patch until subdivision surfaces land
+            return vec3<f32>(0.3, 0.5, 0.9);
+        }
+    }
+}
+
 fn dice_batch(lid: u32, q: u32, first: u32, count: u32) -> u32 {
     let n = dice_points(q);
     let points = n * n;
@@ -51,10 +71,22 @@ fn dice_batch(lid: u32, q: u32, first: u32, count: u32) -> u32 {
     }
     workgroupBarrier();
     if live && i + 1u < n && k + 1u < n {
-        let r = rasterize_quad(
-            wg_point[lid], wg_point[lid + 1u], wg_point[lid + n + 1u], wg_point[lid + n],
-            wg_colour[lid].rgb, wg_colour[lid + 1u].rgb, wg_colour[lid + n + 1u].rgb, wg_colour[lid + n].rgb,
-        );
+        let p0 = wg_point[lid];
+        let p1 = wg_point[lid + 1u];
+        let p2 = wg_point[lid + n + 1u];
+        let p3 = wg_point[lid + n];
+        var c0 = wg_colour[lid].rgb;
+        var c1 = wg_colour[lid + 1u].rgb;
+        var c2 = wg_colour[lid + n + 1u].rgb;
+        var c3 = wg_colour[lid + n].rgb;
+        if frame.aov != AOV_SHADED {
+            let c = debug_colour(q, p0, p1, p2, p3);
+            c0 = c;
+            c1 = c;
+            c2 = c;
+            c3 = c;
+        }
+        let r = rasterize_quad(p0, p1, p2, p3, c0, c1, c2, c3);
         iterations += r.iterations;
         count_stat(ST_MICROPOLYS, 1u);
         count_stat(ST_HIST + r.bucket, 1u);

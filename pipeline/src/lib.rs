@@ -8,10 +8,12 @@ pub mod cpu;
 pub mod image;
 pub mod scene;
 pub mod settings;
+pub mod subdiv_mesh;
 
 pub use image::Image;
 pub use scene::*;
 pub use settings::*;
+pub use subdiv_mesh::*;
 pub mod gpu;
 pub mod stats;
 

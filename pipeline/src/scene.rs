@@ -161,4 +161,6 @@ pub struct Scene {
     pub patches: Vec<BezierPatch>,
     pub attributes: Vec<Attributes>,
     pub lights: Vec<Light>,
+    /// Catmull-Clark subdivision meshes (see [`crate::subdiv_mesh`]).
+    pub subdivision_meshes: Vec<crate::subdiv_mesh::SubdivisionMesh>,
 }

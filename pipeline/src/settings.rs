@@ -25,8 +25,26 @@ pub enum BoundFormula {
     EdgeLength,
 }
 
+/// What the image shows: the shaded image or a debug view.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[repr(u32)]
+pub enum Aov {
+    #[default]
+    Shaded = 0,
+    /// Each grid coloured by its dice size: 16x16 green, 8x8 yellow, 4x4 red.
+    DiceSize = 1,
+    /// Each micropolygon by its raster area: blue under 1/4 pixel, green at
+    /// 1 pixel, red from 4 pixels.
+    MicropolygonSize = 2,
+    /// Each grid by the kind of patch it came from (the thesis's Figure 7.4;
+    /// all Bezier until subdivision surfaces land).
+    PatchKind = 3,
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct RenderSettings {
+    /// The shaded image or a debug view.
+    pub aov: Aov,
     pub exec: Exec,
     pub bound: BoundFormula,
     /// Micropolygon enlargement factor that closes cracks (thesis §6.1).
@@ -56,6 +74,7 @@ pub struct RenderSettings {
 impl Default for RenderSettings {
     fn default() -> Self {
         RenderSettings {
+            aov: Aov::Shaded,
             exec: Exec::Megakernel,
             bound: BoundFormula::EdgeLength,
             hole_factor: 0.1,

@@ -51,6 +51,7 @@ fn scene() -> Scene {
             ..Default::default()
         }],
         lights: vec![],
+        ..Default::default()
     }
 }
 

@@ -42,6 +42,7 @@ fn scene() -> Scene {
         patches: vec![square(-0.5, 0.25, -0.25, 0.5, 1.0, 0)],
         attributes,
         lights: vec![],
+        ..Default::default()
     }
 }
 
@@ -97,4 +98,45 @@ fn flat_patch_covers_its_rectangle() {
             println!("{exec:?} fallback={fallback}\n{}", frame.stats);
         }
     }
+}
+
+#[test]
+fn debug_views_colour_by_dice_size() {
+    let mut r =
+        Renderer::new().unwrap_or_else(|e| panic!("no GPU adapter (CI installs lavapipe): {e}"));
+    let scene = scene();
+    let frame = r
+        .render(
+            &scene,
+            &RenderSettings {
+                aov: Aov::DiceSize,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+    // The 24x24-pixel square is diced at 16x16 points: green.
+    let c = frame.image.pixel(28, 28);
+    assert!(
+        (c[0] - 0.2).abs() < 4e-3 && (c[1] - 0.8).abs() < 4e-3 && (c[2] - 0.2).abs() < 4e-3,
+        "{c:?}"
+    );
+    assert_eq!(frame.stats.grids[0], frame.stats.grids.iter().sum::<u64>());
+    // Shrink it to ~6 pixels: diced at 8x8 points, yellow.
+    let mut small = scene.clone();
+    small.patches = vec![square(-0.1, 0.1, -0.1, 0.1, 1.0, 0)];
+    let frame = r
+        .render(
+            &small,
+            &RenderSettings {
+                aov: Aov::DiceSize,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+    assert_eq!(frame.stats.grids, [0, 1, 0], "{}", frame.stats);
+    let c = frame.image.pixel(32, 32);
+    assert!(
+        (c[0] - 0.9).abs() < 4e-3 && (c[1] - 0.8).abs() < 4e-3 && (c[2] - 0.1).abs() < 4e-3,
+        "{c:?}"
+    );
 }

@@ -25,7 +25,8 @@ pub struct FrameUniforms {
     pub num_workgroups: u32,
     pub filter_kind: u32,
     pub capture_capacity: u32,
-    pub pad: [u32; 3],
+    pub aov: u32,
+    pub pad: [u32; 2],
 }
 
 #[repr(C)]
@@ -188,6 +189,7 @@ mod tests {
                 num_workgroups,
                 filter_kind,
                 capture_capacity,
+                aov,
             ]
         );
         check!(m, GpuPatch, "Patch", [cp, uv, attributes]);

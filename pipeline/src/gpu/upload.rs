@@ -258,7 +258,8 @@ pub fn frame_uniforms(
         num_workgroups: 1,
         filter_kind,
         capture_capacity: 0,
-        pad: [0; 3],
+        aov: settings.aov as u32,
+        pad: [0; 2],
     })
 }
 
