@@ -17,32 +17,18 @@ const MAX_SPLIT_DEPTH: u32 = 40u;
 
 const BOUND_FORMULA_BBOX: u32 = 0u;
 
-// Longest control-polygon run along u (x) and along v (y).
-fn polygon_lengths2(r: array<vec3<f32>, 16>) -> vec2<f32> {
+// Longest control-polygon run along u (x) and along v (y); `planar`
+// measures in xy only (raster space), else in 3D (camera space).
+fn polygon_lengths(r: array<vec3<f32>, 16>, planar: bool) -> vec2<f32> {
+    let mask = select(vec3<f32>(1.0), vec3<f32>(1.0, 1.0, 0.0), planar);
     var lu = 0.0;
     var lv = 0.0;
     for (var j = 0u; j < 4u; j++) {
         var su = 0.0;
         var sv = 0.0;
         for (var i = 0u; i < 3u; i++) {
-            su += length(r[j * 4u + i + 1u].xy - r[j * 4u + i].xy);
-            sv += length(r[(i + 1u) * 4u + j].xy - r[i * 4u + j].xy);
-        }
-        lu = max(lu, su);
-        lv = max(lv, sv);
-    }
-    return vec2<f32>(lu, lv);
-}
-
-fn polygon_lengths3(r: array<vec3<f32>, 16>) -> vec2<f32> {
-    var lu = 0.0;
-    var lv = 0.0;
-    for (var j = 0u; j < 4u; j++) {
-        var su = 0.0;
-        var sv = 0.0;
-        for (var i = 0u; i < 3u; i++) {
-            su += length(r[j * 4u + i + 1u] - r[j * 4u + i]);
-            sv += length(r[(i + 1u) * 4u + j] - r[i * 4u + j]);
+            su += length((r[j * 4u + i + 1u] - r[j * 4u + i]) * mask);
+            sv += length((r[(i + 1u) * 4u + j] - r[i * 4u + j]) * mask);
         }
         lu = max(lu, su);
         lv = max(lv, sv);
@@ -78,7 +64,7 @@ fn bound_item(it: WorkItem) -> u32 {
         if eye >= frame.eye_splits || depth >= MAX_SPLIT_DEPTH {
             return BOUND_EYE_DROP;
         }
-        return split_direction(polygon_lengths3(c)) | BOUND_EYE_SPLIT;
+        return split_direction(polygon_lengths(c, false)) | BOUND_EYE_SPLIT;
     }
     var r: array<vec3<f32>, 16>;
     var lo = vec2<f32>(3.0e38);
@@ -94,7 +80,7 @@ fn bound_item(it: WorkItem) -> u32 {
         return BOUND_CULL;
     }
     let mp = sqrt(max(materials[patches[it.patch_index].attributes].color.w, 1e-4));
-    let l = polygon_lengths2(r);
+    let l = polygon_lengths(r, true);
     var size: f32;
     if frame.bound_formula == BOUND_FORMULA_BBOX {
         let e = hi - lo;

@@ -9,8 +9,11 @@
 //! - [`camera`]: camera space to raster space.
 //! - [`raster`]: a dense-tessellation coverage/depth renderer for a scene.
 //! - [`metrics`]: mask and image comparison numbers.
+//! - [`subdiv`]: Catmull-Clark subdivision surfaces (refinement, limit
+//!   evaluation, dense tessellation).
 
 pub mod bezier;
 pub mod camera;
 pub mod metrics;
 pub mod raster;
+pub mod subdiv;

@@ -28,7 +28,7 @@ mod triangle;
 
 use super::bezier::{bernstein, Patch};
 use super::camera::Projector;
-use crate::scene::Scene;
+use crate::scene::{Camera, Scene};
 use glam::{DVec2, DVec3};
 use triangle::{Buffers, Vertex};
 
@@ -116,6 +116,64 @@ pub fn render_coverage(scene: &Scene, options: &RasterOptions) -> Coverage {
     };
     for patch in &scene.patches {
         target.patch(Patch::from_f32(&patch.points), options);
+    }
+    Coverage {
+        width,
+        height,
+        mask: target.buffers.mask,
+        depth: target.buffers.depth,
+        triangles: target.triangles,
+        near_clipped: target.near_clipped,
+    }
+}
+
+/// Renders the coverage (and optionally depth) of camera-space triangles
+/// (e.g. a [`super::subdiv::Tessellation`]) with the same sampling rules as
+/// [`render_coverage`]: pixel centres, both sides, triangles with a vertex
+/// at or in front of the near plane dropped whole.
+pub fn render_triangles(
+    camera: &Camera,
+    points: &[DVec3],
+    triangles: &[[u32; 3]],
+    depth: bool,
+) -> Coverage {
+    let [width, height] = camera.resolution;
+    let pixels = width as usize * height as usize;
+    let projector = Projector::new(camera);
+    let near = if projector.is_perspective() {
+        projector.near().max(0.0)
+    } else {
+        projector.near()
+    };
+    let mut target = Target {
+        projector,
+        near,
+        buffers: Buffers {
+            width,
+            height,
+            mask: vec![false; pixels],
+            depth: depth.then(|| vec![f64::INFINITY; pixels]),
+            perspective: projector.is_perspective(),
+            far: projector.far(),
+        },
+        triangles: 0,
+        near_clipped: 0,
+        grid: Vec::new(),
+    };
+    let vertices: Vec<Vertex> = points
+        .iter()
+        .map(|&p| {
+            let raster = projector.raster(p);
+            Vertex {
+                raster: raster.unwrap_or(DVec2::ZERO),
+                z: p.z,
+                visible: raster.is_some() && p.z > near && p.is_finite(),
+            }
+        })
+        .collect();
+    for tri in triangles {
+        let [a, b, c] = tri.map(|i| vertices[i as usize]);
+        target.triangle(&a, &b, &c);
     }
     Coverage {
         width,

@@ -117,20 +117,6 @@ impl GpuContext {
 
     /// Copies `buffer` (MAP_READ) back to the host.
     pub fn read_buffer(&self, buffer: &wgpu::Buffer) -> Result<Vec<u8>, RenderError> {
-        let slice = buffer.slice(..);
-        let (tx, rx) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |r| {
-            let _ = tx.send(r);
-        });
-        self.wait()?;
-        rx.recv()
-            .map_err(|_| RenderError::Device("buffer map callback dropped".into()))?
-            .map_err(|e| RenderError::Device(format!("buffer map failed: {e}")))?;
-        let data = slice
-            .get_mapped_range()
-            .map_err(|e| RenderError::Device(format!("buffer map failed: {e}")))?
-            .to_vec();
-        buffer.unmap();
-        Ok(data)
+        self.read_buffer_as::<u8>(buffer)
     }
 }

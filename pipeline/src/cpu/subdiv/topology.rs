@@ -47,18 +47,10 @@ pub enum TopologyError {
         position: usize,
     },
     /// The edge `a`–`b` is used by more than two faces.
-    NonManifoldEdge {
-        a: u32,
-        b: u32,
-        faces: Vec<usize>,
-    },
+    NonManifoldEdge { a: u32, b: u32, faces: Vec<usize> },
     /// Two faces run along the edge `a`→`b` in the same direction: their
     /// orientations disagree.
-    InconsistentOrientation {
-        a: u32,
-        b: u32,
-        faces: [usize; 2],
-    },
+    InconsistentOrientation { a: u32, b: u32, faces: [usize; 2] },
     /// The faces around `vertex` do not form one fan (a "bowtie" vertex).
     NonManifoldVertex { vertex: u32 },
     /// The face-vertex counts add up to `expected`, but `found` indices are given.
@@ -222,45 +214,47 @@ impl Topology {
             }
         }
         let dest = |h: &[HalfEdge], i: usize| h[h[i].next as usize].origin;
-        // Undirected edge → the face half-edges along it.
-        let mut by_edge: HashMap<(u32, u32), Vec<u32>> = HashMap::with_capacity(corners);
+        // Undirected edge → its index; edges are numbered in the order of
+        // their first half-edge.
+        let mut by_edge: HashMap<(u32, u32), u32> = HashMap::with_capacity(corners);
+        let mut edge_half: Vec<u32> = Vec::with_capacity(corners / 2 + 4);
         for i in 0..corners {
             let (a, b) = (half_edges[i].origin, dest(&half_edges, i));
-            by_edge.entry((a.min(b), a.max(b))).or_default().push(i as u32);
-        }
-        // Deterministic order of edges: by their first half-edge.
-        let mut edges: Vec<Vec<u32>> = by_edge.into_values().collect();
-        edges.sort_unstable_by_key(|hs| hs[0]);
-        let mut edge_half = Vec::with_capacity(edges.len());
-        for (e, hs) in edges.iter().enumerate() {
-            let (a, b) = (
-                half_edges[hs[0] as usize].origin,
-                dest(&half_edges, hs[0] as usize),
-            );
-            if hs.len() > 2 {
-                let mut faces: Vec<usize> = hs.iter().map(|&h| face_of[h as usize] as usize).collect();
-                faces.sort_unstable();
-                return Err(TopologyError::NonManifoldEdge {
-                    a: a.min(b),
-                    b: a.max(b),
-                    faces,
-                });
-            }
-            if hs.len() == 2 {
-                let (h0, h1) = (hs[0] as usize, hs[1] as usize);
-                if half_edges[h0].origin == half_edges[h1].origin {
-                    return Err(TopologyError::InconsistentOrientation {
-                        a,
-                        b,
-                        faces: [face_of[h0] as usize, face_of[h1] as usize],
-                    });
+            let key = (a.min(b), a.max(b));
+            match by_edge.get(&key) {
+                None => {
+                    by_edge.insert(key, edge_half.len() as u32);
+                    half_edges[i].edge = edge_half.len() as u32;
+                    edge_half.push(i as u32);
                 }
-                half_edges[h0].twin = h1 as u32;
-                half_edges[h1].twin = h0 as u32;
-                half_edges[h1].edge = e as u32;
+                Some(&e) => {
+                    let h0 = edge_half[e as usize] as usize;
+                    if half_edges[h0].twin != NONE {
+                        let faces: Vec<usize> = (0..corners)
+                            .filter(|&j| {
+                                let (c, d) = (half_edges[j].origin, dest(&half_edges, j));
+                                (c.min(d), c.max(d)) == key
+                            })
+                            .map(|j| face_of[j] as usize)
+                            .collect();
+                        return Err(TopologyError::NonManifoldEdge {
+                            a: key.0,
+                            b: key.1,
+                            faces,
+                        });
+                    }
+                    if half_edges[h0].origin == a {
+                        return Err(TopologyError::InconsistentOrientation {
+                            a,
+                            b,
+                            faces: [face_of[h0] as usize, face_of[i] as usize],
+                        });
+                    }
+                    half_edges[h0].twin = i as u32;
+                    half_edges[i].twin = h0 as u32;
+                    half_edges[i].edge = e;
+                }
             }
-            half_edges[hs[0] as usize].edge = e as u32;
-            edge_half.push(hs[0]);
         }
         // Boundary half-edges opposite the unmatched face half-edges.
         let mut boundary_out: HashMap<u32, u32> = HashMap::new();
@@ -334,7 +328,10 @@ impl Topology {
 
     /// Face-vertices (corners of all faces): the face half-edges.
     pub fn corner_count(&self) -> usize {
-        *self.face_start.last().expect("face_start has faces + 1 entries") as usize
+        *self
+            .face_start
+            .last()
+            .expect("face_start has faces + 1 entries") as usize
     }
 
     /// Corners of face `f`.
