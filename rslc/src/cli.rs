@@ -1,0 +1,157 @@
+//! Command-line handling for the `rslc` binary, kept in the library so it
+//! can be tested without spawning processes.
+//!
+//! `rslc [-I dir]... [-D name[=value]]... [-o out.bundle] [--dump-ast] file.sl...`
+//!
+//! Exit status: 0 when every file compiled (warnings allowed), 1 when any
+//! diagnostic is an error, 2 for usage errors.
+
+use crate::diag::Diagnostics;
+use crate::frontend::parse_file;
+use crate::pp::{FsLoader, PpOptions};
+use crate::source::SourceMap;
+use std::path::PathBuf;
+
+pub const USAGE: &str =
+    "usage: rslc [-I dir]... [-D name[=value]]... [-o out.bundle] [--dump-ast] file.sl...";
+
+#[derive(Debug, Default, PartialEq)]
+pub struct Args {
+    pub pp: PpOptions,
+    pub output: Option<PathBuf>,
+    pub dump_ast: bool,
+    pub files: Vec<String>,
+}
+
+/// Parses arguments (without the program name). Accepts both `-Idir` and
+/// `-I dir`, like C compilers.
+pub fn parse_args(args: &[String]) -> Result<Args, String> {
+    let mut out = Args::default();
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        let mut value = |flag: &str, rest: &str| -> Result<String, String> {
+            if !rest.is_empty() {
+                return Ok(rest.to_string());
+            }
+            it.next()
+                .cloned()
+                .ok_or_else(|| format!("missing argument after '{flag}'"))
+        };
+        if let Some(rest) = a.strip_prefix("-I") {
+            out.pp.include_dirs.push(PathBuf::from(value("-I", rest)?));
+        } else if let Some(rest) = a.strip_prefix("-D") {
+            let def = value("-D", rest)?;
+            let (name, val) = match def.split_once('=') {
+                Some((n, v)) => (n.to_string(), Some(v.to_string())),
+                None => (def.clone(), None),
+            };
+            let valid = name
+                .chars()
+                .next()
+                .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+                && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+            if !valid {
+                return Err(format!("invalid macro name '{name}' in -D"));
+            }
+            out.pp.defines.push((name, val));
+        } else if let Some(rest) = a.strip_prefix("-o") {
+            out.output = Some(PathBuf::from(value("-o", rest)?));
+        } else if a == "--dump-ast" {
+            out.dump_ast = true;
+        } else if a.starts_with('-') && a != "-" {
+            return Err(format!("unknown option '{a}'"));
+        } else {
+            out.files.push(a.clone());
+        }
+    }
+    if out.files.is_empty() {
+        return Err("no input files".into());
+    }
+    Ok(out)
+}
+
+/// Runs the compiler; returns (exit status, stdout text, stderr text).
+pub fn run(args: &[String]) -> (i32, String, String) {
+    let args = match parse_args(args) {
+        Ok(a) => a,
+        Err(e) => return (2, String::new(), format!("rslc: error: {e}\n{USAGE}\n")),
+    };
+    let mut stdout = String::new();
+    let mut stderr = String::new();
+    let mut failed = false;
+    for file in &args.files {
+        // Each file is its own compilation (and namespace).
+        let mut sources = SourceMap::new();
+        let mut diags = Diagnostics::new();
+        if let Some(parsed) = parse_file(file, &args.pp, &FsLoader, &mut sources, &mut diags) {
+            crate::sema::check(&parsed.unit, &mut diags);
+            if args.dump_ast {
+                stdout.push_str(&crate::ast_dump::dump(&parsed.unit, &sources, parsed.file));
+            }
+        }
+        failed |= diags.has_errors();
+        stderr.push_str(&diags.render(&sources));
+    }
+    if args.output.is_some() && !failed {
+        // Honest failure until the back end lands: never claim success
+        // without writing the bundle that was asked for.
+        stderr.push_str("rslc: error: bundle output (-o) is not implemented yet\n");
+        failed = true;
+    }
+    (i32::from(failed), stdout, stderr)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn strings(v: &[&str]) -> Vec<String> {
+        v.iter().map(|s| s.to_string()).collect()
+    }
+
+    #[test]
+    fn parses_flags_both_ways() {
+        let a = parse_args(&strings(&[
+            "-Iinc", "-I", "lib", "-DA", "-D", "B=2", "-o", "x.bundle", "a.sl", "b.sl",
+        ]))
+        .unwrap();
+        assert_eq!(
+            a.pp.include_dirs,
+            vec![PathBuf::from("inc"), PathBuf::from("lib")]
+        );
+        assert_eq!(
+            a.pp.defines,
+            vec![("A".into(), None), ("B".into(), Some("2".into()))]
+        );
+        assert_eq!(a.output, Some(PathBuf::from("x.bundle")));
+        assert_eq!(a.files, vec!["a.sl".to_string(), "b.sl".to_string()]);
+    }
+
+    #[test]
+    fn usage_errors() {
+        assert_eq!(parse_args(&[]), Err("no input files".into()));
+        assert_eq!(
+            parse_args(&strings(&["-I"])),
+            Err("missing argument after '-I'".into())
+        );
+        assert_eq!(
+            parse_args(&strings(&["--frob", "a.sl"])),
+            Err("unknown option '--frob'".into())
+        );
+        assert_eq!(
+            parse_args(&strings(&["-D1x", "a.sl"])),
+            Err("invalid macro name '1x' in -D".into())
+        );
+        assert_eq!(run(&[]).0, 2);
+    }
+
+    #[test]
+    fn missing_file_is_an_error() {
+        let (code, _, err) = run(&strings(&["does/not/exist.sl"]));
+        assert_eq!(code, 1);
+        assert!(
+            err.starts_with("does/not/exist.sl:1:1: error: cannot read 'does/not/exist.sl'"),
+            "{err}"
+        );
+    }
+}

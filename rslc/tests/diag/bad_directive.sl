@@ -1,0 +1,2 @@
+#frobnicate now
+surface s() { Ci = 1; }

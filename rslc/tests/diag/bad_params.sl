@@ -1,0 +1,4 @@
+surface s(float Kd = 1; color = 2; output)
+{
+    Ci = Kd;
+}

@@ -1,0 +1,2 @@
+surfac s() { Ci = 1; }
+surface t() { Ci = 1; }

@@ -1,0 +1,3 @@
+surface s() { Ci = 1; }
+#endif
+#elif 1

@@ -1,0 +1,2 @@
+#include "include/broken.h"
+surface s() { Ci = helper(1); }

@@ -1,0 +1,5 @@
+#if 1 / 0
+#endif
+#if 1 % (2 - 2)
+#endif
+surface s() { Ci = 1; }

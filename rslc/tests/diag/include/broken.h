@@ -1,0 +1,5 @@
+/* Included by error_in_include.sl: a function with a syntax error. */
+float helper(float x)
+{
+    return x +;
+}

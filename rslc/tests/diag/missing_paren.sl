@@ -1,0 +1,7 @@
+surface s()
+{
+    if (Ci > 0 {
+        Ci = 0;
+    }
+    Oi = 1;
+}

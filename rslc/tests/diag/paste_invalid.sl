@@ -1,0 +1,2 @@
+#define GLUE(a, b) a ## b
+surface s() { float x = GLUE(1, +); }

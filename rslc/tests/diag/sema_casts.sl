@@ -1,0 +1,7 @@
+surface s()
+{
+    point p = point Cs;
+    float f = float "world" 1;
+    color c = color "rgb" P;
+    Ci = c * f + p;
+}

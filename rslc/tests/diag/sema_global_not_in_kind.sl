@@ -1,0 +1,11 @@
+light l()
+{
+    Cl = Ci;
+    Ol = Os;
+}
+
+displacement d()
+{
+    P += N * s;
+    Ci = 0;
+}

@@ -1,0 +1,4 @@
+surface s(float Kd; color c = "red";)
+{
+    Ci = Kd * c;
+}

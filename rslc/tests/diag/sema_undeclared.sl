@@ -1,0 +1,5 @@
+surface s()
+{
+    Ci = Cs * Kd;
+    Oi = undefined_fn(1);
+}

@@ -1,0 +1,6 @@
+surface s()
+{
+    void nothing;
+    float y[];
+    Ci = 0;
+}

@@ -1,0 +1,3 @@
+float x = 1;
+surface s() { Ci = 1; }
+} stray

@@ -1,0 +1,4 @@
+surface s()
+{
+    if (1) {
+        Ci = 1;

@@ -1,0 +1,5 @@
+surface s()
+{
+    Ci = 1; /* this comment
+    never ends
+}

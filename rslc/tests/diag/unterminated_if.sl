@@ -1,0 +1,2 @@
+#ifdef FOO
+surface s() { Ci = 1; }

@@ -1,0 +1,2 @@
+#define F(x) x
+surface s() { Ci = F(1; }

@@ -1,0 +1,4 @@
+surface s(string name = "open;)
+{
+    Ci = 1;
+}

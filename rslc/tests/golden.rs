@@ -1,0 +1,80 @@
+//! Golden tests: every `tests/in/*.sl` and every standard library shader
+//! (`shaderlibs/rsl/*.sl`) must parse and type-check without diagnostics;
+//! the AST dump is written to `tests/out/`. Every `tests/diag/*.sl` must produce
+//! diagnostics, rendered to the `.err` file beside it.
+
+mod common;
+
+use common::{front, golden, sl_files};
+use rslc::ast_dump::dump;
+use std::path::Path;
+
+fn ast_goldens(dir: &str, prefix: &str) -> usize {
+    let mut mismatches = Vec::new();
+    let mut errors = Vec::new();
+    let files = sl_files(dir);
+    for path in &files {
+        let (sources, parsed, mut diags) = front(path, &["tests/in/include"]);
+        rslc::sema::check(&parsed.unit, &mut diags);
+        if !diags.is_empty() {
+            errors.push(diags.render(&sources));
+        }
+        let stem = path.file_stem().unwrap_or_default().to_string_lossy();
+        let out = Path::new("tests/out").join(format!("{prefix}{stem}.ast"));
+        golden(
+            &out,
+            &dump(&parsed.unit, &sources, parsed.file),
+            &mut mismatches,
+        );
+    }
+    assert!(
+        errors.is_empty(),
+        "inputs with diagnostics:\n{}",
+        errors.join("\n")
+    );
+    assert!(
+        mismatches.is_empty(),
+        "golden outputs changed (re-run locally and commit): {mismatches:?}"
+    );
+    files.len()
+}
+
+#[test]
+fn parse_inputs() {
+    assert!(ast_goldens("tests/in", "") > 0);
+}
+
+#[test]
+fn parse_standard_library() {
+    // RISpec Appendix A: all twelve standard shaders.
+    assert_eq!(ast_goldens("../shaderlibs/rsl", "stdlib-"), 12);
+}
+
+#[test]
+fn diagnostics() {
+    let mut mismatches = Vec::new();
+    let mut silent = Vec::new();
+    let files = sl_files("tests/diag");
+    for path in &files {
+        let (sources, parsed, mut diags) = front(path, &["tests/diag/include"]);
+        // The checker runs even after syntax errors (error nodes are
+        // poison), as the CLI does, so its recovery is tested too.
+        rslc::sema::check(&parsed.unit, &mut diags);
+        if diags.is_empty() {
+            silent.push(path.display().to_string());
+        }
+        golden(
+            &path.with_extension("err"),
+            &diags.render(&sources),
+            &mut mismatches,
+        );
+    }
+    assert!(
+        silent.is_empty(),
+        "diagnostic tests that produced no diagnostics: {silent:?}"
+    );
+    assert!(
+        mismatches.is_empty(),
+        "golden outputs changed (re-run locally and commit): {mismatches:?}"
+    );
+}
