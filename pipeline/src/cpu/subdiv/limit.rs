@@ -128,7 +128,6 @@ fn stable_limit(mesh: &Mesh, v: u32, ring: &Ring, face: Option<u32>) -> LimitPoi
         }
         Rule::Corner => {
             let v_pos = p(v);
-            let nf = ring.faces.len();
             let own = || {
                 (
                     p(t.dest(ring.out[j])) - v_pos,
@@ -142,8 +141,7 @@ fn stable_limit(mesh: &Mesh, v: u32, ring: &Ring, face: Option<u32>) -> LimitPoi
                     p(t.dest(ring.out[i0 % ring.out.len()])) - v_pos,
                     p(t.dest(ring.out[i1 % ring.out.len()])) - v_pos,
                 );
-                if a.cross(b).length() > 1e-9 * a.length() * b.length() && (i1 + nf - i0) % nf < nf
-                {
+                if a.cross(b).length() > 1e-9 * a.length() * b.length() {
                     (du, dv) = (a, b);
                 }
             }
@@ -190,7 +188,12 @@ fn side(ring: &Ring, sharp_at: &[usize], j: usize) -> (usize, usize) {
         .filter(|&i| i > j)
         .min()
         .unwrap_or_else(|| sharp_at.iter().min().expect("sharp edges") + nf);
-    (i0, i1)
+    // Face j before the first sharp edge: the side wraps round.
+    if i1 <= i0 {
+        (i0, i1 + nf)
+    } else {
+        (i0, i1)
+    }
 }
 
 /// Halstead et al.'s limit position and tangents, ring order starting at

@@ -308,9 +308,9 @@ impl Mesh {
             hole[f as usize] = true;
         }
         let mut no_limit = vec![false; faces];
-        for e in 0..topology.edge_count() {
+        for (e, s) in edge_sharpness.iter_mut().enumerate() {
             if topology.is_boundary_edge(e) {
-                edge_sharpness[e] = f64::INFINITY;
+                *s = f64::INFINITY;
             }
         }
         for v in 0..nv as u32 {

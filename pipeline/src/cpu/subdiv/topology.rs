@@ -308,9 +308,9 @@ impl Topology {
         };
         // Every face half-edge leaving a vertex must be reached by one walk
         // around it, or its faces form several fans.
-        for v in 0..vertex_count {
+        for (v, &count) in out_count.iter().enumerate() {
             if topology.vertex_out[v] != NONE
-                && topology.ring(v as u32).faces.len() != out_count[v] as usize
+                && topology.ring(v as u32).faces.len() != count as usize
             {
                 return Err(TopologyError::NonManifoldVertex { vertex: v as u32 });
             }
