@@ -16,6 +16,7 @@ pub use settings::*;
 pub use subdiv_mesh::*;
 pub mod gpu;
 pub mod stats;
+pub mod subdiv_bezier;
 
 pub use gpu::{Frame, GridPoint, PreparedScene, RenderError, Renderer};
 pub use stats::RenderStats;

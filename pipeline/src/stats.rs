@@ -9,6 +9,9 @@ pub const HISTOGRAM_BUCKETS: [&str; 4] = ["0", "1", "2-3", "4+"];
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct RenderStats {
     pub input_patches: u64,
+    /// Of the input patches, those made from subdivision meshes: exact
+    /// B-spline patches and limit-point bilinear approximations.
+    pub subdivision_patches: [u64; 2],
     /// Bound-stage visits (each input patch and each split child once).
     pub bounds: u64,
     pub splits: u64,
@@ -81,6 +84,11 @@ impl fmt::Display for RenderStats {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         writeln!(f, "adapter              {}", self.adapter)?;
         writeln!(f, "input patches        {}", self.input_patches)?;
+        writeln!(
+            f,
+            "  from subdivision   {} exact, {} approximated",
+            self.subdivision_patches[0], self.subdivision_patches[1]
+        )?;
         writeln!(f, "bounds               {}", self.bounds)?;
         writeln!(f, "splits               {}", self.splits)?;
         writeln!(f, "culled               {}", self.culled)?;

@@ -65,6 +65,7 @@ impl std::error::Error for RenderError {}
 pub struct PreparedScene {
     buffers: SceneBuffers,
     camera: Camera,
+    subdivision_patches: [u64; 2],
 }
 
 /// Overflow re-runs after which a frame gives up.
@@ -135,6 +136,7 @@ impl Renderer {
         Ok(PreparedScene {
             buffers: SceneBuffers::new(&self.ctx, &data),
             camera: scene.camera.clone(),
+            subdivision_patches: data.subdivision_patches,
         })
     }
 
@@ -261,6 +263,7 @@ impl Renderer {
             let [w, h] = scene.camera.resolution;
             let mut stats = stats_from(&result.control, n, capacity);
             stats.slices = result.slices;
+            stats.subdivision_patches = scene.subdivision_patches;
             stats.overflow_reruns = reruns;
             stats.stage_wall_ms = stage_wall_ms;
             stats.composite_wall_ms = composite_wall_ms;

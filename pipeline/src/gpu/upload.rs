@@ -14,6 +14,9 @@ pub const MAX_LIGHTS_PER_PRIMITIVE: usize = 256;
 const MAX_FILTER_SAMPLES: f32 = 200.0;
 
 pub struct SceneData {
+    /// Of the patches, how many came from subdivision meshes exactly
+    /// (regular B-spline faces) and approximately (limit-point bilinear).
+    pub subdivision_patches: [u64; 2],
     pub patches: Vec<GpuPatch>,
     pub materials: Vec<GpuMaterial>,
     pub lights: Vec<GpuLight>,
@@ -28,8 +31,18 @@ fn finite(values: &[f32]) -> bool {
 
 pub fn scene_data(scene: &Scene) -> Result<SceneData, RenderError> {
     let bad = |m: String| Err(RenderError::Scene(m));
-    let mut patches = Vec::with_capacity(scene.patches.len());
-    for (i, p) in scene.patches.iter().enumerate() {
+    // Subdivision meshes join as Bezier patches (CPU refinement for now).
+    let mut all_patches = scene.patches.clone();
+    let mut subdivision_patches = [0u64; 2];
+    for (i, m) in scene.subdivision_meshes.iter().enumerate() {
+        let converted = subdivision_patches_of(m, crate::subdiv_bezier::DEFAULT_FACE_BUDGET)
+            .map_err(|e| RenderError::Scene(format!("subdivision mesh {i}: {e}")))?;
+        subdivision_patches[0] += converted.regular as u64;
+        subdivision_patches[1] += converted.approximated as u64;
+        all_patches.extend(converted.patches);
+    }
+    let mut patches = Vec::with_capacity(all_patches.len());
+    for (i, p) in all_patches.iter().enumerate() {
         if p.attributes as usize >= scene.attributes.len() {
             return bad(format!(
                 "patch {i} names attributes {} of {}",
@@ -105,7 +118,7 @@ pub fn scene_data(scene: &Scene) -> Result<SceneData, RenderError> {
         light_indices.extend_from_slice(&a.lights);
     }
     let lights = scene.lights.iter().map(gpu_light).collect();
-    let initial_items = (0..scene.patches.len() as u32)
+    let initial_items = (0..all_patches.len() as u32)
         .map(|i| WorkItem {
             patch_index: i,
             info: 0,
@@ -123,6 +136,7 @@ pub fn scene_data(scene: &Scene) -> Result<SceneData, RenderError> {
         light_indices.push(0);
     }
     let mut data = SceneData {
+        subdivision_patches,
         patches,
         materials,
         lights,
@@ -138,6 +152,7 @@ pub fn scene_data(scene: &Scene) -> Result<SceneData, RenderError> {
     Ok(data)
 }
 
+use crate::subdiv_bezier::subdivision_patches as subdivision_patches_of;
 use bytemuck::Zeroable;
 
 fn gpu_light(l: &Light) -> GpuLight {
