@@ -30,6 +30,9 @@ pub enum Command {
     /// Read a RIB file and build its scene without rendering; prints a
     /// summary and the warnings.
     Check(CheckArgs),
+    /// Open a window that renders the scene continuously, with camera
+    /// controls and hot reload of the RIB.
+    View(crate::view::ViewArgs),
 }
 
 #[derive(Args, Debug)]
@@ -59,12 +62,21 @@ pub struct RenderArgs {
     /// Print the render statistics.
     #[arg(long)]
     pub stats: bool,
-    /// Micropolygon enlargement factor that closes cracks.
-    #[arg(long, value_name = "F", default_value_t = RenderSettings::default().hole_factor)]
-    pub hole_factor: f32,
-    /// The split/dice test: the raster bounding box or the edge lengths.
-    #[arg(long, value_enum, default_value_t = BoundArg::Edge)]
-    pub bound: BoundArg,
+    /// Micropolygon enlargement factor that closes cracks [default: 0.1,
+    /// or the --quality preset's].
+    #[arg(long, value_name = "F")]
+    pub hole_factor: Option<f32>,
+    /// The split/dice test: the raster bounding box or the edge lengths
+    /// [default: edge, or the --quality preset's].
+    #[arg(long, value_enum)]
+    pub bound: Option<BoundArg>,
+    /// A speed/accuracy preset chosen from the measured Pareto front
+    /// (docs/tradeoff.md). It replaces every ShadingRate of the RIB and its
+    /// PixelSamples, and sets the hole factor and bound formula; --samples,
+    /// --hole-factor and --bound still override it. Without it the RIB's
+    /// ShadingRate and PixelSamples are used.
+    #[arg(long, value_enum, value_name = "PRESET")]
+    pub quality: Option<Quality>,
     /// Write 32-bit float samples (TIFF only).
     #[arg(long)]
     pub float: bool,
@@ -104,6 +116,65 @@ pub enum ExecArg {
     Multipass,
 }
 
+/// `--quality`: each preset is a point on the time-error Pareto front that
+/// `cargo run --release -p reyes --bin tradeoff` measures (docs/tradeoff.md).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Quality {
+    /// ShadingRate 8, 1 sample per pixel, hole factor 0.2: previews.
+    Draft,
+    /// ShadingRate 1, 16 samples per pixel, hole factor 0.1.
+    Default,
+    /// ShadingRate 0.5, 64 samples per pixel, hole factor 0.1: final frames.
+    Final,
+}
+
+/// What a [`Quality`] preset sets.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct QualityPreset {
+    /// Replaces every `ShadingRate`.
+    pub shading_rate: f32,
+    /// Samples per pixel (as `--samples`).
+    pub samples: u32,
+    pub hole_factor: f32,
+    pub bound: BoundFormula,
+}
+
+impl Quality {
+    pub fn preset(self) -> QualityPreset {
+        let (shading_rate, samples, hole_factor) = match self {
+            Quality::Draft => (8.0, 1, 0.2),
+            Quality::Default => (1.0, 16, 0.1),
+            Quality::Final => (0.5, 64, 0.1),
+        };
+        QualityPreset {
+            shading_rate,
+            samples,
+            hole_factor,
+            bound: BoundFormula::EdgeLength,
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Quality::Draft => "draft",
+            Quality::Default => "default",
+            Quality::Final => "final",
+        }
+    }
+
+    /// The preset as the trade-off study's knobs (megakernel, three dice sizes).
+    pub fn knobs(self) -> crate::tradeoff::study::Knobs {
+        let p = self.preset();
+        crate::tradeoff::study::Knobs {
+            shading_rate: p.shading_rate,
+            samples: p.samples,
+            hole_factor: p.hole_factor,
+            bound: p.bound,
+            ..crate::tradeoff::study::Knobs::BASELINE
+        }
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum BoundArg {
     /// Raster bounding box of the control points (the thesis's).
@@ -126,13 +197,21 @@ pub fn pixel_samples_for(n: u32) -> [u32; 2] {
 
 impl RenderArgs {
     pub fn overrides(&self) -> Overrides {
+        let samples = self.samples.or(self.quality.map(|q| q.preset().samples));
         Overrides {
             resolution: self.res.as_ref().map(|r| [r[0], r[1]]),
-            pixel_samples: self.samples.map(pixel_samples_for),
+            pixel_samples: samples.map(pixel_samples_for),
         }
     }
 
+    /// The ShadingRate that replaces the RIB's (from `--quality`).
+    pub fn shading_rate(&self) -> Option<f32> {
+        self.quality.map(|q| q.preset().shading_rate)
+    }
+
     pub fn settings(&self) -> RenderSettings {
+        let preset = self.quality.map(Quality::preset);
+        let defaults = RenderSettings::default();
         RenderSettings {
             aov: self.aov.aov(),
             exec: match self.exec {
@@ -140,11 +219,15 @@ impl RenderArgs {
                 ExecArg::Multipass => Exec::Multipass,
             },
             bound: match self.bound {
-                BoundArg::Bbox => BoundFormula::BoundingBox,
-                BoundArg::Edge => BoundFormula::EdgeLength,
+                Some(BoundArg::Bbox) => BoundFormula::BoundingBox,
+                Some(BoundArg::Edge) => BoundFormula::EdgeLength,
+                None => preset.map_or(defaults.bound, |p| p.bound),
             },
-            hole_factor: self.hole_factor,
-            ..RenderSettings::default()
+            hole_factor: self
+                .hole_factor
+                .or(preset.map(|p| p.hole_factor))
+                .unwrap_or(defaults.hole_factor),
+            ..defaults
         }
     }
 }
@@ -227,10 +310,15 @@ fn render_error(e: &RenderError) -> ExitCode {
 }
 
 pub fn render(args: &RenderArgs) -> ExitCode {
-    let job = match load(&args.scene, &args.overrides()) {
+    let mut job = match load(&args.scene, &args.overrides()) {
         Ok(job) => job,
         Err(code) => return code,
     };
+    if let Some(rate) = args.shading_rate() {
+        for a in &mut job.scene.attributes {
+            a.shading_rate = rate;
+        }
+    }
     let out = output_path(args.output.as_deref(), &job, &args.scene);
     if let Err(e) = check_output(&out, args.float) {
         eprintln!("reyes: {e}");
@@ -282,6 +370,7 @@ pub fn run(cli: &Cli) -> ExitCode {
     match &cli.command {
         Command::Render(args) => render(args),
         Command::Check(args) => check(args),
+        Command::View(args) => crate::view::run(args),
     }
 }
 
@@ -340,6 +429,58 @@ mod tests {
         assert!(args.stats && !args.float);
         assert!(Cli::try_parse_from(["reyes", "render", "a.rib", "--res", "0", "5"]).is_err());
         assert!(Cli::try_parse_from(["reyes", "render", "a.rib", "--exec", "fast"]).is_err());
+    }
+
+    #[test]
+    fn quality_presets_map_and_yield_to_flags() {
+        let parse = |extra: &[&str]| {
+            let mut argv = vec!["reyes", "render", "a.rib"];
+            argv.extend_from_slice(extra);
+            let Command::Render(args) = Cli::try_parse_from(argv).unwrap().command else {
+                panic!("not render")
+            };
+            args
+        };
+        // No preset: the RIB's ShadingRate and PixelSamples, default knobs.
+        let plain = parse(&[]);
+        assert_eq!(plain.shading_rate(), None);
+        assert_eq!(plain.overrides().pixel_samples, None);
+        assert_eq!(plain.settings(), RenderSettings::default());
+        for (name, q) in [
+            ("draft", Quality::Draft),
+            ("default", Quality::Default),
+            ("final", Quality::Final),
+        ] {
+            let args = parse(&["--quality", name]);
+            let p = q.preset();
+            assert_eq!(q.name(), name);
+            assert_eq!(args.shading_rate(), Some(p.shading_rate));
+            assert_eq!(
+                args.overrides().pixel_samples,
+                Some(pixel_samples_for(p.samples))
+            );
+            let s = args.settings();
+            assert_eq!((s.hole_factor, s.bound), (p.hole_factor, p.bound));
+            // Explicit flags win over the preset.
+            let args = parse(&[
+                "--quality",
+                name,
+                "--samples",
+                "2",
+                "--hole-factor",
+                "0.3",
+                "--bound",
+                "bbox",
+            ]);
+            assert_eq!(args.overrides().pixel_samples, Some([2, 1]));
+            let s = args.settings();
+            assert_eq!((s.hole_factor, s.bound), (0.3, BoundFormula::BoundingBox));
+        }
+        // Draft is cheaper than default, default than final.
+        let [d, m, f] = [Quality::Draft, Quality::Default, Quality::Final].map(Quality::preset);
+        assert!(d.shading_rate > m.shading_rate && m.shading_rate > f.shading_rate);
+        assert!(d.samples < m.samples && m.samples < f.samples);
+        assert!(Cli::try_parse_from(["reyes", "render", "a.rib", "--quality", "best"]).is_err());
     }
 
     #[test]

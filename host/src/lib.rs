@@ -7,3 +7,5 @@ pub mod diag;
 pub mod output;
 pub mod rib;
 pub mod scene_builder;
+pub mod tradeoff;
+pub mod view;

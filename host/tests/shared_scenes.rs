@@ -94,3 +94,63 @@ fn dragonhead_builds_1236_patches() {
     };
     assert_eq!(from, [-1000.0, 500.0, 1004.0]);
 }
+
+#[test]
+fn subdiv_scenes_build() {
+    use reyes_pipeline::{CreaseMethod, InterpolateBoundary, Interpolation};
+    let names = [
+        "chaikin0",
+        "cube",
+        "cube_corner0",
+        "cube_creases1",
+        "cubes_semisharp",
+        "edgecorner",
+        "fvar_bound0",
+        "helmet",
+        "hole_test1",
+        "pawn",
+        "pole8",
+        "single_crease",
+        "tent_creases0",
+        "torus",
+        "val2_interior",
+        "xord_interior",
+    ];
+    for name in names {
+        let Some((job, _)) = load(&format!("subdiv/{name}.rib")) else {
+            return;
+        };
+        assert_eq!(job.scene.subdivision_meshes.len(), 1, "{name}");
+        assert!(job.scene.patches.is_empty(), "{name}");
+        let m = &job.scene.subdivision_meshes[0];
+        match name {
+            "cube" => {
+                assert_eq!(
+                    (m.face_count(), m.positions.len(), m.face_vertex_count()),
+                    (6, 8, 24)
+                );
+                let st = m.st.as_ref().expect("st");
+                assert_eq!(
+                    (st.interpolation, st.values.len()),
+                    (Interpolation::FaceVarying, 24)
+                );
+                assert_eq!(m.tags.interpolate_boundary, InterpolateBoundary::None);
+                // In front of the camera, about 4.5 away.
+                assert!(m.positions.iter().all(|p| p[2] > 2.5 && p[2] < 6.5));
+            }
+            "chaikin0" => assert_eq!(m.tags.crease_method, CreaseMethod::Chaikin),
+            "hole_test1" => assert_eq!(m.tags.holes, vec![1]),
+            "edgecorner" => {
+                assert_eq!(m.tags.interpolate_boundary, InterpolateBoundary::EdgesOnly)
+            }
+            "cubes_semisharp" => {
+                assert_eq!(
+                    m.tags.interpolate_boundary,
+                    InterpolateBoundary::EdgesAndCorners
+                );
+                assert_eq!(m.tags.corners.len(), 2);
+            }
+            _ => {}
+        }
+    }
+}

@@ -36,6 +36,43 @@ fn polygon_lengths(r: array<vec3<f32>, 16>, planar: bool) -> vec2<f32> {
     return vec2<f32>(lu, lv);
 }
 
+// How much camera-space depth changes along u and along v.
+fn depth_ranges(c: array<vec3<f32>, 16>) -> vec2<f32> {
+    var du = 0.0;
+    var dv = 0.0;
+    for (var j = 0u; j < 4u; j++) {
+        du = max(du, abs(c[j * 4u + 3u].z - c[j * 4u].z));
+        dv = max(dv, abs(c[12u + j].z - c[j].z));
+    }
+    if du == 0.0 && dv == 0.0 {
+        return polygon_lengths(c, false);
+    }
+    return vec2<f32>(du, dv);
+}
+
+// Whether all control points (hence the patch) lie outside one side plane
+// of the perspective frustum, widened by the cull margin. The planes pass
+// through the eye, so this also culls pieces that reach behind it.
+fn outside_side_planes(c: array<vec3<f32>, 16>) -> bool {
+    let m = frame.cull_margin;
+    let res = vec2<f32>(frame.resolution);
+    // screen-space bounds of the widened raster window
+    let a = (vec2<f32>(-m) - frame.screen_offset) / frame.screen_scale;
+    let b = (res + m - frame.screen_offset) / frame.screen_scale;
+    let lo = min(a, b);
+    let hi = max(a, b);
+    var below = vec2<bool>(true);
+    var above = vec2<bool>(true);
+    for (var i = 0u; i < 16u; i++) {
+        let s = c[i].xy * frame.projection_scale;
+        let z = c[i].z;
+        // inside: lo * z <= s <= hi * z
+        below = below & (s < lo * z);
+        above = above & (s > hi * z);
+    }
+    return any(below) || any(above);
+}
+
 fn split_direction(l: vec2<f32>) -> u32 {
     if l.x >= l.y {
         return BOUND_SPLIT_U;
@@ -57,14 +94,18 @@ fn bound_item(it: WorkItem) -> u32 {
         return BOUND_CULL;
     }
     let depth = (it.info >> 8u) & 0xffu;
+    if frame.perspective != 0u && outside_side_planes(c) {
+        return BOUND_CULL;
+    }
     if frame.perspective != 0u && zmin < max(near, zmax * 1e-5) {
         // The patch reaches the eye plane: it cannot be projected. Split it
-        // in its longer camera-space direction a bounded number of times.
+        // where its depth changes most, so that the pieces in front of the
+        // near plane come apart from those behind, a bounded number of times.
         let eye = it.info & 0xffu;
         if eye >= frame.eye_splits || depth >= MAX_SPLIT_DEPTH {
             return BOUND_EYE_DROP;
         }
-        return split_direction(polygon_lengths(c, false)) | BOUND_EYE_SPLIT;
+        return split_direction(depth_ranges(c)) | BOUND_EYE_SPLIT;
     }
     var r: array<vec3<f32>, 16>;
     var lo = vec2<f32>(3.0e38);

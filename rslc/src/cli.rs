@@ -77,26 +77,27 @@ pub fn run(args: &[String]) -> (i32, String, String) {
         Err(e) => return (2, String::new(), format!("rslc: error: {e}\n{USAGE}\n")),
     };
     let mut stdout = String::new();
-    let mut stderr = String::new();
-    let mut failed = false;
-    for file in &args.files {
-        // Each file is its own compilation (and namespace).
-        let mut sources = SourceMap::new();
-        let mut diags = Diagnostics::new();
-        if let Some(parsed) = parse_file(file, &args.pp, &FsLoader, &mut sources, &mut diags) {
-            crate::sema::check(&parsed.unit, &mut diags);
-            if args.dump_ast {
+    if args.dump_ast {
+        for file in &args.files {
+            let mut sources = SourceMap::new();
+            let mut diags = Diagnostics::new();
+            if let Some(parsed) = parse_file(file, &args.pp, &FsLoader, &mut sources, &mut diags) {
                 stdout.push_str(&crate::ast_dump::dump(&parsed.unit, &sources, parsed.file));
             }
         }
-        failed |= diags.has_errors();
-        stderr.push_str(&diags.render(&sources));
     }
-    if args.output.is_some() && !failed {
-        // Honest failure until the back end lands: never claim success
-        // without writing the bundle that was asked for.
-        stderr.push_str("rslc: error: bundle output (-o) is not implemented yet\n");
-        failed = true;
+    // Each file is its own compilation (and namespace).
+    let compiled = crate::backend::bundle::compile(&args.files, &args.pp, &FsLoader);
+    let mut stderr = compiled.diagnostics;
+    let mut failed = compiled.failed;
+    if let (Some(dir), Some(bundle)) = (&args.output, &compiled.bundle) {
+        if let Err(e) = bundle.write(dir) {
+            stderr.push_str(&format!(
+                "rslc: error: cannot write bundle '{}': {e}\n",
+                dir.display()
+            ));
+            failed = true;
+        }
     }
     (i32::from(failed), stdout, stderr)
 }

@@ -13,12 +13,14 @@
 //!    uniform/varying inference, shader globals and their access rules.
 //!
 //! [`frontend`] chains 1-4, [`cli`] is the `rslc` command, [`ast_dump`]
-//! the text form used by the golden tests. The back end (WGSL lowering,
-//! bundles) is not written yet.
+//! the text form used by the golden tests. [`backend`] lowers checked
+//! shaders to WGSL (calling convention in `ABI.md`), validates it with naga
+//! and writes bundles.
 //!
 //! rslc knows nothing of wgpu; naga is only used to validate emitted WGSL.
 
 pub mod ast;
+pub mod backend;
 pub mod ast_dump;
 pub mod cli;
 pub mod diag;

@@ -2,11 +2,17 @@
 //! (`shaderlibs/rsl/*.sl`) must parse and type-check without diagnostics;
 //! the AST dump is written to `tests/out/`. Every `tests/diag/*.sl` must produce
 //! diagnostics, rendered to the `.err` file beside it.
+//!
+//! The back end's outputs are goldens too: per input file the WGSL of its
+//! shaders (`tests/out/<name>.wgsl`, validated by naga inside rslc) and its
+//! bundle manifest (`tests/out/<name>.json`).
 
 mod common;
 
 use common::{front, golden, sl_files};
 use rslc::ast_dump::dump;
+use rslc::backend::bundle::compile;
+use rslc::pp::{FsLoader, PpOptions};
 use std::path::Path;
 
 fn ast_goldens(dir: &str, prefix: &str) -> usize {
@@ -24,6 +30,28 @@ fn ast_goldens(dir: &str, prefix: &str) -> usize {
         golden(
             &out,
             &dump(&parsed.unit, &sources, parsed.file),
+            &mut mismatches,
+        );
+        let file = path.display().to_string();
+        let opts = PpOptions {
+            include_dirs: vec!["tests/in/include".into()],
+            defines: Vec::new(),
+        };
+        let compiled = compile(&[file], &opts, &FsLoader);
+        if !compiled.diagnostics.is_empty() {
+            errors.push(compiled.diagnostics.clone());
+        }
+        let Some(bundle) = compiled.bundle else { continue };
+        let wgsl: String = compiled
+            .shaders
+            .iter()
+            .map(|s| s.wgsl.as_str())
+            .collect::<Vec<_>>()
+            .join("\n");
+        golden(&out.with_extension("wgsl"), &wgsl, &mut mismatches);
+        golden(
+            &out.with_extension("json"),
+            &bundle.manifest.to_json(),
             &mut mismatches,
         );
     }
@@ -59,7 +87,12 @@ fn diagnostics() {
         let (sources, parsed, mut diags) = front(path, &["tests/diag/include"]);
         // The checker runs even after syntax errors (error nodes are
         // poison), as the CLI does, so its recovery is tested too.
-        rslc::sema::check(&parsed.unit, &mut diags);
+        let checked = rslc::sema::check(&parsed.unit, &mut diags);
+        // The back end's diagnostics (unsupported shader types, run-time
+        // string operations, ...) once the front end is satisfied.
+        if !diags.has_errors() {
+            rslc::backend::compile_unit(&parsed.unit, &checked, &mut diags);
+        }
         if diags.is_empty() {
             silent.push(path.display().to_string());
         }

@@ -9,4 +9,6 @@ pub mod trace;
 
 pub use params::{Class, Decl, DeclSource, Param, ParamList, Type, Values};
 pub use parser::parse;
-pub use target::{BasisArg, LightHandle, Orientation, PatchType, RiTarget, Wrap};
+pub use target::{
+    ArrayArg, BasisArg, LightHandle, Orientation, PatchType, RiTarget, SubdivArgs, Wrap,
+};

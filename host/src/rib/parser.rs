@@ -7,7 +7,9 @@
 
 use super::lexer::{Lexer, Token, TokenKind};
 use super::params::{self, Class, DeclSource, Declarations, Param, ParamList, Type, Values};
-use super::target::{BasisArg, LightHandle, Orientation, PatchType, RiTarget, Wrap};
+use super::target::{
+    ArrayArg, BasisArg, LightHandle, Orientation, PatchType, RiTarget, SubdivArgs, Wrap,
+};
 use crate::basis;
 use crate::diag::{Diagnostic, Location, RiResult};
 use std::collections::{HashSet, VecDeque};
@@ -311,8 +313,176 @@ impl<'a, T: RiTarget + ?Sized> Parser<'a, '_, T> {
                 self.target
                     .patch_mesh(&at, kind, nu, uwrap, nv, vwrap, &params)
             }
+            "SubdivisionMesh" => {
+                let scheme_at = self.peek_loc()?;
+                let scheme = self.string("a subdivision scheme name")?;
+                let nvertices = self.int_array("an array of face vertex counts (nvertices)")?;
+                let vertices = self.int_array("an array of vertex indices (vertices)")?;
+                let tags = self.string_array("an array of tag names")?;
+                let nargs = self.int_array("an array of tag argument counts (nargs)")?;
+                let intargs = self.int_array("an array of integer tag arguments")?;
+                let floatargs = self.float_array("an array of float tag arguments")?;
+                let stringargs = match self.peek(0)? {
+                    Some(Token {
+                        kind: TokenKind::Open,
+                        ..
+                    }) => Some(self.string_array("an array of string tag arguments")?),
+                    _ => None,
+                };
+                let params = self.params()?;
+                let args = SubdivArgs {
+                    scheme,
+                    scheme_at,
+                    nvertices,
+                    vertices,
+                    tags,
+                    nargs,
+                    intargs,
+                    floatargs,
+                    stringargs,
+                };
+                self.target.subdivision_mesh(&at, &args, &params)
+            }
             _ => self.skip_unknown(name),
         }
+    }
+
+    /// A `[ ... ]` argument's tokens with their locations.
+    fn array_tokens(&mut self, what: &str) -> RiResult<(Location, Vec<(Token<'a>, Location)>)> {
+        let tok = self.next()?;
+        let open = match tok {
+            Some(
+                t @ Token {
+                    kind: TokenKind::Open,
+                    ..
+                },
+            ) => t,
+            other => return Err(self.expected(what, other.as_ref())),
+        };
+        let open_at = self.lex.loc(&open);
+        let mut items = Vec::new();
+        loop {
+            let Some(tok) = self.next()? else {
+                return Err(Diagnostic::error(
+                    &open_at,
+                    "unclosed `[`: end of file before `]`",
+                ));
+            };
+            let loc = self.lex.loc(&tok);
+            match &tok.kind {
+                TokenKind::Close => break,
+                TokenKind::Open => {
+                    return Err(Diagnostic::error(&loc, "arrays cannot be nested"));
+                }
+                TokenKind::Word(w) => {
+                    return Err(Diagnostic::error(
+                        &open_at,
+                        format!("unclosed `[`: found request `{w}` before `]`"),
+                    ))
+                }
+                _ => items.push((tok, loc)),
+            }
+        }
+        Ok((open_at, items))
+    }
+
+    fn int_array(&mut self, what: &str) -> RiResult<ArrayArg<i32>> {
+        let (at, items) = self.array_tokens(what)?;
+        let mut values = Vec::with_capacity(items.len());
+        let mut locs = Vec::with_capacity(items.len());
+        for (tok, loc) in items {
+            let v = match tok.kind {
+                TokenKind::Number { value, .. } => to_int(value).ok_or_else(|| {
+                    Diagnostic::error(
+                        &loc,
+                        format!(
+                            "`{}` expects {what}: {value} is not an integer",
+                            self.request
+                        ),
+                    )
+                })?,
+                TokenKind::BadNumber { text, why } => {
+                    return Err(Diagnostic::error(
+                        &loc,
+                        format!("bad number `{text}`: {why}"),
+                    ))
+                }
+                other => {
+                    return Err(Diagnostic::error(
+                        &loc,
+                        format!("`{}` expects {what}, found {other}", self.request),
+                    ))
+                }
+            };
+            values.push(v);
+            locs.push(loc);
+        }
+        Ok(ArrayArg {
+            values,
+            at,
+            items: locs,
+        })
+    }
+
+    /// Numbers; `inf` and `infinity` (any case, optionally signed `+`) are
+    /// infinity here, as RenderMan writes infinitely sharp creases.
+    fn float_array(&mut self, what: &str) -> RiResult<ArrayArg<f64>> {
+        let (at, items) = self.array_tokens(what)?;
+        let mut values = Vec::with_capacity(items.len());
+        let mut locs = Vec::with_capacity(items.len());
+        for (tok, loc) in items {
+            let v = match tok.kind {
+                TokenKind::Number { value, .. } => value,
+                TokenKind::BadNumber { text, .. }
+                    if ["inf", "+inf", "infinity", "+infinity"]
+                        .contains(&text.to_ascii_lowercase().as_str()) =>
+                {
+                    f64::INFINITY
+                }
+                TokenKind::BadNumber { text, why } => {
+                    return Err(Diagnostic::error(
+                        &loc,
+                        format!("bad number `{text}`: {why}"),
+                    ))
+                }
+                other => {
+                    return Err(Diagnostic::error(
+                        &loc,
+                        format!("`{}` expects {what}, found {other}", self.request),
+                    ))
+                }
+            };
+            values.push(v);
+            locs.push(loc);
+        }
+        Ok(ArrayArg {
+            values,
+            at,
+            items: locs,
+        })
+    }
+
+    fn string_array(&mut self, what: &str) -> RiResult<ArrayArg<String>> {
+        let (at, items) = self.array_tokens(what)?;
+        let mut values = Vec::with_capacity(items.len());
+        let mut locs = Vec::with_capacity(items.len());
+        for (tok, loc) in items {
+            match tok.kind {
+                TokenKind::Str(s) => values.push(s),
+                other => {
+                    return Err(Diagnostic::error(
+                        &loc,
+                        format!("`{}` expects {what}, found {other}", self.request),
+                    ))
+                }
+            }
+            locs.push(loc);
+        }
+        Ok(ArrayArg {
+            values,
+            at,
+            items: locs,
+        })
     }
 
     fn skip_unknown(&mut self, name: &str) -> RiResult {

@@ -50,6 +50,40 @@ pub enum Orientation {
     RightHanded,
 }
 
+/// An array argument: its values, where its `[` is and where each value is.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ArrayArg<T> {
+    pub values: Vec<T>,
+    pub at: Location,
+    pub items: Vec<Location>,
+}
+
+impl<T> ArrayArg<T> {
+    /// Where value `i` is (the `[` if there is no such value).
+    pub fn item_at(&self, i: usize) -> &Location {
+        self.items.get(i).unwrap_or(&self.at)
+    }
+}
+
+/// The fixed arguments of `SubdivisionMesh scheme nvertices vertices tags
+/// nargs intargs floatargs [stringargs]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SubdivArgs {
+    pub scheme: String,
+    pub scheme_at: Location,
+    pub nvertices: ArrayArg<i32>,
+    pub vertices: ArrayArg<i32>,
+    pub tags: ArrayArg<String>,
+    /// Two numbers per tag (integer and float argument counts), or three
+    /// (and string argument counts) when `stringargs` is given.
+    pub nargs: ArrayArg<i32>,
+    pub intargs: ArrayArg<i32>,
+    /// `inf` and `infinity` are accepted here (as sharpness).
+    pub floatargs: ArrayArg<f64>,
+    /// The later RenderMan form's string arguments, if given.
+    pub stringargs: Option<ArrayArg<String>>,
+}
+
 /// Receives the requests of a RIB stream in order. An `Err` stops parsing.
 /// The target is also the warning sink, so that the parser's warnings and
 /// its own come out in source order.
@@ -141,6 +175,12 @@ pub trait RiTarget {
         uwrap: Wrap,
         nv: i32,
         vwrap: Wrap,
+        params: &ParamList,
+    ) -> RiResult;
+    fn subdivision_mesh(
+        &mut self,
+        at: &Location,
+        mesh: &SubdivArgs,
         params: &ParamList,
     ) -> RiResult;
 }

@@ -2,7 +2,7 @@
 //! typed arguments, for the request-trace tests and for debugging a RIB.
 
 use super::params::{Decl, ParamList};
-use super::target::{BasisArg, LightHandle, Orientation, PatchType, RiTarget, Wrap};
+use super::target::{BasisArg, LightHandle, Orientation, PatchType, RiTarget, SubdivArgs, Wrap};
 use crate::diag::{Diagnostic, Location, RiResult};
 use std::fmt::Write;
 
@@ -208,6 +208,34 @@ impl RiTarget for Trace {
             format!("PatchMesh {kind:?} {nu} {uwrap:?} {nv} {vwrap:?}"),
             params,
         )
+    }
+    fn subdivision_mesh(&mut self, at: &Location, m: &SubdivArgs, params: &ParamList) -> RiResult {
+        let ints = |v: &[i32]| {
+            v.iter()
+                .map(|x| x.to_string())
+                .collect::<Vec<_>>()
+                .join(" ")
+        };
+        let strs = |v: &[String]| {
+            v.iter()
+                .map(|x| format!("{x:?}"))
+                .collect::<Vec<_>>()
+                .join(" ")
+        };
+        let mut head = format!(
+            "SubdivisionMesh {:?} [{}] [{}] [{}] [{}] [{}] [{}]",
+            m.scheme,
+            ints(&m.nvertices.values),
+            ints(&m.vertices.values),
+            strs(&m.tags.values),
+            ints(&m.nargs.values),
+            ints(&m.intargs.values),
+            nums(&m.floatargs.values)
+        );
+        if let Some(s) = &m.stringargs {
+            head.push_str(&format!(" [{}]", strs(&s.values)));
+        }
+        self.with_params(at, head, params)
     }
 }
 

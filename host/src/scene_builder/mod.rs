@@ -11,10 +11,13 @@ mod options;
 mod patches;
 mod shaders;
 mod state;
+mod subdiv;
+mod world;
 
 use crate::diag::{Diagnostic, Location, RiResult};
 use crate::rib::{
-    self, BasisArg, Decl, LightHandle, Orientation, ParamList, PatchType, RiTarget, Wrap,
+    self, BasisArg, Decl, LightHandle, Orientation, ParamList, PatchType, RiTarget, SubdivArgs,
+    Wrap,
 };
 use glam::DMat4;
 use options::Options;
@@ -23,6 +26,7 @@ use state::{Block, GraphicsState};
 use std::collections::{HashMap, HashSet};
 
 pub use options::{DisplaySpec, QuantizeSpec};
+pub use world::{WorldLight, WorldScene};
 
 /// Command-line settings that replace the RIB's options.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -87,14 +91,32 @@ pub fn render_all<'d>(
 /// Parses `src` (named `file` in messages) and builds the job.
 pub fn build(src: &str, file: &str, overrides: &Overrides) -> Result<RenderJob, BuildError> {
     let mut builder = SceneBuilder::new(overrides.clone());
-    let result = rib::parse(src, file, &mut builder).and_then(|eof| builder.check_end(&eof));
-    match result {
-        Ok(()) => Ok(builder.into_job()),
-        Err(error) => Err(BuildError {
-            warnings: builder.warnings,
-            error,
-        }),
-    }
+    run(&mut builder, src, file).map(|()| builder.into_job())
+}
+
+/// [`build`], and the scene in world space with the RIB's world-to-camera
+/// matrix, so that a viewer can move the camera ([`WorldScene::place`]).
+/// The job is the same as `build` gives.
+pub fn build_with_world(
+    src: &str,
+    file: &str,
+    overrides: &Overrides,
+) -> Result<(RenderJob, WorldScene), BuildError> {
+    let mut builder = SceneBuilder::new(overrides.clone());
+    builder.world = Some(WorldScene::default());
+    run(&mut builder, src, file)?;
+    let mut world = builder.world.take().unwrap_or_default();
+    world.world_to_camera = builder.world_to_camera;
+    world.options = builder.frozen.clone();
+    Ok((builder.into_job(), world))
+}
+
+fn run(builder: &mut SceneBuilder, src: &str, file: &str) -> Result<(), BuildError> {
+    let result = rib::parse(src, file, builder).and_then(|eof| builder.check_end(&eof));
+    result.map_err(|error| BuildError {
+        warnings: std::mem::take(&mut builder.warnings),
+        error,
+    })
 }
 
 /// Where we are in the RISpec's block structure.
@@ -132,6 +154,9 @@ pub struct SceneBuilder {
     warnings: Vec<Diagnostic>,
     /// The options frozen at the first `WorldBegin`.
     frozen: Option<Options>,
+    /// World-space copies of the patches and lights, kept only for
+    /// [`build_with_world`].
+    world: Option<WorldScene>,
 }
 
 impl SceneBuilder {
@@ -150,6 +175,7 @@ impl SceneBuilder {
             warned: HashSet::new(),
             warnings: Vec::new(),
             frozen: None,
+            world: None,
         }
     }
 
@@ -416,5 +442,13 @@ impl RiTarget for SceneBuilder {
         params: &ParamList,
     ) -> RiResult {
         self.mesh(at, "PatchMesh", kind, nu, uwrap, nv, vwrap, params)
+    }
+    fn subdivision_mesh(
+        &mut self,
+        at: &Location,
+        mesh: &SubdivArgs,
+        params: &ParamList,
+    ) -> RiResult {
+        self.subdivision_mesh_request(at, mesh, params)
     }
 }

@@ -193,6 +193,9 @@ impl SceneBuilder {
                 ];
                 let control = sub_patch(&shape, &positions, pu, pv, uv, &cu, &cv);
                 let points = to_camera(at, &m, &control)?;
+                if let Some(world) = &mut self.world {
+                    world.push_patch(&self.state.ctm, &control);
+                }
                 let attributes = match shared_index {
                     Some(i) => i,
                     None => {
@@ -292,7 +295,7 @@ impl SceneBuilder {
     }
 
     /// The (deduplicated) attributes entry for the current state.
-    fn attributes_index(&mut self, color: [f64; 3], opacity: [f64; 3]) -> u32 {
+    pub(super) fn attributes_index(&mut self, color: [f64; 3], opacity: [f64; 3]) -> u32 {
         let a = Attributes {
             surface: self.state.surface,
             color: color.map(|x| x as f32),

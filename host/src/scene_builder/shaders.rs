@@ -197,6 +197,16 @@ impl SceneBuilder {
                 from,
             },
         };
+        let camera_fixed = !self.in_world();
+        if let Some(world) = &mut self.world {
+            let to = g.triple("to", [0.0, 0.0, 1.0]);
+            world.push_light(
+                &self.state.ctm,
+                g.triple("from", [0.0; 3]),
+                to,
+                camera_fixed,
+            );
+        }
         let index = self.scene.lights.len() as u32;
         self.scene.lights.push(light);
         self.light_handles.insert(handle.clone(), Some(index));

@@ -117,6 +117,25 @@ pub fn scene_data(scene: &Scene) -> Result<SceneData, RenderError> {
         });
         light_indices.extend_from_slice(&a.lights);
     }
+    for (i, l) in scene.lights.iter().enumerate() {
+        let values: Vec<f32> = match *l {
+            Light::Ambient { intensity, color } => [&[intensity][..], &color].concat(),
+            Light::Distant {
+                intensity,
+                color,
+                from,
+                to,
+            } => [&[intensity][..], &color, &from, &to].concat(),
+            Light::Point {
+                intensity,
+                color,
+                from,
+            } => [&[intensity][..], &color, &from].concat(),
+        };
+        if !finite(&values) {
+            return bad(format!("light {i} has a NaN or infinite parameter"));
+        }
+    }
     let lights = scene.lights.iter().map(gpu_light).collect();
     let initial_items = (0..all_patches.len() as u32)
         .map(|i| WorkItem {

@@ -1,0 +1,125 @@
+//! The scene in world space, for a viewer that moves the camera: the
+//! builder's camera-space output is made for one fixed camera (RISpec: the
+//! transforms before `WorldBegin`), so [`super::build_with_world`] also
+//! keeps every patch's control points and every light's positions in world
+//! space, in f64, with the RIB's world-to-camera matrix. [`WorldScene::place`]
+//! re-transforms them for another camera.
+
+use super::options::Options;
+use super::Overrides;
+use glam::{DMat4, DVec3, DVec4};
+use reyes_pipeline::{Camera, Light, Scene};
+
+/// A light's positions: in world space, or in camera space for a light
+/// declared before `WorldBegin` (it moves with the camera).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WorldLight {
+    pub from: [f64; 3],
+    pub to: [f64; 3],
+    pub camera_fixed: bool,
+}
+
+/// World-space copies of a built scene's geometry and lights.
+#[derive(Clone, Debug, Default)]
+pub struct WorldScene {
+    /// The RIB's world-to-camera matrix (glam column-vector convention, as
+    /// in the rest of the builder).
+    pub world_to_camera: DMat4,
+    /// `patches[i]` is `Scene::patches[i]`'s 16 control points in world space.
+    pub patches: Vec<[[f64; 3]; 16]>,
+    /// `lights[i]` belongs to `Scene::lights[i]`.
+    pub lights: Vec<WorldLight>,
+    /// The options at `WorldBegin`, for the camera at another resolution.
+    pub(super) options: Option<Options>,
+}
+
+/// `m` with a `[0 0 0 w]` last row scaled to `w = 1` (the builder has
+/// already rejected projective transforms where it matters).
+fn affine(m: &DMat4) -> DMat4 {
+    let w = m.row(3);
+    if w == DVec4::W || w.w == 0.0 {
+        *m
+    } else {
+        *m * (1.0 / w.w)
+    }
+}
+
+impl WorldScene {
+    pub(super) fn push_patch(&mut self, object_to_world: &DMat4, control: &[[f64; 3]; 16]) {
+        let m = affine(object_to_world);
+        self.patches
+            .push(control.map(|p| m.transform_point3(DVec3::from(p)).to_array()));
+    }
+
+    /// `ctm` is object-to-world inside the world block and object-to-camera
+    /// before it (`camera_fixed`).
+    pub(super) fn push_light(
+        &mut self,
+        ctm: &DMat4,
+        from: [f64; 3],
+        to: [f64; 3],
+        camera_fixed: bool,
+    ) {
+        let m = affine(ctm);
+        let t = |p: [f64; 3]| m.transform_point3(DVec3::from(p)).to_array();
+        self.lights.push(WorldLight {
+            from: t(from),
+            to: t(to),
+            camera_fixed,
+        });
+    }
+
+    /// The RIB's camera at the resolution and samples of `overrides`
+    /// (the default screen window follows the new frame aspect ratio).
+    pub fn camera(&self, overrides: &Overrides) -> Option<Camera> {
+        self.options.as_ref().map(|o| o.camera(overrides))
+    }
+
+    /// Rewrites `scene`'s camera-space patches and lights (built together
+    /// with `self`) for the camera `world_to_camera`. Subdivision meshes,
+    /// which have no world-space copy here, are moved by
+    /// `world_to_camera * self.world_to_camera⁻¹` from their camera-space
+    /// points. Errors where a point leaves the f32 range.
+    pub fn place(&self, world_to_camera: DMat4, scene: &mut Scene) -> Result<(), String> {
+        let m = affine(&world_to_camera);
+        let apply = |m: &DMat4, p: [f64; 3]| -> Result<[f32; 3], String> {
+            let c = m
+                .transform_point3(DVec3::from(p))
+                .to_array()
+                .map(|x| x as f32);
+            if c.iter().all(|x| x.is_finite()) {
+                Ok(c)
+            } else {
+                Err("a point is out of range in camera space".into())
+            }
+        };
+        let point = |p: &[f64; 3]| apply(&m, *p);
+        for (patch, world) in scene.patches.iter_mut().zip(&self.patches) {
+            for (o, p) in patch.points.iter_mut().zip(world) {
+                *o = point(p)?;
+            }
+        }
+        for (light, world) in scene.lights.iter_mut().zip(&self.lights) {
+            if world.camera_fixed {
+                continue;
+            }
+            match light {
+                Light::Ambient { .. } => {}
+                Light::Distant { from, to, .. } => {
+                    *from = point(&world.from)?;
+                    *to = point(&world.to)?;
+                }
+                Light::Point { from, .. } => *from = point(&world.from)?,
+            }
+        }
+        let relative = m * self.world_to_camera.inverse();
+        if relative.is_finite() {
+            for mesh in &mut scene.subdivision_meshes {
+                for p in &mut mesh.positions {
+                    *p = apply(&relative, p.map(f64::from))?;
+                }
+            }
+        }
+        Ok(())
+    }
+}

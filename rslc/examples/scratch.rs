@@ -1,0 +1,19 @@
+fn main() {
+    let path = std::env::args().nth(1).unwrap();
+    let src = std::fs::read_to_string(path).unwrap();
+    let m = match naga::front::wgsl::parse_str(&src) {
+        Ok(m) => m,
+        Err(e) => {
+            println!("{}", e.emit_to_string(&src));
+            return;
+        }
+    };
+    let mut v = naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::all(),
+    );
+    match v.validate(&m) {
+        Ok(_) => println!("OK"),
+        Err(e) => println!("{}", e.emit_to_string(&src)),
+    }
+}

@@ -1,0 +1,42 @@
+// surface shader 'expressions'
+
+fn sh_expressions__p_Kd(params: u32) -> f32 {
+    return rsl_param_f32(params + 0u);
+}
+
+fn sh_expressions__p_tint(params: u32) -> vec3<f32> {
+    return rsl_param_vec3(params + 1u);
+}
+
+fn sh_expressions(ctx: ptr<function, ShadingContext>, params: u32) {
+    var p_Kd: f32 = sh_expressions__p_Kd(params);
+    var p_tint: vec3<f32> = sh_expressions__p_tint(params);
+    var l_a: f32 = 1.0;
+    var l_b: f32 = 2.0;
+    var l_c: f32 = 3.0;
+    var l_r: f32 = ((l_a + (l_b * l_c)) - ((l_a / l_b) / l_c));
+    l_r = ((l_a - l_b) - l_c);
+    l_r = ((-l_a) * l_b);
+    l_r = select(0.0, 1.0, ((!(l_a != 0.0) & (l_b != 0.0)) | (l_c != 0.0)));
+    l_r = select(l_b, l_a, ((l_a < l_b) == (l_b >= l_c)));
+    l_r = select(select(l_c, l_b, (l_b < l_c)), l_a, (l_a > l_b));
+    var l_v: vec3<f32> = vec3<f32>(1.0, 2.0, 3.0);
+    var l_w: vec3<f32> = cross(l_v, (vec3<f32>(0.0, 1.0, 0.0) * 2.0));
+    var l_d: f32 = (dot(l_v, l_w) * 3.0);
+    l_d = (dot((*ctx).N, (*ctx).I) * 2.0);
+    var l_p: vec3<f32> = rsl_xform_point(rsl_space_matrix(ctx, 0x37a3e893u /* "world" */), vec3<f32>(0.0, 0.0, 0.0));
+    var l_h: vec3<f32> = rsl_color_to_rgb(1u, vec3<f32>(0.5, 1.0, 1.0));
+    var l_m: mat4x4<f32> = (rsl_space_matrix(ctx, 0x37a3e893u /* "world" */) * mat4x4<f32>(1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0));
+    var l_ident: mat4x4<f32> = rsl_mat_scalar(1.0);
+    var l_f: f32 = (-l_a);
+    l_a = (l_a + 1.0);
+    l_b = (l_b - 2.0);
+    l_c = (l_c * 3.0);
+    l_d = (l_d / 4.0);
+    l_b = l_c;
+    l_a = l_b;
+    l_r = ((l_a + l_b) * (l_c - l_d));
+    l_r = (((150.0 + 0.25) + 3.0) + 0.001);
+    (*ctx).Ci = (((((((p_tint * p_Kd) * ((*ctx).Cs + 0.1)) * l_r) * l_f) * rsl_mcomp(l_m, 0.0, 0.0)) * rsl_mcomp(l_ident, 1.0, 1.0)) + l_h);
+    (*ctx).P = ((*ctx).P + l_p);
+}

@@ -1,0 +1,77 @@
+// surface shader 'statements'
+
+fn sh_statements__p_n(params: u32) -> f32 {
+    return rsl_param_f32(params + 0u);
+}
+
+fn sh_statements(ctx: ptr<function, ShadingContext>, params: u32) {
+    var p_n: f32 = sh_statements__p_n(params);
+    var l_i: f32;
+    var l_j: f32;
+    var l_sum: f32 = 0.0;
+    l_i = 0.0;
+    var lm = (*ctx).is_active;
+    loop {
+        lm = lm & (l_i < p_n);
+        if !lm { break; }
+        var cm = lm;
+        l_j = select(l_j, 0.0, cm);
+        var lm_1 = cm;
+        loop {
+            lm_1 = lm_1 & (l_j < p_n);
+            if !lm_1 { break; }
+            var cm_1 = lm_1;
+            let t = (l_j > l_i);
+            if t {
+                let b = cm_1;
+                cm = cm & !b;
+                lm_1 = lm_1 & !b;
+                cm_1 = cm_1 & !b;
+            } else {
+                let t_1 = (l_j == l_i);
+                if t_1 {
+                    let b_1 = cm_1;
+                    lm_1 = lm_1 & !b_1;
+                    cm_1 = cm_1 & !b_1;
+                } else {
+                    l_sum = select(l_sum, (l_sum + (l_i * l_j)), cm_1);
+                }
+            }
+            let t_2 = (l_sum > 100.0);
+            if t_2 {
+                let b_2 = cm_1;
+                lm = lm & !b_2;
+                cm = cm & !b_2;
+                lm_1 = lm_1 & !b_2;
+                cm_1 = cm_1 & !b_2;
+            }
+            l_j = select(l_j, (l_j + 1.0), lm_1);
+            (*ctx).iterations += 1u;
+        }
+        l_i = select(l_i, (l_i + 1.0), lm);
+        (*ctx).iterations += 1u;
+    }
+    var lm_2 = (*ctx).is_active;
+    loop {
+        lm_2 = lm_2 & (l_sum > 1.0);
+        if !lm_2 { break; }
+        var cm_2 = lm_2;
+        l_sum = select(l_sum, (l_sum / 2.0), cm_2);
+        (*ctx).iterations += 1u;
+    }
+    var lm_3 = (*ctx).is_active;
+    loop {
+        if !lm_3 { break; }
+        var cm_3 = lm_3;
+        let b_3 = cm_3;
+        lm_3 = lm_3 & !b_3;
+        cm_3 = cm_3 & !b_3;
+        (*ctx).iterations += 1u;
+    }
+    var l_inner: f32 = l_sum;
+    (*ctx).Ci = vec3<f32>(l_inner);
+    let t_3 = (l_sum < 0.0);
+    if t_3 {
+    }
+    (*ctx).Oi = vec3<f32>(1.0);
+}

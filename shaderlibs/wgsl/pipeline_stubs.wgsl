@@ -1,0 +1,38 @@
+// Stand-ins for what the pipeline provides, used only by rslc to validate
+// generated code (see rslc/ABI.md, "What the pipeline provides"). The
+// pipeline declares rsl_params at a binding of its choice and generates the
+// real functions (rsl_light_eval dispatches to light shaders by id).
+
+@group(0) @binding(0) var<storage, read> rsl_params: array<u32>;
+
+fn rsl_light_count(ctx: ptr<function, ShadingContext>) -> u32 {
+    return 0u;
+}
+
+fn rsl_light_eval(ctx: ptr<function, ShadingContext>, k: u32, ps: vec3<f32>) -> RslLightSample {
+    return RslLightSample(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), RSL_LIGHT_NONE);
+}
+
+fn rsl_light_matches(ctx: ptr<function, ShadingContext>, k: u32, category: u32) -> bool {
+    return true;
+}
+
+fn rsl_space_matrix(ctx: ptr<function, ShadingContext>, space: u32) -> mat4x4<f32> {
+    return rsl_mat_scalar(1.0);
+}
+
+fn rsl_texture(ctx: ptr<function, ShadingContext>, name: u32, channel: u32, st: RslQuad, opts: RslTexOpts) -> vec4<f32> {
+    return vec4<f32>(opts.fill);
+}
+
+fn rsl_environment(ctx: ptr<function, ShadingContext>, name: u32, channel: u32, dirs: RslDirQuad, opts: RslTexOpts) -> vec4<f32> {
+    return vec4<f32>(opts.fill);
+}
+
+fn rsl_shadow(ctx: ptr<function, ShadingContext>, name: u32, channel: u32, points: RslDirQuad, opts: RslTexOpts) -> f32 {
+    return 0.0;
+}
+
+fn rsl_lookup(ctx: ptr<function, ShadingContext>, what: u32, k: u32, name: u32, name2: u32, out: ptr<function, array<f32, 16>>) -> f32 {
+    return 0.0;
+}
