@@ -1909,12 +1909,12 @@ impl<'a> Lower<'a> {
         self.line(format!(
             "var {ls} = RslLightSample(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), RSL_LIGHT_NONE);"
         ));
-        self.line(format!("if {lm} & {k} < {count} {{"));
+        self.line(format!("if {lm} & ({k} < {count}) {{"));
         self.line(format!("    {ls} = rsl_light_eval(ctx, {k}, {pos});"));
         self.line("}");
         let lsurf = self.fresh("Lsurf");
         self.line(format!("let {lsurf} = -{ls}.L;"));
-        let mut test = format!("{lm} & {ls}.state == RSL_LIGHT_LIT");
+        let mut test = format!("{lm} & ({ls}.state == RSL_LIGHT_LIT)");
         if let Some(c) = category {
             let t = self.category_test(c, &k);
             test.push_str(&format!(" & {t}"));
@@ -1973,7 +1973,7 @@ impl<'a> Lower<'a> {
         self.info.globals_written.insert("L".into());
         // Not ambient any more, and not lit until inside the cone.
         self.line(format!(
-            "(*ctx).light_state = select((*ctx).light_state, RSL_LIGHT_NONE, {outer} & (*ctx).light_state == RSL_LIGHT_AMBIENT);"
+            "(*ctx).light_state = select((*ctx).light_state, RSL_LIGHT_NONE, {outer} & ((*ctx).light_state == RSL_LIGHT_AMBIENT));"
         ));
         if solar {
             let dir = match vals.first() {
