@@ -38,6 +38,12 @@ fn main() {
     if shared.is_dir() {
         scenes.insert(0, ("uteapot", shared.join("uteapot.rib")));
         scenes.insert(0, ("dragonhead", shared.join("dragonhead.rib")));
+        // Subdivision meshes (converted to Bezier patches on the CPU in
+        // `prepare`, outside the frame time).
+        let subdiv = shared_root.join("scenes/subdiv");
+        for name in ["pawn", "helmet", "cube"] {
+            scenes.push((name, subdiv.join(format!("{name}.rib"))));
+        }
     } else {
         eprintln!("SKIP: ../shared not found (dragonhead and uteapot are not benchmarked)");
     }

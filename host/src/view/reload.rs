@@ -215,8 +215,13 @@ pub fn load(path: &Path, overrides: &Overrides) -> Result<(Loaded, String), View
         }
     })?;
     match scene_builder::build_with_world(&src, &name, overrides) {
-        Ok((job, world)) => {
+        Ok((mut job, mut world)) => {
             let warnings = scene_builder::render_all(&job.warnings, Some(&src));
+            world
+                .bake_subdivision(&mut job.scene)
+                .map_err(|e| ViewError {
+                    text: format!("{name}: error: {e}\n"),
+                })?;
             Ok((Loaded { job, world }, warnings))
         }
         Err(e) => Err(ViewError {
