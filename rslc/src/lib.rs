@@ -20,8 +20,8 @@
 //! rslc knows nothing of wgpu; naga is only used to validate emitted WGSL.
 
 pub mod ast;
-pub mod backend;
 pub mod ast_dump;
+pub mod backend;
 pub mod cli;
 pub mod diag;
 pub mod frontend;

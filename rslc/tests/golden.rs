@@ -41,7 +41,9 @@ fn ast_goldens(dir: &str, prefix: &str) -> usize {
         if !compiled.diagnostics.is_empty() {
             errors.push(compiled.diagnostics.clone());
         }
-        let Some(bundle) = compiled.bundle else { continue };
+        let Some(bundle) = compiled.bundle else {
+            continue;
+        };
         let wgsl: String = compiled
             .shaders
             .iter()
@@ -74,8 +76,9 @@ fn parse_inputs() {
 
 #[test]
 fn parse_standard_library() {
-    // RISpec Appendix A: all twelve standard shaders.
-    assert_eq!(ast_goldens("../shaderlibs/rsl", "stdlib-"), 12);
+    // RISpec Appendix A (twelve shaders) and our procedural shaders:
+    // wood2, brick, texdisplace, texturedplastic, dented.
+    assert_eq!(ast_goldens("../shaderlibs/rsl", "stdlib-"), 17);
 }
 
 #[test]

@@ -70,7 +70,10 @@ fn removed_spans_do_not_panic() {
                 mutated.extend_from_slice(&bytes[end..]);
                 let s = String::from_utf8_lossy(&mutated);
                 let (_, parsed, mut diags) = front_text(name, &s, &["tests/in/include"], &FsLoader);
-                rslc::sema::check(&parsed.unit, &mut diags);
+                let checked = rslc::sema::check(&parsed.unit, &mut diags);
+                if !diags.has_errors() && start % 5 == 0 {
+                    rslc::backend::compile_unit(&parsed.unit, &checked, &mut diags);
+                }
             }
         }
     }
@@ -101,7 +104,10 @@ fn hostile_inputs_do_not_panic() {
     ];
     for text in &cases {
         let (sources, parsed, mut diags) = front_text("hostile.sl", text, &[], &FsLoader);
-        rslc::sema::check(&parsed.unit, &mut diags);
+        let checked = rslc::sema::check(&parsed.unit, &mut diags);
+        if !diags.has_errors() {
+            rslc::backend::compile_unit(&parsed.unit, &checked, &mut diags);
+        }
         let _ = rslc::ast_dump::dump(&parsed.unit, &sources, parsed.file);
         let _ = diags.render(&sources);
     }

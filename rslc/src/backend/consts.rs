@@ -244,7 +244,12 @@ pub fn format(fmt: &str, args: &[Value]) -> Option<String> {
             },
             'c' | 'p' | 'n' | 'v' => {
                 let t = args.next()?.triple()?;
-                out.push_str(&format!("{} {} {}", num(t[0], 'f'), num(t[1], 'f'), num(t[2], 'f')));
+                out.push_str(&format!(
+                    "{} {} {}",
+                    num(t[0], 'f'),
+                    num(t[1], 'f'),
+                    num(t[2], 'f')
+                ));
             }
             'm' => match args.next()? {
                 Value::Matrix(m) => {
@@ -288,7 +293,9 @@ fn match_here(p: &[char], s: &[char]) -> bool {
             }
         }
         [c, '+', rest @ ..] => {
-            !s.is_empty() && (*c == '.' || s[0] == *c) && match_here(&[&[*c, '*'], rest].concat(), &s[1..])
+            !s.is_empty()
+                && (*c == '.' || s[0] == *c)
+                && match_here(&[&[*c, '*'], rest].concat(), &s[1..])
         }
         [c, '?', rest @ ..] => {
             (!s.is_empty() && (*c == '.' || s[0] == *c) && match_here(rest, &s[1..]))
@@ -324,7 +331,11 @@ fn color_to_rgb(space: &str, c: [f64; 3]) -> Option<[f64; 3]> {
         "hsv" => hsv(c),
         "hsl" => {
             let (l, s) = (c[2], c[1]);
-            let v = if l <= 0.5 { l * (1.0 + s) } else { l + s - l * s };
+            let v = if l <= 0.5 {
+                l * (1.0 + s)
+            } else {
+                l + s - l * s
+            };
             if v <= 0.0 {
                 [0.0; 3]
             } else {
@@ -342,7 +353,14 @@ mod tests {
     #[test]
     fn formats() {
         let a = [Value::Float(1.5), Value::Str("x".into())];
-        assert_eq!(format("%f %s %.2f%%", &[a[0].clone(), a[1].clone(), Value::Float(2.0)]).as_deref(), Some("1.500000 x 2.00%"));
+        assert_eq!(
+            format(
+                "%f %s %.2f%%",
+                &[a[0].clone(), a[1].clone(), Value::Float(2.0)]
+            )
+            .as_deref(),
+            Some("1.500000 x 2.00%")
+        );
         assert_eq!(format("%d", &[Value::Float(3.7)]).as_deref(), Some("3"));
         assert_eq!(format("%f", &[]), None);
     }
@@ -360,7 +378,10 @@ mod tests {
     #[test]
     fn hsv() {
         let r = color_to_rgb("hsv", [0.0, 1.0, 1.0]).unwrap();
-        assert!((r[0] - 1.0).abs() < 1e-9 && r[1].abs() < 1e-9 && r[2].abs() < 1e-9, "{r:?}");
+        assert!(
+            (r[0] - 1.0).abs() < 1e-9 && r[1].abs() < 1e-9 && r[2].abs() < 1e-9,
+            "{r:?}"
+        );
         let g = color_to_rgb("hsv", [1.0 / 3.0, 1.0, 0.5]).unwrap();
         assert!(g[0].abs() < 1e-9 && (g[1] - 0.5).abs() < 1e-9, "{g:?}");
     }

@@ -151,7 +151,11 @@ pub fn words(t: Type) -> u32 {
 pub fn num(x: f64) -> String {
     let f = x as f32;
     if !f.is_finite() {
-        return if f > 0.0 { "3.4e38".into() } else { "(-3.4e38)".into() };
+        return if f > 0.0 {
+            "3.4e38".into()
+        } else {
+            "(-3.4e38)".into()
+        };
     }
     let s = format!("{f:?}");
     if f < 0.0 || s.starts_with('-') {
@@ -166,8 +170,7 @@ pub fn num(x: f64) -> String {
 pub fn hash_lit(s: &str) -> String {
     let h = fnv1a32(s.as_bytes());
     let printable = s.len() <= 40
-        && s
-            .chars()
+        && s.chars()
             .all(|c| c.is_ascii_alphanumeric() || " _-.,:+".contains(c));
     if printable {
         format!("{h:#010x}u /* \"{s}\" */")
@@ -221,6 +224,9 @@ fn ctx_field(name: &str) -> bool {
 
 fn has_nonfinal_return(b: &Block) -> bool {
     fn any_return(s: &Stmt) -> bool {
+        stacker::maybe_grow(64 * 1024, 1024 * 1024, || any_return_inner(s))
+    }
+    fn any_return_inner(s: &Stmt) -> bool {
         match &s.kind {
             StmtKind::Return(_) => true,
             StmtKind::Block(b) => b.stmts.iter().any(any_return),
@@ -247,6 +253,9 @@ fn has_nonfinal_return(b: &Block) -> bool {
 
 fn light_constructs(b: &Block, found: &mut (bool, bool)) {
     fn stmt(s: &Stmt, found: &mut (bool, bool)) {
+        stacker::maybe_grow(64 * 1024, 1024 * 1024, || stmt_inner(s, found))
+    }
+    fn stmt_inner(s: &Stmt, found: &mut (bool, bool)) {
         match &s.kind {
             StmtKind::Illuminate { body, .. } => {
                 found.0 = true;
@@ -297,7 +306,13 @@ pub struct Lower<'a> {
     /// Names that may be written after their declaration (assignment
     /// targets, call arguments): never constant.
     assigned: std::collections::HashSet<Sym>,
+    /// Nesting depth of expressions and statements, bounded by MAX_DEPTH.
+    depth: u32,
+    too_deep: bool,
 }
+
+/// Deeper code is rejected: naga's parser and the drivers recurse too.
+const MAX_DEPTH: u32 = 256;
 
 impl<'a> Lower<'a> {
     fn error(&mut self, span: Span, msg: impl Into<String>) {
@@ -328,7 +343,10 @@ impl<'a> Lower<'a> {
 
     /// Emits `let t = code;` and returns `t`.
     fn hoist(&mut self, v: Val) -> Val {
-        if v.code.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+        if v.code
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_')
+        {
             return v;
         }
         let t = self.fresh("t");
@@ -558,7 +576,22 @@ impl<'a> Lower<'a> {
     // ---- expressions -------------------------------------------------------
 
     fn expr(&mut self, e: &Expr) -> Val {
-        stacker::maybe_grow(64 * 1024, 1024 * 1024, || self.expr_inner(e))
+        if self.depth >= MAX_DEPTH {
+            if !self.too_deep {
+                self.too_deep = true;
+                self.error(
+                    e.span,
+                    format!(
+                        "nested more than {MAX_DEPTH} levels deep: too deep for the WGSL back end"
+                    ),
+                );
+            }
+            return Val::new("0.0", Type::ERROR);
+        }
+        self.depth += 1;
+        let v = stacker::maybe_grow(64 * 1024, 1024 * 1024, || self.expr_inner(e));
+        self.depth -= 1;
+        v
     }
 
     fn expr_inner(&mut self, e: &Expr) -> Val {
@@ -598,7 +631,11 @@ impl<'a> Lower<'a> {
                 self.error(e.span, "internal: array literal outside a declaration");
                 Val::new("0.0", Type::ERROR)
             }
-            ExprKind::Cast { ty: to, space, expr } => {
+            ExprKind::Cast {
+                ty: to,
+                space,
+                expr,
+            } => {
                 let to_t = Type::scalar((*to).into());
                 let v = self.expr(expr);
                 let code = self.coerce(&v, to_t);
@@ -805,10 +842,7 @@ impl<'a> Lower<'a> {
                         };
                         cost += crate::sema::types::conversion_cost(*a, pt)?;
                     }
-                    let rt = f
-                        .ret
-                        .as_ref()
-                        .map_or(VOID, |t| Type::scalar(t.base.into()));
+                    let rt = f.ret.as_ref().map_or(VOID, |t| Type::scalar(t.base.into()));
                     Some((cost, u32::from(rt != ty), *f))
                 })
                 .min_by_key(|(c, r, _)| (*c, *r));
@@ -828,7 +862,10 @@ impl<'a> Lower<'a> {
         if self.inlining.contains(&id) {
             self.error(
                 span,
-                format!("recursive call of '{}': RSL functions cannot recurse", f.name.name),
+                format!(
+                    "recursive call of '{}': RSL functions cannot recurse",
+                    f.name.name
+                ),
             );
             return Val::new("0.0", Type::ERROR);
         }
@@ -839,33 +876,40 @@ impl<'a> Lower<'a> {
                 array: p.array.as_ref().map(|d| d.len.unwrap_or(0)),
             };
             let at = self.ty(a);
-            let pty = if declared.array == Some(0) { at } else { declared };
+            let pty = if declared.array == Some(0) {
+                at
+            } else {
+                declared
+            };
             if p.output {
                 if let Some((lv, lt)) = self.lvalue(a) {
-                    binds.push((p.name.name.clone(), Binding {
-                        code: lv,
-                        ty: if lt.array.is_some() { lt } else { pty },
-                        param: None,
- konst: None,
-                    }));
+                    binds.push((
+                        p.name.name.clone(),
+                        Binding {
+                            code: lv,
+                            ty: if lt.array.is_some() { lt } else { pty },
+                            param: None,
+                            konst: None,
+                        },
+                    ));
                 }
             } else {
                 let v = self.expr(a);
                 let name = self.fresh(&format!("a_{}", p.name.name));
                 let code = self.coerce(&v, pty);
                 self.line(format!("var {name}: {} = {code};", wgsl_type(pty)));
-                binds.push((p.name.name.clone(), Binding {
-                    code: name,
-                    ty: pty,
-                    param: None,
- konst: None,
-                }));
+                binds.push((
+                    p.name.name.clone(),
+                    Binding {
+                        code: name,
+                        ty: pty,
+                        param: None,
+                        konst: None,
+                    },
+                ));
             }
         }
-        let ret_t = f
-            .ret
-            .as_ref()
-            .map_or(VOID, |t| Type::scalar(t.base.into()));
+        let ret_t = f.ret.as_ref().map_or(VOID, |t| Type::scalar(t.base.into()));
         let ret = if ret_t.base == Base::Void {
             None
         } else {
@@ -946,17 +990,24 @@ impl<'a> Lower<'a> {
         let triple_ret = ty.base.is_triple();
         let call1 = |s: &Self, f: &str| Val::new(format!("{f}({})", s.f(&a[0])), FLOAT);
         let v = match (name, a.len()) {
-            ("sin" | "cos" | "tan" | "asin" | "acos" | "atan" | "radians" | "degrees" | "sqrt"
-            | "inversesqrt" | "exp" | "log" | "abs" | "sign" | "floor" | "ceil" | "round", 1) => {
-                call1(self, name)
-            }
-            ("atan", 2) => Val::new(format!("atan2({}, {})", self.f(&a[0]), self.f(&a[1])), FLOAT),
+            (
+                "sin" | "cos" | "tan" | "asin" | "acos" | "atan" | "radians" | "degrees" | "sqrt"
+                | "inversesqrt" | "exp" | "log" | "abs" | "sign" | "floor" | "ceil" | "round",
+                1,
+            ) => call1(self, name),
+            ("atan", 2) => Val::new(
+                format!("atan2({}, {})", self.f(&a[0]), self.f(&a[1])),
+                FLOAT,
+            ),
             ("log", 2) => Val::new(
                 format!("rsl_log_base({}, {})", self.f(&a[0]), self.f(&a[1])),
                 FLOAT,
             ),
             ("pow", 2) => Val::new(format!("pow({}, {})", self.f(&a[0]), self.f(&a[1])), FLOAT),
-            ("mod", 2) => Val::new(format!("rsl_mod({}, {})", self.f(&a[0]), self.f(&a[1])), FLOAT),
+            ("mod", 2) => Val::new(
+                format!("rsl_mod({}, {})", self.f(&a[0]), self.f(&a[1])),
+                FLOAT,
+            ),
             ("min" | "max" | "clamp", _) => {
                 let parts: Vec<String> = a.iter().map(|v| self.coerce(v, ty)).collect();
                 Val::new(format!("{name}({})", parts.join(", ")), ty)
@@ -1050,7 +1101,10 @@ impl<'a> Lower<'a> {
                 )
             }
             ("faceforward", 3) => Val::new(
-                format!("rsl_faceforward({}, {}, {})", a[0].code, a[1].code, a[2].code),
+                format!(
+                    "rsl_faceforward({}, {}, {})",
+                    a[0].code, a[1].code, a[2].code
+                ),
                 ty,
             ),
             ("reflect", 2) => Val::new(format!("reflect({}, {})", a[0].code, a[1].code), VECTOR),
@@ -1134,7 +1188,12 @@ impl<'a> Lower<'a> {
                 POINT,
             ),
             ("rotate", 3) => Val::new(
-                format!("rsl_rotate({}, {}, {})", a[0].code, self.f(&a[1]), a[2].code),
+                format!(
+                    "rsl_rotate({}, {}, {})",
+                    a[0].code,
+                    self.f(&a[1]),
+                    a[2].code
+                ),
                 MATRIX,
             ),
             ("translate", 2) => Val::new(
@@ -1148,7 +1207,12 @@ impl<'a> Lower<'a> {
             ("determinant", 1) => Val::new(format!("determinant({})", a[0].code), FLOAT),
             ("comp", 2) => Val::new(format!("rsl_comp({}, {})", a[0].code, self.f(&a[1])), FLOAT),
             ("comp", 3) => Val::new(
-                format!("rsl_mcomp({}, {}, {})", a[0].code, self.f(&a[1]), self.f(&a[2])),
+                format!(
+                    "rsl_mcomp({}, {}, {})",
+                    a[0].code,
+                    self.f(&a[1]),
+                    self.f(&a[2])
+                ),
                 FLOAT,
             ),
             ("setcomp", 3 | 4) => {
@@ -1203,7 +1267,10 @@ impl<'a> Lower<'a> {
             ("Deriv", 2) => {
                 self.deriv(span, name);
                 if at(0).base == Base::Float {
-                    Val::new(format!("rsl_Deriv_f(ctx, {}, {})", a[0].code, self.f(&a[1])), FLOAT)
+                    Val::new(
+                        format!("rsl_Deriv_f(ctx, {}, {})", a[0].code, self.f(&a[1])),
+                        FLOAT,
+                    )
                 } else {
                     Val::new(
                         format!("rsl_Deriv_v(ctx, {}, {})", a[0].code, self.f(&a[1])),
@@ -1228,7 +1295,7 @@ impl<'a> Lower<'a> {
                 self.info.globals_read.insert("P".into());
                 let mut parts = vec!["ctx".to_string()];
                 for (i, v) in a.iter().enumerate() {
-                    parts.push(if name == "specular" && i == 2 || name == "phong" && i == 2 {
+                    parts.push(if i == 2 && matches!(name, "specular" | "phong") {
                         self.f(v)
                     } else {
                         v.code.clone()
@@ -1250,10 +1317,11 @@ impl<'a> Lower<'a> {
                 self.warn(span, "trace() is not supported: it returns black");
                 Val::new("vec3<f32>(0.0)", COLOR)
             }
-            ("lightsource" | "surface" | "displacement" | "atmosphere" | "incident"
-            | "opposite" | "attribute" | "option" | "rendererinfo" | "textureinfo", _) => {
-                self.lookup_call(name, args, &a, span)
-            }
+            (
+                "lightsource" | "surface" | "displacement" | "atmosphere" | "incident" | "opposite"
+                | "attribute" | "option" | "rendererinfo" | "textureinfo",
+                _,
+            ) => self.lookup_call(name, args, &a, span),
             _ => {
                 self.error(
                     span,
@@ -1271,14 +1339,20 @@ impl<'a> Lower<'a> {
         // (position components, dims) and periods
         let n = a.len();
         let (p, per, dims) = match (periodic, n) {
-            (false, 1) if !triple(a[0].ty) => (format!("vec4<f32>({}, 0.0, 0.0, 0.0)", a[0].code), None, 1),
+            (false, 1) if !triple(a[0].ty) => {
+                (format!("vec4<f32>({}, 0.0, 0.0, 0.0)", a[0].code), None, 1)
+            }
             (false, 1) => (format!("vec4<f32>({}, 0.0)", a[0].code), None, 3),
             (false, 2) if !triple(a[0].ty) => (
                 format!("vec4<f32>({}, {}, 0.0, 0.0)", a[0].code, self.f(&a[1])),
                 None,
                 2,
             ),
-            (false, _) => (format!("vec4<f32>({}, {})", a[0].code, self.f(&a[1])), None, 4),
+            (false, _) => (
+                format!("vec4<f32>({}, {})", a[0].code, self.f(&a[1])),
+                None,
+                4,
+            ),
             (true, 2) if !triple(a[0].ty) => (
                 format!("vec4<f32>({}, 0.0, 0.0, 0.0)", a[0].code),
                 Some(format!("vec4<f32>({}, 0.0, 0.0, 0.0)", self.f(&a[1]))),
@@ -1291,7 +1365,11 @@ impl<'a> Lower<'a> {
             ),
             (true, _) if !triple(a[0].ty) => (
                 format!("vec4<f32>({}, {}, 0.0, 0.0)", a[0].code, self.f(&a[1])),
-                Some(format!("vec4<f32>({}, {}, 0.0, 0.0)", self.f(&a[2]), self.f(&a[3]))),
+                Some(format!(
+                    "vec4<f32>({}, {}, 0.0, 0.0)",
+                    self.f(&a[2]),
+                    self.f(&a[3])
+                )),
                 2,
             ),
             (true, _) => (
@@ -1319,7 +1397,10 @@ impl<'a> Lower<'a> {
                 Some("bspline") | Some("b-spline") => 2,
                 Some("linear") => 3,
                 Some(other) => {
-                    self.error(args[0].span, format!("unsupported spline basis \"{other}\""));
+                    self.error(
+                        args[0].span,
+                        format!("unsupported spline basis \"{other}\""),
+                    );
                     0
                 }
                 None => {
@@ -1418,14 +1499,20 @@ impl<'a> Lower<'a> {
         if let Some((lv, lt)) = self.lvalue(&args[out]) {
             let value = match lt.base {
                 _ if lt.array.is_some() => {
-                    self.error(args[out].span, format!("{name}() into an array is not supported"));
+                    self.error(
+                        args[out].span,
+                        format!("{name}() into an array is not supported"),
+                    );
                     return Val::new(found, FLOAT);
                 }
                 Base::Float => format!("{buf}[0]"),
                 Base::String => format!("bitcast<u32>({buf}[0])"),
                 Base::Matrix => format!(
                     "mat4x4<f32>({})",
-                    (0..16).map(|i| format!("{buf}[{i}]")).collect::<Vec<_>>().join(", ")
+                    (0..16)
+                        .map(|i| format!("{buf}[{i}]"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
                 ),
                 _ => format!("vec3<f32>({buf}[0], {buf}[1], {buf}[2])"),
             };
@@ -1496,7 +1583,10 @@ impl<'a> Lower<'a> {
                     None
                 }
                 None => {
-                    self.error(pair[0].span, "texture parameter names must be constant strings");
+                    self.error(
+                        pair[0].span,
+                        "texture parameter names must be constant strings",
+                    );
                     None
                 }
             };
@@ -1574,7 +1664,22 @@ impl<'a> Lower<'a> {
     // ---- statements --------------------------------------------------------
 
     fn stmt(&mut self, s: &'a Stmt) {
-        stacker::maybe_grow(64 * 1024, 1024 * 1024, || self.stmt_inner(s))
+        if self.depth >= MAX_DEPTH {
+            if !self.too_deep {
+                self.too_deep = true;
+                self.error(
+                    s.span,
+                    format!(
+                        "nested more than {MAX_DEPTH} levels deep: too deep for the WGSL back end"
+                    ),
+                );
+            }
+            return;
+        }
+        // Statements count more: each level indents and adds masks.
+        self.depth += 8;
+        stacker::maybe_grow(64 * 1024, 1024 * 1024, || self.stmt_inner(s));
+        self.depth -= 8;
     }
 
     fn block(&mut self, b: &'a Block) {
@@ -1636,12 +1741,13 @@ impl<'a> Lower<'a> {
             };
             if d.is_extern {
                 let b = self.lookup_extern(&v.name.name).or_else(|| {
-                    self.global(&v.name.name, v.name.span, false).map(|g| Binding {
-                        code: g.code,
-                        ty: g.ty,
-                        param: None,
- konst: None,
-                    })
+                    self.global(&v.name.name, v.name.span, false)
+                        .map(|g| Binding {
+                            code: g.code,
+                            ty: g.ty,
+                            param: None,
+                            konst: None,
+                        })
                 });
                 if let Some(b) = b {
                     // Writes through an extern global are recorded at use.
@@ -1683,12 +1789,15 @@ impl<'a> Lower<'a> {
                 }
                 _ => None,
             };
-            self.bind(&v.name.name, Binding {
-                code: name,
-                ty,
-                param: None,
-                konst,
-            });
+            self.bind(
+                &v.name.name,
+                Binding {
+                    code: name,
+                    ty,
+                    param: None,
+                    konst,
+                },
+            );
         }
     }
 
@@ -1867,7 +1976,10 @@ impl<'a> Lower<'a> {
     fn illuminance(&mut self, args: &'a [Expr], body: &'a Stmt, span: Span) {
         let mut i = 0;
         let mut category = None;
-        if args.first().is_some_and(|a| self.ty(a).base == Base::String) {
+        if args
+            .first()
+            .is_some_and(|a| self.ty(a).base == Base::String)
+        {
             category = Some(&args[0]);
             i = 1;
         }
@@ -1938,12 +2050,15 @@ impl<'a> Lower<'a> {
             ("Cl", format!("{ls}.Cl"), COLOR),
             ("Ol", format!("{ls}.Ol"), COLOR),
         ] {
-            self.bind(&Sym::from(name), Binding {
-                code,
-                ty: t,
-                param: None,
- konst: None,
-            });
+            self.bind(
+                &Sym::from(name),
+                Binding {
+                    code,
+                    ty: t,
+                    param: None,
+                    konst: None,
+                },
+            );
         }
         let (b, bar) = self.capture(|s| s.scoped(body));
         if bar {
@@ -1987,7 +2102,9 @@ impl<'a> Lower<'a> {
             self.line(format!("var {m} = {outer};"));
         } else {
             self.info.globals_read.insert("Ps".into());
-            let from = vals.first().map_or("vec3<f32>(0.0)".to_string(), |v| self.v3(v));
+            let from = vals
+                .first()
+                .map_or("vec3<f32>(0.0)".to_string(), |v| self.v3(v));
             self.line(format!("let {lv} = (*ctx).Ps - {from};"));
             let cone = if vals.len() >= 3 {
                 format!(
@@ -2050,6 +2167,8 @@ pub fn lower_shader<'a>(
         info: ShaderInfo::default(),
         span: sh.name.span,
         assigned: assigned_names(sh, file_fns),
+        depth: 0,
+        too_deep: false,
     };
     // Parameter block layout and accessors.
     let mut accessors = String::new();
@@ -2061,14 +2180,17 @@ pub fn lower_shader<'a>(
             array: p.array.as_ref().map(|a| a.len.unwrap_or(0)),
         };
         if ty.array == Some(0) {
-            l.error(p.name.span, "shader parameters must have a fixed array size");
+            l.error(
+                p.name.span,
+                "shader parameters must have a fixed array size",
+            );
             continue;
         }
         let default = match p.default.as_ref().and_then(consts::eval) {
             Some(c) => normalize_default(c, ty),
             None => None,
         };
-        let Some(default) = default else {
+        let default = default.unwrap_or_else(|| {
             let span = p.default.as_ref().map_or(p.name.span, |d| d.span);
             l.error(
                 span,
@@ -2077,8 +2199,12 @@ pub fn lower_shader<'a>(
                     p.name.name
                 ),
             );
-            continue;
-        };
+            // Carry on (the shader is not emitted) so later uses resolve.
+            consts::Const {
+                value: consts::Value::Float(0.0),
+                space: None,
+            }
+        });
         let w = words(ty);
         let acc = format!("{entry}__p_{}", p.name.name);
         let et = ty.element();
@@ -2136,12 +2262,15 @@ pub fn lower_shader<'a>(
             words: w,
             accessor: acc,
         });
-        l.bind(&p.name.name, Binding {
-            code: local,
-            ty,
-            param: Some(p.name.name.to_string()),
- konst: None,
-        });
+        l.bind(
+            &p.name.name,
+            Binding {
+                code: local,
+                ty,
+                param: Some(p.name.name.to_string()),
+                konst: None,
+            },
+        );
         offset += w;
     }
     l.info.param_words = offset;
@@ -2172,11 +2301,18 @@ pub fn lower_shader<'a>(
         l.stmt(s);
     }
     let _ = l.span;
-    if l.diags.iter().any(|d| d.severity == crate::diag::Severity::Error) {
+    if l.diags
+        .iter()
+        .any(|d| d.severity == crate::diag::Severity::Error)
+    {
         return Err(l.diags);
     }
     let mut wgsl = String::new();
-    wgsl.push_str(&format!("// {} shader '{}'\n\n", sh.kind.name(), sh.name.name));
+    wgsl.push_str(&format!(
+        "// {} shader '{}'\n\n",
+        sh.kind.name(),
+        sh.name.name
+    ));
     wgsl.push_str(&accessors);
     wgsl.push_str(&format!(
         "fn {entry}(ctx: ptr<function, ShadingContext>, params: u32) {{\n"
@@ -2195,8 +2331,14 @@ pub fn lower_shader<'a>(
 
 /// Every name assigned or passed to a function anywhere in the shader or
 /// the file's functions (a conservative "may be written" set).
-fn assigned_names(sh: &Shader, file_fns: &HashMap<Sym, Vec<&Function>>) -> std::collections::HashSet<Sym> {
+fn assigned_names(
+    sh: &Shader,
+    file_fns: &HashMap<Sym, Vec<&Function>>,
+) -> std::collections::HashSet<Sym> {
     fn expr(e: &Expr, out: &mut std::collections::HashSet<Sym>) {
+        stacker::maybe_grow(64 * 1024, 1024 * 1024, || expr_inner(e, out))
+    }
+    fn expr_inner(e: &Expr, out: &mut std::collections::HashSet<Sym>) {
         match &e.kind {
             ExprKind::Assign { target, value, .. } => {
                 let mut t: &Expr = target;
@@ -2222,20 +2364,31 @@ fn assigned_names(sh: &Shader, file_fns: &HashMap<Sym, Vec<&Function>>) -> std::
                 expr(base, out);
                 expr(index, out);
             }
-            ExprKind::Texture { name, channel, args, .. } => {
+            ExprKind::Texture {
+                name,
+                channel,
+                args,
+                ..
+            } => {
                 expr(name, out);
                 if let Some(c) = channel {
                     expr(c, out);
                 }
                 args.iter().for_each(|a| expr(a, out));
             }
-            ExprKind::Tuple(items) | ExprKind::Array(items) => items.iter().for_each(|a| expr(a, out)),
+            ExprKind::Tuple(items) | ExprKind::Array(items) => {
+                items.iter().for_each(|a| expr(a, out))
+            }
             ExprKind::Cast { expr: x, .. } | ExprKind::Unary { expr: x, .. } => expr(x, out),
             ExprKind::Binary { lhs, rhs, .. } => {
                 expr(lhs, out);
                 expr(rhs, out);
             }
-            ExprKind::Ternary { cond, then, otherwise } => {
+            ExprKind::Ternary {
+                cond,
+                then,
+                otherwise,
+            } => {
                 expr(cond, out);
                 expr(then, out);
                 expr(otherwise, out);
@@ -2244,11 +2397,22 @@ fn assigned_names(sh: &Shader, file_fns: &HashMap<Sym, Vec<&Function>>) -> std::
         }
     }
     fn stmt(s: &Stmt, out: &mut std::collections::HashSet<Sym>) {
+        stacker::maybe_grow(64 * 1024, 1024 * 1024, || stmt_inner(s, out))
+    }
+    fn stmt_inner(s: &Stmt, out: &mut std::collections::HashSet<Sym>) {
         match &s.kind {
-            StmtKind::Decl(d) => d.vars.iter().filter_map(|v| v.init.as_ref()).for_each(|e| expr(e, out)),
+            StmtKind::Decl(d) => d
+                .vars
+                .iter()
+                .filter_map(|v| v.init.as_ref())
+                .for_each(|e| expr(e, out)),
             StmtKind::Expr(e) => expr(e, out),
             StmtKind::Block(b) => b.stmts.iter().for_each(|s| stmt(s, out)),
-            StmtKind::If { cond, then, otherwise } => {
+            StmtKind::If {
+                cond,
+                then,
+                otherwise,
+            } => {
                 expr(cond, out);
                 stmt(then, out);
                 if let Some(o) = otherwise {
@@ -2259,7 +2423,12 @@ fn assigned_names(sh: &Shader, file_fns: &HashMap<Sym, Vec<&Function>>) -> std::
                 expr(cond, out);
                 stmt(body, out);
             }
-            StmtKind::For { init, cond, step, body } => {
+            StmtKind::For {
+                init,
+                cond,
+                step,
+                body,
+            } => {
                 for e in [init, cond, step].into_iter().flatten() {
                     expr(e, out);
                 }

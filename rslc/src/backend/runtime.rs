@@ -2,10 +2,22 @@
 
 /// The library files, in the order they are concatenated.
 pub const FILES: &[(&str, &str)] = &[
-    ("context.wgsl", include_str!("../../../shaderlibs/wgsl/context.wgsl")),
-    ("math.wgsl", include_str!("../../../shaderlibs/wgsl/math.wgsl")),
-    ("noise.wgsl", include_str!("../../../shaderlibs/wgsl/noise.wgsl")),
-    ("lighting.wgsl", include_str!("../../../shaderlibs/wgsl/lighting.wgsl")),
+    (
+        "context.wgsl",
+        include_str!("../../../shaderlibs/wgsl/context.wgsl"),
+    ),
+    (
+        "math.wgsl",
+        include_str!("../../../shaderlibs/wgsl/math.wgsl"),
+    ),
+    (
+        "noise.wgsl",
+        include_str!("../../../shaderlibs/wgsl/noise.wgsl"),
+    ),
+    (
+        "lighting.wgsl",
+        include_str!("../../../shaderlibs/wgsl/lighting.wgsl"),
+    ),
 ];
 
 /// Stand-ins for the pipeline-provided declarations, for validation only.

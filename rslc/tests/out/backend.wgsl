@@ -201,7 +201,7 @@ fn sh_backend_light(ctx: ptr<function, ShadingContext>, params: u32) {
     var p_lightcolor: vec3<f32> = sh_backend_light__p_lightcolor(params);
     var p___category: u32 = sh_backend_light__p___category(params);
     var p_shadowname: u32 = sh_backend_light__p_shadowname(params);
-    (*ctx).light_state = select((*ctx).light_state, RSL_LIGHT_NONE, (*ctx).is_active & (*ctx).light_state == RSL_LIGHT_AMBIENT);
+    (*ctx).light_state = select((*ctx).light_state, RSL_LIGHT_NONE, (*ctx).is_active & ((*ctx).light_state == RSL_LIGHT_AMBIENT));
     let Lv = vec3<f32>(0.0, 0.0, 1.0);
     var m = (*ctx).is_active;
     (*ctx).L = select((*ctx).L, Lv, m);

@@ -16,11 +16,11 @@ fn sh_lights(ctx: ptr<function, ShadingContext>, params: u32) {
     loop {
         if k >= nlmax { break; }
         var light = RslLightSample(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), RSL_LIGHT_NONE);
-        if lm & k < nl {
+        if lm & (k < nl) {
             light = rsl_light_eval(ctx, k, t);
         }
         let Lsurf = -light.L;
-        var cm = lm & light.state == RSL_LIGHT_LIT;
+        var cm = lm & (light.state == RSL_LIGHT_LIT);
         if cm {
             l_C = select(l_C, (l_C + light.Cl), cm);
         }
@@ -36,11 +36,11 @@ fn sh_lights(ctx: ptr<function, ShadingContext>, params: u32) {
     loop {
         if k_1 >= nlmax_1 { break; }
         var light_1 = RslLightSample(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), RSL_LIGHT_NONE);
-        if lm_1 & k_1 < nl_1 {
+        if lm_1 & (k_1 < nl_1) {
             light_1 = rsl_light_eval(ctx, k_1, t_1);
         }
         let Lsurf_1 = -light_1.L;
-        var cm_1 = lm_1 & light_1.state == RSL_LIGHT_LIT & rsl_in_cone(Lsurf_1, l_Nf, t_2);
+        var cm_1 = lm_1 & (light_1.state == RSL_LIGHT_LIT) & rsl_in_cone(Lsurf_1, l_Nf, t_2);
         if cm_1 {
             l_C = select(l_C, (l_C + (light_1.Cl * dot(normalize(Lsurf_1), l_Nf))), cm_1);
         }
@@ -56,11 +56,11 @@ fn sh_lights(ctx: ptr<function, ShadingContext>, params: u32) {
     loop {
         if k_2 >= nlmax_2 { break; }
         var light_2 = RslLightSample(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), RSL_LIGHT_NONE);
-        if lm_2 & k_2 < nl_2 {
+        if lm_2 & (k_2 < nl_2) {
             light_2 = rsl_light_eval(ctx, k_2, t_3);
         }
         let Lsurf_2 = -light_2.L;
-        var cm_2 = lm_2 & light_2.state == RSL_LIGHT_LIT & (rsl_light_matches(ctx, k_2, 0xbe73c6e0u /* "specular" */)) & rsl_in_cone(Lsurf_2, l_Nf, t_4);
+        var cm_2 = lm_2 & (light_2.state == RSL_LIGHT_LIT) & (rsl_light_matches(ctx, k_2, 0xbe73c6e0u /* "specular" */)) & rsl_in_cone(Lsurf_2, l_Nf, t_4);
         if cm_2 {
             l_C = select(l_C, (l_C + light_2.Cl), cm_2);
         }
@@ -76,11 +76,11 @@ fn sh_lights(ctx: ptr<function, ShadingContext>, params: u32) {
     loop {
         if k_3 >= nlmax_3 { break; }
         var light_3 = RslLightSample(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), RSL_LIGHT_NONE);
-        if lm_3 & k_3 < nl_3 {
+        if lm_3 & (k_3 < nl_3) {
             light_3 = rsl_light_eval(ctx, k_3, t_5);
         }
         let Lsurf_3 = -light_3.L;
-        var cm_3 = lm_3 & light_3.state == RSL_LIGHT_LIT & (!rsl_light_matches(ctx, k_3, 0x546e2a3du /* "diffuse" */)) & rsl_in_cone(Lsurf_3, l_Nf, t_6);
+        var cm_3 = lm_3 & (light_3.state == RSL_LIGHT_LIT) & (!rsl_light_matches(ctx, k_3, 0x546e2a3du /* "diffuse" */)) & rsl_in_cone(Lsurf_3, l_Nf, t_6);
         if cm_3 {
             var l_nondiff: f32 = 0.0;
             var lk: array<f32, 16>;
@@ -107,7 +107,7 @@ fn sh_lightloops__p_dir(params: u32) -> vec3<f32> {
 fn sh_lightloops(ctx: ptr<function, ShadingContext>, params: u32) {
     var p_from: vec3<f32> = sh_lightloops__p_from(params);
     var p_dir: vec3<f32> = sh_lightloops__p_dir(params);
-    (*ctx).light_state = select((*ctx).light_state, RSL_LIGHT_NONE, (*ctx).is_active & (*ctx).light_state == RSL_LIGHT_AMBIENT);
+    (*ctx).light_state = select((*ctx).light_state, RSL_LIGHT_NONE, (*ctx).is_active & ((*ctx).light_state == RSL_LIGHT_AMBIENT));
     let Lv = (*ctx).Ps - p_from;
     var m = (*ctx).is_active;
     (*ctx).L = select((*ctx).L, Lv, m);
@@ -115,7 +115,7 @@ fn sh_lightloops(ctx: ptr<function, ShadingContext>, params: u32) {
     if m {
         (*ctx).Cl = select((*ctx).Cl, vec3<f32>(1.0), m);
     }
-    (*ctx).light_state = select((*ctx).light_state, RSL_LIGHT_NONE, (*ctx).is_active & (*ctx).light_state == RSL_LIGHT_AMBIENT);
+    (*ctx).light_state = select((*ctx).light_state, RSL_LIGHT_NONE, (*ctx).is_active & ((*ctx).light_state == RSL_LIGHT_AMBIENT));
     let Lv_1 = (*ctx).Ps - p_from;
     var m_1 = (*ctx).is_active & rsl_in_cone(Lv_1, p_dir, (RSL_PI / 4.0));
     (*ctx).L = select((*ctx).L, Lv_1, m_1);
@@ -123,7 +123,7 @@ fn sh_lightloops(ctx: ptr<function, ShadingContext>, params: u32) {
     if m_1 {
         (*ctx).Cl = select((*ctx).Cl, vec3<f32>((1.0 / dot((*ctx).L, (*ctx).L))), m_1);
     }
-    (*ctx).light_state = select((*ctx).light_state, RSL_LIGHT_NONE, (*ctx).is_active & (*ctx).light_state == RSL_LIGHT_AMBIENT);
+    (*ctx).light_state = select((*ctx).light_state, RSL_LIGHT_NONE, (*ctx).is_active & ((*ctx).light_state == RSL_LIGHT_AMBIENT));
     let Lv_2 = (-(*ctx).N);
     var m_2 = (*ctx).is_active;
     (*ctx).L = select((*ctx).L, Lv_2, m_2);
@@ -131,7 +131,7 @@ fn sh_lightloops(ctx: ptr<function, ShadingContext>, params: u32) {
     if m_2 {
         (*ctx).Cl = select((*ctx).Cl, vec3<f32>(0.5), m_2);
     }
-    (*ctx).light_state = select((*ctx).light_state, RSL_LIGHT_NONE, (*ctx).is_active & (*ctx).light_state == RSL_LIGHT_AMBIENT);
+    (*ctx).light_state = select((*ctx).light_state, RSL_LIGHT_NONE, (*ctx).is_active & ((*ctx).light_state == RSL_LIGHT_AMBIENT));
     let Lv_3 = p_dir;
     var m_3 = (*ctx).is_active;
     (*ctx).L = select((*ctx).L, Lv_3, m_3);

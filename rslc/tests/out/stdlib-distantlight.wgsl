@@ -21,7 +21,7 @@ fn sh_distantlight(ctx: ptr<function, ShadingContext>, params: u32) {
     var p_lightcolor: vec3<f32> = sh_distantlight__p_lightcolor(params);
     var p_from: vec3<f32> = sh_distantlight__p_from(params);
     var p_to: vec3<f32> = sh_distantlight__p_to(params);
-    (*ctx).light_state = select((*ctx).light_state, RSL_LIGHT_NONE, (*ctx).is_active & (*ctx).light_state == RSL_LIGHT_AMBIENT);
+    (*ctx).light_state = select((*ctx).light_state, RSL_LIGHT_NONE, (*ctx).is_active & ((*ctx).light_state == RSL_LIGHT_AMBIENT));
     let Lv = (p_to - p_from);
     var m = (*ctx).is_active;
     (*ctx).L = select((*ctx).L, Lv, m);

@@ -16,7 +16,7 @@ fn sh_pointlight(ctx: ptr<function, ShadingContext>, params: u32) {
     var p_intensity: f32 = sh_pointlight__p_intensity(params);
     var p_lightcolor: vec3<f32> = sh_pointlight__p_lightcolor(params);
     var p_from: vec3<f32> = sh_pointlight__p_from(params);
-    (*ctx).light_state = select((*ctx).light_state, RSL_LIGHT_NONE, (*ctx).is_active & (*ctx).light_state == RSL_LIGHT_AMBIENT);
+    (*ctx).light_state = select((*ctx).light_state, RSL_LIGHT_NONE, (*ctx).is_active & ((*ctx).light_state == RSL_LIGHT_AMBIENT));
     let Lv = (*ctx).Ps - p_from;
     var m = (*ctx).is_active;
     (*ctx).L = select((*ctx).L, Lv, m);

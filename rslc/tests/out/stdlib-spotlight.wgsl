@@ -39,7 +39,7 @@ fn sh_spotlight(ctx: ptr<function, ShadingContext>, params: u32) {
     var l_atten: f32;
     var l_cosangle: f32;
     var l_A: vec3<f32> = ((p_to - p_from) / length((p_to - p_from)));
-    (*ctx).light_state = select((*ctx).light_state, RSL_LIGHT_NONE, (*ctx).is_active & (*ctx).light_state == RSL_LIGHT_AMBIENT);
+    (*ctx).light_state = select((*ctx).light_state, RSL_LIGHT_NONE, (*ctx).is_active & ((*ctx).light_state == RSL_LIGHT_AMBIENT));
     let Lv = (*ctx).Ps - p_from;
     var m = (*ctx).is_active & rsl_in_cone(Lv, l_A, p_coneangle);
     (*ctx).L = select((*ctx).L, Lv, m);
