@@ -8,8 +8,9 @@
 //! - [`plot`]: the PNG plots;
 //! - [`report`]: the Markdown document.
 //!
-//! A scene is one entry of [`StudyConfig::scenes`]: subdivision-surface
-//! scenes join the list when the renderer reads them.
+//! A scene is one entry of [`StudyConfig::scenes`]: the default scene,
+//! the Bezier scenes uteapot and dragonhead and the subdivision scenes pawn
+//! and cubes_semisharp (their meshes converted to patches once at load).
 
 pub mod metrics;
 pub mod plot;
@@ -17,6 +18,7 @@ pub mod report;
 pub mod study;
 
 use crate::scene_builder::{build, Overrides};
+use reyes_pipeline::subdiv_bezier::{subdivision_patches, DEFAULT_FACE_BUDGET};
 use reyes_pipeline::{Renderer, Scene};
 use std::path::{Path, PathBuf};
 use study::{Point, SceneStudy, Timing};
@@ -66,6 +68,18 @@ pub fn default_scenes(root: &Path, shared: &Path) -> (Vec<StudyScene>, Vec<Strin
             skipped.push(format!("{name}: {} not found", rib.display()));
         }
     }
+    let subdiv = shared.join("scenes/subdiv");
+    for name in ["pawn", "cubes_semisharp"] {
+        let rib = subdiv.join(format!("{name}.rib"));
+        if rib.is_file() {
+            scenes.push(StudyScene {
+                name: name.into(),
+                rib,
+            });
+        } else {
+            skipped.push(format!("{name}: {} not found", rib.display()));
+        }
+    }
     (scenes, skipped)
 }
 
@@ -76,11 +90,21 @@ pub fn load_scene(rib: &Path, width: u32) -> Result<Scene, String> {
     let built = |o: &Overrides| build(&src, &name, o).map_err(|e| e.render(Some(&src)));
     let own = built(&Overrides::default())?.scene.camera.resolution;
     let height = ((width as f64 * own[1] as f64 / own[0].max(1) as f64).round() as u32).max(1);
-    Ok(built(&Overrides {
+    let mut scene = built(&Overrides {
         resolution: Some([width, height]),
         pixel_samples: None,
     })?
-    .scene)
+    .scene;
+    // Subdivision meshes become Bezier patches once, not at every point.
+    for (i, mesh) in std::mem::take(&mut scene.subdivision_meshes)
+        .iter()
+        .enumerate()
+    {
+        let converted = subdivision_patches(mesh, DEFAULT_FACE_BUDGET)
+            .map_err(|e| format!("{name}: subdivision mesh {i}: {e}"))?;
+        scene.patches.extend(converted.patches);
+    }
+    Ok(scene)
 }
 
 /// Runs the study: per scene a CSV (`<name>.csv`) and a plot
