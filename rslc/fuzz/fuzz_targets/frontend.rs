@@ -1,0 +1,36 @@
+//! Fuzz target for the rslc front end and back end: any bytes, as lossy
+//! UTF-8 source, go through the preprocessor (includes resolved in memory,
+//! so the fuzzer can reach them), the parser, the type checker and, when
+//! the checker accepts the unit, the WGSL lowering. None of them may panic.
+
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+use rslc::diag::Diagnostics;
+use rslc::pp::{FileLoader, PpOptions};
+use rslc::source::SourceMap;
+use std::path::Path;
+
+/// Every `#include` sees the same small header.
+struct OneHeader;
+
+impl FileLoader for OneHeader {
+    fn load(&self, _path: &Path) -> Option<String> {
+        Some("#define HALF 0.5\nfloat half(float x) { return x * HALF; }\n".into())
+    }
+}
+
+fuzz_target!(|data: &[u8]| {
+    let text = String::from_utf8_lossy(data);
+    let opts = PpOptions {
+        include_dirs: vec!["inc".into()],
+        defines: vec![("FUZZ".into(), None)],
+    };
+    let mut sources = SourceMap::new();
+    let mut diags = Diagnostics::new();
+    let parsed = rslc::frontend::parse_source("fuzz.sl", &text, &opts, &OneHeader, &mut sources, &mut diags);
+    let checked = rslc::sema::check(&parsed.unit, &mut diags);
+    if !diags.has_errors() {
+        rslc::backend::compile_unit(&parsed.unit, &checked, &mut diags);
+    }
+});
