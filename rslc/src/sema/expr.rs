@@ -111,7 +111,23 @@ impl Checker {
 
     fn expr_inner(&mut self, e: &Expr, want: Option<Base>) -> (Type, Var) {
         match &e.kind {
-            ExprKind::Number(_) => (FLOAT, Var::Uniform),
+            ExprKind::Number(value) => {
+                // Shading runs in f32: a literal that does not survive the
+                // conversion changes the program's meaning.
+                let single = *value as f32;
+                if value.is_finite() && single.is_infinite() {
+                    self.report(Diagnostic::warning(
+                        e.span,
+                        format!("lossy conversion: {value:e} is out of range for a 32-bit float and becomes infinity"),
+                    ));
+                } else if *value != 0.0 && single == 0.0 {
+                    self.report(Diagnostic::warning(
+                        e.span,
+                        format!("lossy conversion: {value:e} is too small for a 32-bit float and becomes 0"),
+                    ));
+                }
+                (FLOAT, Var::Uniform)
+            }
             ExprKind::Str(_) => (STRING, Var::Uniform),
             ExprKind::Ident(name) => self.read_var(name, e.span),
             ExprKind::Index { base, index } => {
