@@ -93,7 +93,8 @@ pub enum AovArg {
     DiceSize,
     /// Micropolygons by raster area: blue < 1/4 px, green 1 px, red >= 4 px.
     MpSize,
-    /// Grids by the kind of patch they came from.
+    /// Grids by the kind of patch they came from: Bezier input blue,
+    /// exact subdivision B-spline green, limit-point approximation red.
     PatchKind,
 }
 

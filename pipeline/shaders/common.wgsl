@@ -84,10 +84,15 @@ struct Patch {
     // the patch's (u0, u1, v0, v1) within its primitive
     uv: vec4<f32>,
     attributes: u32,
-    pad0: u32,
+    // PATCH_* below: where the patch came from (the patch-kind view)
+    kind: u32,
     pad1: u32,
     pad2: u32,
 }
+
+const PATCH_BEZIER: u32 = 0u;
+const PATCH_SUBDIV_REGULAR: u32 = 1u;
+const PATCH_SUBDIV_LIMIT: u32 = 2u;
 
 struct Material {
     // rgb: Cs, w: shading rate

@@ -33,8 +33,7 @@ fn debug_colour(q: u32, p0: vec4<f32>, p1: vec4<f32>, p2: vec4<f32>, p3: vec4<f3
             return mix(mix(vec3<f32>(0.1, 0.2, 0.9), vec3<f32>(0.1, 0.8, 0.2), min(t * 2.0, 1.0)), vec3<f32>(0.9, 0.1, 0.1), max(t * 2.0 - 1.0, 0.0));
         }
         default: {
-            // every patch is a Bezier patch until subdivision surfaces land
-            return vec3<f32>(0.3, 0.5, 0.9);
+            return vec3<f32>(0.0);
         }
     }
 }
@@ -67,7 +66,13 @@ fn dice_batch(lid: u32, q: u32, first: u32, count: u32) -> u32 {
         }
         iterations += mat.light_count;
         wg_point[lid] = vec4<f32>(project(sp.p), 0.0);
-        wg_colour[lid] = vec4<f32>(shaded.ci, 1.0);
+        var ci = shaded.ci;
+        if frame.aov == AOV_PATCH_KIND {
+            // Bezier input blue, exact subdivision B-spline green, limit-point
+            // approximation at extraordinary vertices red
+            ci = array<vec3<f32>, 3>(vec3<f32>(0.3, 0.5, 0.9), vec3<f32>(0.2, 0.8, 0.3), vec3<f32>(0.9, 0.25, 0.2))[min(patches[pi].kind, 2u)];
+        }
+        wg_colour[lid] = vec4<f32>(ci, 1.0);
     }
     workgroupBarrier();
     if live && i + 1u < n && k + 1u < n {
@@ -79,7 +84,7 @@ fn dice_batch(lid: u32, q: u32, first: u32, count: u32) -> u32 {
         var c1 = wg_colour[lid + 1u].rgb;
         var c2 = wg_colour[lid + n + 1u].rgb;
         var c3 = wg_colour[lid + n].rgb;
-        if frame.aov != AOV_SHADED {
+        if frame.aov == AOV_DICE_SIZE || frame.aov == AOV_MICROPOLYGON_SIZE {
             let c = debug_colour(q, p0, p1, p2, p3);
             c0 = c;
             c1 = c;

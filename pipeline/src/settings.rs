@@ -36,8 +36,9 @@ pub enum Aov {
     /// Each micropolygon by its raster area: blue under 1/4 pixel, green at
     /// 1 pixel, red from 4 pixels.
     MicropolygonSize = 2,
-    /// Each grid by the kind of patch it came from (the thesis's Figure 7.4;
-    /// all Bezier until subdivision surfaces land).
+    /// Each grid by the kind of patch it came from (the thesis's Figure
+    /// 7.4): Bezier input blue, exact subdivision B-spline patches green,
+    /// limit-point approximations at extraordinary vertices red.
     PatchKind = 3,
 }
 

@@ -36,6 +36,9 @@ const BSPLINE_TO_BEZIER: [[f64; 4]; 4] = [
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct SubdivPatches {
     pub patches: Vec<BezierPatch>,
+    /// Per patch: whether it is an exact B-spline patch (else a limit-point
+    /// bilinear approximation).
+    pub exact: Vec<bool>,
     /// Exact B-spline patches and limit-point bilinear approximations.
     pub regular: usize,
     pub approximated: usize,
@@ -64,6 +67,7 @@ pub fn subdivision_patches(
             if let Some(grid) = regular_patch(&level, f as u32) {
                 out.patches
                     .push(bezier_from_bspline(&grid, mesh.attributes));
+                out.exact.push(true);
                 out.regular += 1;
                 *p = false;
             }
@@ -75,6 +79,7 @@ pub fn subdivision_patches(
             for (f, _) in pending.iter().enumerate().filter(|(_, &p)| p) {
                 out.patches
                     .push(limit_bilinear(&level, f as u32, mesh.attributes));
+                out.exact.push(false);
                 out.approximated += 1;
             }
             return Ok(out);

@@ -56,3 +56,28 @@ fn every_subdiv_scene_renders_and_matches_the_reference() {
     assert!(files.len() >= 16, "only {} subdivision scenes", files.len());
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+#[test]
+fn patch_kind_view_shows_exact_and_approximated_subdivision_patches() {
+    let shared = reyes_tests::shared_or_skip!("patch-kind view of the pawn");
+    let scene = load_scene(
+        &shared.join("scenes/subdiv/pawn.rib"),
+        &overrides(None, None),
+    );
+    let settings = RenderSettings {
+        aov: reyes_pipeline::Aov::PatchKind,
+        ..Default::default()
+    };
+    let frame = render("pawn patch kinds", &scene, &settings);
+    let (mut green, mut red, mut blue) = (0, 0, 0);
+    for p in frame.image.rgba.chunks(4).filter(|p| p[3] > 0.99) {
+        // thin approximated strips blend with their neighbours under the
+        // filter: classify by the dominant channel
+        green += (p[1] > p[0] && p[1] > p[2]) as u32;
+        red += (p[0] > p[1] && p[0] > p[2]) as u32;
+        blue += (p[2] > p[0] && p[2] > p[1]) as u32;
+    }
+    println!("pawn patch kinds: {green} exact, {red} approximated, {blue} Bezier pixels");
+    assert!(green > 10 * red && red > 0, "{green} green, {red} red");
+    assert_eq!(blue, 0);
+}

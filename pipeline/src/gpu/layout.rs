@@ -44,8 +44,14 @@ pub struct GpuPatch {
     pub cp: [[f32; 4]; 16],
     pub uv: [f32; 4],
     pub attributes: u32,
-    pub pad: [u32; 3],
+    pub kind: u32,
+    pub pad: [u32; 2],
 }
+
+/// `Patch.kind` ids (common.wgsl's `PATCH_*`).
+pub const PATCH_BEZIER: u32 = 0;
+pub const PATCH_SUBDIV_REGULAR: u32 = 1;
+pub const PATCH_SUBDIV_LIMIT: u32 = 2;
 
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
@@ -192,7 +198,7 @@ mod tests {
                 aov,
             ]
         );
-        check!(m, GpuPatch, "Patch", [cp, uv, attributes]);
+        check!(m, GpuPatch, "Patch", [cp, uv, attributes, kind]);
         check!(
             m,
             CapturedPoint,

@@ -33,6 +33,7 @@ pub fn scene_data(scene: &Scene) -> Result<SceneData, RenderError> {
     let bad = |m: String| Err(RenderError::Scene(m));
     // Subdivision meshes join as Bezier patches (CPU refinement for now).
     let mut all_patches = scene.patches.clone();
+    let mut kinds = vec![PATCH_BEZIER; scene.patches.len()];
     let mut subdivision_patches = [0u64; 2];
     for (i, m) in scene.subdivision_meshes.iter().enumerate() {
         let converted = subdivision_patches_of(m, crate::subdiv_bezier::DEFAULT_FACE_BUDGET)
@@ -40,6 +41,13 @@ pub fn scene_data(scene: &Scene) -> Result<SceneData, RenderError> {
         subdivision_patches[0] += converted.regular as u64;
         subdivision_patches[1] += converted.approximated as u64;
         all_patches.extend(converted.patches);
+        kinds.extend(converted.exact.iter().map(|&e| {
+            if e {
+                PATCH_SUBDIV_REGULAR
+            } else {
+                PATCH_SUBDIV_LIMIT
+            }
+        }));
     }
     let mut patches = Vec::with_capacity(all_patches.len());
     for (i, p) in all_patches.iter().enumerate() {
@@ -61,7 +69,8 @@ pub fn scene_data(scene: &Scene) -> Result<SceneData, RenderError> {
             cp,
             uv: p.uv,
             attributes: p.attributes,
-            pad: [0; 3],
+            kind: kinds[i],
+            pad: [0; 2],
         });
     }
     let mut materials = Vec::with_capacity(scene.attributes.len());
