@@ -1008,3 +1008,60 @@ fn eye_split_warning_names_the_count() {
         "{w:?}"
     );
 }
+
+// ----------------------------------------------------- very high valence
+
+/// A disc of 64 thin quads around one vertex of valence 64 (a shallow cone,
+/// the
+/// boundary edges interpolated, its corners smooth): renders without NaN, with bounded work, and its
+/// silhouette matches the f64 limit surface.
+#[test]
+fn valence_64_vertex_renders_and_matches_the_reference() {
+    use reyes_pipeline::{InterpolateBoundary, SubdivTags, SubdivisionMesh};
+    let n = 64u32;
+    let mut positions = vec![[0.0f32, 0.0, 5.0]];
+    for i in 0..n {
+        let a = std::f32::consts::TAU * i as f32 / n as f32;
+        positions.push([1.2 * a.cos(), 1.2 * a.sin(), 5.2]);
+    }
+    for i in 0..n {
+        let a = std::f32::consts::TAU * (i as f32 + 0.5) / n as f32;
+        positions.push([1.3 * a.cos(), 1.3 * a.sin(), 5.3]);
+    }
+    let ring = |i: u32| 1 + i % n;
+    let outer = |i: u32| 1 + n + i % n;
+    let vertex_indices: Vec<u32> = (0..n)
+        .flat_map(|i| [0, ring(i), outer(i), ring(i + 1)])
+        .collect();
+    let mesh = SubdivisionMesh {
+        face_vertex_counts: vec![4; n as usize],
+        vertex_indices,
+        positions,
+        tags: SubdivTags {
+            interpolate_boundary: InterpolateBoundary::EdgesOnly,
+            ..Default::default()
+        },
+        st: None,
+        color: None,
+        attributes: 0,
+    };
+    let mut sc = scene(camera(40.0, 2), Vec::new());
+    sc.subdivision_meshes.push(mesh);
+    let frame = render("valence 64", &sc, &RenderSettings::default());
+    assert_eq!(non_finite_pixels(&frame.image), 0, "NaN pixels");
+    let s = &frame.stats;
+    println!(
+        "valence 64: {} exact + {} approximated patches, {} bounds, {} micropolygons",
+        s.subdivision_patches[0], s.subdivision_patches[1], s.bounds, s.micropolygons
+    );
+    assert!(s.input_patches <= 20_000 && s.bounds <= 60_000, "{s}");
+    let cpu = reyes_tests::subdiv_coverage(&sc, false);
+    let overlap = iou(&alpha_mask(&frame.image, 0.5), &cpu.mask);
+    println!("valence 64: IoU {overlap:.5} against the f64 limit surface");
+    assert!(
+        cpu.count() > 1000,
+        "the reference covers {} pixels",
+        cpu.count()
+    );
+    assert!(overlap >= 0.98, "IoU {overlap}");
+}
