@@ -1012,9 +1012,8 @@ fn eye_split_warning_names_the_count() {
 // ----------------------------------------------------- very high valence
 
 /// A disc of 64 thin quads around one vertex of valence 64 (a shallow cone,
-/// the
-/// boundary edges interpolated, its corners smooth): renders without NaN, with bounded work, and its
-/// silhouette matches the f64 limit surface.
+/// the boundary edges interpolated, its corners smooth): renders without
+/// NaN, with bounded work, and its silhouette matches the f64 limit surface.
 #[test]
 fn valence_64_vertex_renders_and_matches_the_reference() {
     use reyes_pipeline::{InterpolateBoundary, SubdivTags, SubdivisionMesh};
