@@ -386,90 +386,20 @@ impl<'a, T: RiTarget + ?Sized> Parser<'a, '_, T> {
         Ok((open_at, items))
     }
 
-    fn int_array(&mut self, what: &str) -> RiResult<ArrayArg<i32>> {
+    /// An array whose items `convert` turns into values, each with its
+    /// location; `convert` hands back a token of the wrong kind.
+    fn typed_array<V>(
+        &mut self,
+        what: &str,
+        convert: impl Fn(TokenKind<'a>, &Location) -> Result<RiResult<V>, TokenKind<'a>>,
+    ) -> RiResult<ArrayArg<V>> {
         let (at, items) = self.array_tokens(what)?;
         let mut values = Vec::with_capacity(items.len());
         let mut locs = Vec::with_capacity(items.len());
         for (tok, loc) in items {
-            let v = match tok.kind {
-                TokenKind::Number { value, .. } => to_int(value).ok_or_else(|| {
-                    Diagnostic::error(
-                        &loc,
-                        format!(
-                            "`{}` expects {what}: {value} is not an integer",
-                            self.request
-                        ),
-                    )
-                })?,
-                TokenKind::BadNumber { text, why } => {
-                    return Err(Diagnostic::error(
-                        &loc,
-                        format!("bad number `{text}`: {why}"),
-                    ))
-                }
-                other => {
-                    return Err(Diagnostic::error(
-                        &loc,
-                        format!("`{}` expects {what}, found {other}", self.request),
-                    ))
-                }
-            };
-            values.push(v);
-            locs.push(loc);
-        }
-        Ok(ArrayArg {
-            values,
-            at,
-            items: locs,
-        })
-    }
-
-    /// Numbers; `inf` and `infinity` (any case, optionally signed `+`) are
-    /// infinity here, as RenderMan writes infinitely sharp creases.
-    fn float_array(&mut self, what: &str) -> RiResult<ArrayArg<f64>> {
-        let (at, items) = self.array_tokens(what)?;
-        let mut values = Vec::with_capacity(items.len());
-        let mut locs = Vec::with_capacity(items.len());
-        for (tok, loc) in items {
-            let v = match tok.kind {
-                TokenKind::Number { value, .. } => value,
-                TokenKind::BadNumber { text, .. }
-                    if ["inf", "+inf", "infinity", "+infinity"]
-                        .contains(&text.to_ascii_lowercase().as_str()) =>
-                {
-                    f64::INFINITY
-                }
-                TokenKind::BadNumber { text, why } => {
-                    return Err(Diagnostic::error(
-                        &loc,
-                        format!("bad number `{text}`: {why}"),
-                    ))
-                }
-                other => {
-                    return Err(Diagnostic::error(
-                        &loc,
-                        format!("`{}` expects {what}, found {other}", self.request),
-                    ))
-                }
-            };
-            values.push(v);
-            locs.push(loc);
-        }
-        Ok(ArrayArg {
-            values,
-            at,
-            items: locs,
-        })
-    }
-
-    fn string_array(&mut self, what: &str) -> RiResult<ArrayArg<String>> {
-        let (at, items) = self.array_tokens(what)?;
-        let mut values = Vec::with_capacity(items.len());
-        let mut locs = Vec::with_capacity(items.len());
-        for (tok, loc) in items {
-            match tok.kind {
-                TokenKind::Str(s) => values.push(s),
-                other => {
+            match convert(tok.kind, &loc) {
+                Ok(v) => values.push(v?),
+                Err(other) => {
                     return Err(Diagnostic::error(
                         &loc,
                         format!("`{}` expects {what}, found {other}", self.request),
@@ -482,6 +412,43 @@ impl<'a, T: RiTarget + ?Sized> Parser<'a, '_, T> {
             values,
             at,
             items: locs,
+        })
+    }
+
+    fn int_array(&mut self, what: &str) -> RiResult<ArrayArg<i32>> {
+        let request = self.request.clone();
+        self.typed_array(what, |kind, loc| match kind {
+            TokenKind::Number { value, .. } => Ok(to_int(value).ok_or_else(|| {
+                Diagnostic::error(
+                    loc,
+                    format!("`{request}` expects {what}: {value} is not an integer"),
+                )
+            })),
+            TokenKind::BadNumber { text, why } => Ok(Err(bad_number(loc, text, why))),
+            other => Err(other),
+        })
+    }
+
+    /// Numbers; `inf` and `infinity` (any case, optionally signed `+`) are
+    /// infinity here, as RenderMan writes infinitely sharp creases.
+    fn float_array(&mut self, what: &str) -> RiResult<ArrayArg<f64>> {
+        self.typed_array(what, |kind, loc| match kind {
+            TokenKind::Number { value, .. } => Ok(Ok(value)),
+            TokenKind::BadNumber { text, .. }
+                if ["inf", "+inf", "infinity", "+infinity"]
+                    .contains(&text.to_ascii_lowercase().as_str()) =>
+            {
+                Ok(Ok(f64::INFINITY))
+            }
+            TokenKind::BadNumber { text, why } => Ok(Err(bad_number(loc, text, why))),
+            other => Err(other),
+        })
+    }
+
+    fn string_array(&mut self, what: &str) -> RiResult<ArrayArg<String>> {
+        self.typed_array(what, |kind, _| match kind {
+            TokenKind::Str(s) => Ok(Ok(s)),
+            other => Err(other),
         })
     }
 
@@ -829,4 +796,8 @@ impl<'a, T: RiTarget + ?Sized> Parser<'a, '_, T> {
 /// Integral values in `i32` range; RIB has no separate integer syntax.
 fn to_int(v: f64) -> Option<i32> {
     (v.fract() == 0.0 && v >= f64::from(i32::MIN) && v <= f64::from(i32::MAX)).then_some(v as i32)
+}
+
+fn bad_number(loc: &Location, text: &str, why: &str) -> Diagnostic {
+    Diagnostic::error(loc, format!("bad number `{text}`: {why}"))
 }

@@ -221,6 +221,20 @@ impl SceneBuilder {
 
     /// Every declared variable must have as many elements as its class says.
     fn check_counts(&mut self, what: &str, shape: &Shape, params: &ParamList) -> RiResult {
+        let supported = |name: &str| POSITIONS.contains(&name) || name == "Cs" || name == "Os";
+        self.check_primvar_counts(what, params, |class| shape.expected(class), supported)
+    }
+
+    /// Every declared variable of a primitive must have `expected(class)`
+    /// elements (undeclared ones warn and are ignored); declared ones that
+    /// `supported` does not name warn once as not supported yet.
+    pub(super) fn check_primvar_counts(
+        &mut self,
+        what: &str,
+        params: &ParamList,
+        expected: impl Fn(Class) -> (usize, &'static str),
+        supported: impl Fn(&str) -> bool,
+    ) -> RiResult {
         for p in &params.params {
             if p.source == DeclSource::Inferred {
                 self.warn_once(
@@ -233,7 +247,7 @@ impl SceneBuilder {
                 );
                 continue;
             }
-            let (n, why) = shape.expected(p.decl.class);
+            let (n, why) = expected(p.decl.class);
             if p.elements() != n {
                 return Err(Diagnostic::error(
                     &p.loc,
@@ -246,7 +260,7 @@ impl SceneBuilder {
                     ),
                 ));
             }
-            if !POSITIONS.contains(&p.name.as_str()) && p.name != "Cs" && p.name != "Os" {
+            if !supported(&p.name) {
                 self.warn_once(
                     format!("primvar {}", p.name),
                     &p.loc,

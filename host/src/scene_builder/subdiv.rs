@@ -215,48 +215,14 @@ impl SceneBuilder {
         nfaces: usize,
         ncorners: usize,
     ) -> RiResult {
-        for p in &params.params {
-            if p.source == DeclSource::Inferred {
-                self.warn_once(
-                    format!("primvar {}", p.name),
-                    &p.loc,
-                    format!(
-                        "undeclared primitive variable {:?} ignored (use Declare; reported once)",
-                        p.name
-                    ),
-                );
-                continue;
-            }
-            let (n, why) = match p.decl.class {
-                Class::Constant => (1, "one for the mesh"),
-                Class::Uniform => (nfaces, "one per face"),
-                Class::Varying | Class::Vertex => (nverts, "one per vertex"),
-                Class::FaceVarying | Class::FaceVertex => (ncorners, "one per face-vertex"),
-            };
-            if p.elements() != n {
-                return Err(err(
-                    &p.loc,
-                    format!(
-                        "{WHAT} needs {n} {:?} value{} ({}: {why}), got {}",
-                        p.name,
-                        if n == 1 { "" } else { "s" },
-                        p.decl,
-                        p.elements()
-                    ),
-                ));
-            }
-            if !["P", "st", "s", "t", "Cs"].contains(&p.name.as_str()) {
-                self.warn_once(
-                    format!("primvar {}", p.name),
-                    &p.loc,
-                    format!(
-                        "primitive variable {:?} is not supported yet; ignored (reported once)",
-                        p.name
-                    ),
-                );
-            }
-        }
-        Ok(())
+        let expected = |class| match class {
+            Class::Constant => (1, "one for the mesh"),
+            Class::Uniform => (nfaces, "one per face"),
+            Class::Varying | Class::Vertex => (nverts, "one per vertex"),
+            Class::FaceVarying | Class::FaceVertex => (ncorners, "one per face-vertex"),
+        };
+        let supported = |name: &str| ["P", "st", "s", "t", "Cs"].contains(&name);
+        self.check_primvar_counts(WHAT, params, expected, supported)
     }
 
     /// `st` (float[2]), or `s` and `t` together.
