@@ -8,11 +8,15 @@ pub mod cpu;
 pub mod image;
 pub mod scene;
 pub mod settings;
+pub mod shading;
+pub mod texture;
 pub mod subdiv_mesh;
 
 pub use image::Image;
 pub use scene::*;
 pub use settings::*;
+pub use shading::*;
+pub use texture::Texture;
 pub use subdiv_mesh::*;
 pub mod gpu;
 pub mod stats;

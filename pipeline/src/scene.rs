@@ -2,6 +2,8 @@
 //! every patch already a bicubic Bezier patch. The host builds this from RIB;
 //! the pipeline knows nothing of RIB, RSL or files.
 
+use crate::shading::{ShaderLibrary, Spaces};
+
 /// How the camera maps camera space to raster space (RISpec 3.2 §4.1).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Camera {
@@ -120,6 +122,16 @@ pub struct Attributes {
     /// Indices into [`Scene::lights`] of the lights switched on for these
     /// primitives (the active light list).
     pub lights: Vec<u32>,
+    /// The RSL surface shader: an index into [`ShaderLibrary::instances`].
+    /// `None`: the built-in `surface` above shades these primitives.
+    pub surface_shader: Option<u32>,
+    /// The RSL displacement shader instance, if any.
+    pub displacement: Option<u32>,
+    /// `Attribute "displacementbound" "sphere"`, converted to a camera-space
+    /// distance: how far displacement may move a point.
+    pub displacement_bound: f32,
+    /// Object space to camera space (column-vector convention, `m * p`).
+    pub object_to_camera: [[f32; 4]; 4],
 }
 
 impl Default for Attributes {
@@ -130,6 +142,10 @@ impl Default for Attributes {
             opacity: [1.0; 3],
             shading_rate: 1.0,
             lights: Vec::new(),
+            surface_shader: None,
+            displacement: None,
+            displacement_bound: 0.0,
+            object_to_camera: crate::shading::IDENTITY,
         }
     }
 }
@@ -163,4 +179,13 @@ pub struct Scene {
     pub lights: Vec<Light>,
     /// Catmull-Clark subdivision meshes (see [`crate::subdiv_mesh`]).
     pub subdivision_meshes: Vec<crate::subdiv_mesh::SubdivisionMesh>,
+    /// The RSL shader instance of each light (parallel to `lights`; `None`
+    /// where only the built-in light exists). Used in the RSL shading modes.
+    pub light_shaders: Vec<Option<u32>>,
+    /// Compiled RSL shaders and their instances.
+    pub shaders: ShaderLibrary,
+    /// Named coordinate systems for `transform()` and friends.
+    pub spaces: Spaces,
+    /// Textures by name, for `texture()`, `environment()`.
+    pub textures: Vec<crate::texture::Texture>,
 }

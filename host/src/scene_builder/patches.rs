@@ -316,6 +316,7 @@ impl SceneBuilder {
             opacity: opacity.map(|x| x as f32),
             shading_rate: self.state.shading_rate as f32,
             lights: self.state.lights.clone(),
+            ..Attributes::default()
         };
         // Debug text is an exact key: f32 Debug round-trips every value.
         let key = format!("{a:?}");
