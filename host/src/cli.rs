@@ -59,6 +59,11 @@ pub struct RenderArgs {
     /// How the Reyes stages are scheduled on the GPU.
     #[arg(long, value_enum, default_value_t = ExecArg::Mega)]
     pub exec: ExecArg,
+    /// How shaders join the megakernel: link (generic dispatch, parameters
+    /// from buffers), inline (specialised to the scene, parameters folded),
+    /// or builtin (no RSL: built-in plastic/matte/constant, the baseline).
+    #[arg(long, value_enum, default_value_t = ModeArg::Link)]
+    pub mode: ModeArg,
     /// Print the render statistics.
     #[arg(long)]
     pub stats: bool,
@@ -105,6 +110,26 @@ impl AovArg {
             AovArg::DiceSize => reyes_pipeline::Aov::DiceSize,
             AovArg::MpSize => reyes_pipeline::Aov::MicropolygonSize,
             AovArg::PatchKind => reyes_pipeline::Aov::PatchKind,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ModeArg {
+    /// Generic shader dispatch; parameters read from buffers.
+    Link,
+    /// The megakernel specialised to the scene's shader instances.
+    Inline,
+    /// The built-in shaders only (no RSL).
+    Builtin,
+}
+
+impl ModeArg {
+    pub fn shading(self) -> reyes_pipeline::Shading {
+        match self {
+            ModeArg::Link => reyes_pipeline::Shading::Link,
+            ModeArg::Inline => reyes_pipeline::Shading::Inline,
+            ModeArg::Builtin => reyes_pipeline::Shading::Builtin,
         }
     }
 }
@@ -214,6 +239,7 @@ impl RenderArgs {
         let preset = self.quality.map(Quality::preset);
         let defaults = RenderSettings::default();
         RenderSettings {
+            shading: self.mode.shading(),
             aov: self.aov.aov(),
             exec: match self.exec {
                 ExecArg::Mega => Exec::Megakernel,

@@ -80,13 +80,38 @@ fn split_direction(l: vec2<f32>) -> u32 {
     return BOUND_SPLIT_V;
 }
 
+// The eight corners of the control points' box widened by `d` (twice
+// each): they contain every point displacement can move the patch to.
+fn widened_box(c: array<vec3<f32>, 16>, d: f32) -> array<vec3<f32>, 16> {
+    var lo = c[0];
+    var hi = c[0];
+    for (var i = 1u; i < 16u; i++) {
+        lo = min(lo, c[i]);
+        hi = max(hi, c[i]);
+    }
+    lo -= vec3<f32>(d);
+    hi += vec3<f32>(d);
+    var out: array<vec3<f32>, 16>;
+    for (var i = 0u; i < 16u; i++) {
+        out[i] = select(lo, hi, vec3<bool>((i & 1u) != 0u, (i & 2u) != 0u, (i & 4u) != 0u));
+    }
+    return out;
+}
+
 fn bound_item(it: WorkItem) -> u32 {
     let c = sub_patch(it);
-    var zmin = c[0].z;
-    var zmax = c[0].z;
+    // Attribute "displacementbound": cull and clip against where displaced
+    // points may be, not where the patch is.
+    let db = materials[patches[it.patch_index].attributes].displacement_bound;
+    var hull = c;
+    if db > 0.0 {
+        hull = widened_box(c, db);
+    }
+    var zmin = hull[0].z;
+    var zmax = hull[0].z;
     for (var i = 1u; i < 16u; i++) {
-        zmin = min(zmin, c[i].z);
-        zmax = max(zmax, c[i].z);
+        zmin = min(zmin, hull[i].z);
+        zmax = max(zmax, hull[i].z);
     }
     let near = frame.clipping.x;
     let far = frame.clipping.y;
@@ -94,7 +119,7 @@ fn bound_item(it: WorkItem) -> u32 {
         return BOUND_CULL;
     }
     let depth = (it.info >> 8u) & 0xffu;
-    if frame.perspective != 0u && outside_side_planes(c) {
+    if frame.perspective != 0u && outside_side_planes(hull) {
         return BOUND_CULL;
     }
     if frame.perspective != 0u && zmin < max(near, zmax * 1e-5) {
@@ -116,7 +141,12 @@ fn bound_item(it: WorkItem) -> u32 {
         hi = max(hi, r[i].xy);
     }
     let res = vec2<f32>(frame.resolution);
-    let m = frame.cull_margin;
+    var m = frame.cull_margin;
+    if db > 0.0 {
+        // zmin > 0 here: the eye-plane case returned above
+        let scale = max(abs(frame.screen_scale.x), abs(frame.screen_scale.y)) * frame.projection_scale;
+        m += db * scale / select(1.0, zmin, frame.perspective != 0u);
+    }
     if hi.x < -m || hi.y < -m || lo.x > res.x + m || lo.y > res.y + m {
         return BOUND_CULL;
     }

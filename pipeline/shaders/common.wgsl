@@ -24,7 +24,8 @@ const ST_HIST: u32 = 9u; // 9..12
 const ST_ITERATIONS: u32 = 13u;
 const ST_IDLE: u32 = 14u;
 const ST_CAPTURED: u32 = 15u;
-const NUM_STATS: u32 = 16u;
+const ST_DISPLACEMENT_OVER_BOUND: u32 = 16u;
+const NUM_STATS: u32 = 20u;
 
 struct FrameUniforms {
     // raster.xy = screen.xy * screen_scale + screen_offset
@@ -56,8 +57,10 @@ struct FrameUniforms {
     capture_capacity: u32,
     // what the image shows: AOV_* below
     aov: u32,
-    pad1: u32,
-    pad2: u32,
+    // named coordinate systems: word offset in rsl_params of (hash, matrix
+    // index) pairs, and their count
+    named_spaces: u32,
+    named_space_count: u32,
 }
 
 // Debug views (`--aov`): the shaded image, or false colours per grid.
@@ -83,6 +86,9 @@ struct Patch {
     cp: array<vec4<f32>, 16>,
     // the patch's (u0, u1, v0, v1) within its primitive
     uv: vec4<f32>,
+    // texture coordinates (s, t) at the corners: st[0] = (u0 v0, u1 v0),
+    // st[1] = (u0 v1, u1 v1) of the patch's own (u, v)
+    st: array<vec4<f32>, 2>,
     attributes: u32,
     // PATCH_* below: where the patch came from (the patch-kind view)
     kind: u32,
@@ -107,6 +113,13 @@ struct Material {
     light_start: u32,
     light_count: u32,
     pad0: u32,
+    // RSL shader instances (INSTANCE_NONE: none / the built-in surface)
+    surface_instance: u32,
+    displacement_instance: u32,
+    // object space: index into space_matrices
+    object_space: u32,
+    // camera-space distance displacement may move a point
+    displacement_bound: f32,
 }
 
 const SURFACE_PLASTIC: u32 = 0u;
@@ -126,7 +139,8 @@ struct Light {
     // xyz: unit direction the light travels (distant)
     direction: vec4<f32>,
     kind: u32,
-    pad0: u32,
+    // the RSL light shader instance (0xffffffff: none)
+    instance: u32,
     pad1: u32,
     pad2: u32,
 }
@@ -149,7 +163,7 @@ struct Control {
     failure: atomic<u32>,
     dropped: atomic<u32>,
     pad0: u32,
-    stats: array<atomic<u32>, 16>,
+    stats: array<atomic<u32>, 20>,
 }
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;

@@ -47,32 +47,66 @@ fn dice_batch(lid: u32, q: u32, first: u32, count: u32) -> u32 {
     let k = p / n;
     let live = j < count;
     var iterations = 20u;
+    var it: WorkItem;
+    var u = 0.0;
+    var v = 0.0;
+    var sp: SurfacePoint;
+    var normal = vec3<f32>(0.0, 0.0, 1.0);
     if live {
-        let it = items[slot(q, first + j)];
+        it = items[slot(q, first + j)];
         let fi = f32(i) / f32(n - 1u);
         let fk = f32(k) / f32(n - 1u);
-        let u = mix(it.u0, it.u1, fi);
-        let v = mix(it.v0, it.v1, fk);
-        let pi = it.patch_index;
-        let sp = evaluate_patch(pi, u, v);
-        let normal = grid_normal(pi, u, v, sp);
-        let mat = materials[patches[pi].attributes];
-        let shaded = shade_point(mat, sp.p, normal);
+        u = mix(it.u0, it.u1, fi);
+        v = mix(it.v0, it.v1, fk);
+        sp = evaluate_patch(it.patch_index, u, v);
+        normal = grid_normal(it.patch_index, u, v, sp);
+    }
+    let pi = it.patch_index;
+    let mat = materials[patches[pi].attributes];
+    var position = sp.p;
+    var ci = vec3<f32>(0.0);
+    var oi = mat.opacity.rgb;
+#ifdef RSL
+    // Every invocation takes part: shaders exchange grid neighbours.
+    let shaded = shade_grid_rsl(lid, live, rsl_context(lid, live, j * points, n, i, k, it, u, v, sp, normal), pi);
+    iterations += shaded.iterations;
+    if mat.surface_instance != INSTANCE_NONE {
+        position = shaded.P;
+        normal = shaded.N;
+        ci = shaded.Ci;
+        oi = shaded.Oi;
+    } else if live {
+        let b = shade_point(mat, sp.p, normal);
+        ci = b.ci;
+        oi = b.oi;
+        iterations += mat.light_count;
+    }
+#else
+    if live {
+        let b = shade_point(mat, sp.p, normal);
+        ci = b.ci;
+        oi = b.oi;
+        iterations += mat.light_count;
+    }
+#endif
+    if live {
         if frame.capture_capacity != 0u {
             let c = atomicAdd(&control.stats[ST_CAPTURED], 1u);
             if c < frame.capture_capacity {
-                captured[c] = CapturedPoint(vec4<f32>(sp.p, u), vec4<f32>(normal, v), pi, 0u, 0u, 0u);
+                captured[c] = CapturedPoint(vec4<f32>(position, u), vec4<f32>(normal, v), pi, 0u, 0u, 0u);
             }
         }
-        iterations += mat.light_count;
-        wg_point[lid] = vec4<f32>(project(sp.p), 0.0);
-        var ci = shaded.ci;
+        wg_point[lid] = vec4<f32>(project(position), 0.0);
+        // Ci is premultiplied by Oi; samples keep the colour and cover with
+        // probability alpha (see sample.wgsl).
+        let alpha = clamp((oi.r + oi.g + oi.b) / 3.0, 0.0, 1.0);
+        var colour = select(vec3<f32>(0.0), ci / alpha, alpha > 0.0);
         if frame.aov == AOV_PATCH_KIND {
             // Bezier input blue, exact subdivision B-spline green, limit-point
             // approximation at extraordinary vertices red
-            ci = array<vec3<f32>, 3>(vec3<f32>(0.3, 0.5, 0.9), vec3<f32>(0.2, 0.8, 0.3), vec3<f32>(0.9, 0.25, 0.2))[min(patches[pi].kind, 2u)];
+            colour = array<vec3<f32>, 3>(vec3<f32>(0.3, 0.5, 0.9), vec3<f32>(0.2, 0.8, 0.3), vec3<f32>(0.9, 0.25, 0.2))[min(patches[pi].kind, 2u)];
         }
-        wg_colour[lid] = vec4<f32>(ci, 1.0);
+        wg_colour[lid] = vec4<f32>(colour, alpha);
     }
     workgroupBarrier();
     if live && i + 1u < n && k + 1u < n {
@@ -80,12 +114,12 @@ fn dice_batch(lid: u32, q: u32, first: u32, count: u32) -> u32 {
         let p1 = wg_point[lid + 1u];
         let p2 = wg_point[lid + n + 1u];
         let p3 = wg_point[lid + n];
-        var c0 = wg_colour[lid].rgb;
-        var c1 = wg_colour[lid + 1u].rgb;
-        var c2 = wg_colour[lid + n + 1u].rgb;
-        var c3 = wg_colour[lid + n].rgb;
+        var c0 = wg_colour[lid];
+        var c1 = wg_colour[lid + 1u];
+        var c2 = wg_colour[lid + n + 1u];
+        var c3 = wg_colour[lid + n];
         if frame.aov == AOV_DICE_SIZE || frame.aov == AOV_MICROPOLYGON_SIZE {
-            let c = debug_colour(q, p0, p1, p2, p3);
+            let c = vec4<f32>(debug_colour(q, p0, p1, p2, p3), 1.0);
             c0 = c;
             c1 = c;
             c2 = c;

@@ -42,8 +42,25 @@ pub enum Aov {
     PatchKind = 3,
 }
 
+/// How surfaces are shaded.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Shading {
+    /// The scene's RSL shaders, dispatched by shader id with parameters
+    /// from buffers (fast reload).
+    #[default]
+    Link,
+    /// The scene's RSL shaders specialised into the megakernel: only its
+    /// instances, parameters folded to constants.
+    Inline,
+    /// The built-in plastic/matte/constant/defaultsurface and lights, no RSL
+    /// (the "no shader" baseline).
+    Builtin,
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct RenderSettings {
+    /// RSL shaders in link or inline mode, or the built-in shaders.
+    pub shading: Shading,
     /// The shaded image or a debug view.
     pub aov: Aov,
     pub exec: Exec,
@@ -75,6 +92,7 @@ pub struct RenderSettings {
 impl Default for RenderSettings {
     fn default() -> Self {
         RenderSettings {
+            shading: Shading::Link,
             aov: Aov::Shaded,
             exec: Exec::Megakernel,
             bound: BoundFormula::EdgeLength,

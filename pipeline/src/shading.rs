@@ -4,6 +4,10 @@
 //! structs; the pipeline splices the WGSL into its megakernel (see
 //! `gpu/link.rs`) and knows nothing of RSL syntax or files. Every value here
 //! is already in camera space.
+//!
+//! Matrices (`[[f32; 4]; 4]`) are stored as **columns**, `m[c][r]`, as
+//! glam's `to_cols_array_2d` gives them, and transform column vectors:
+//! `p' = M * (p, 1)`, so `m[3]` holds the translation.
 
 /// What a shader is for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

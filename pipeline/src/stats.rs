@@ -51,6 +51,14 @@ pub struct RenderStats {
     pub adapter: String,
     /// Whether z-test and colour used 64-bit atomics or the fallback.
     pub depth_path: &'static str,
+    /// "link", "inline" or "builtin": how surfaces were shaded.
+    pub shading: &'static str,
+    /// Time spent building shader modules and pipelines for this frame (0
+    /// when the pipelines were already built).
+    pub pipeline_build_ms: f64,
+    /// Grid points a displacement shader moved farther than the
+    /// `displacementbound` (geometry there may be culled wrongly).
+    pub displacement_over_bound: u64,
 }
 
 impl RenderStats {
@@ -68,6 +76,12 @@ impl RenderStats {
             w.push(format!(
                 "{} micropolygons were larger than the sampler's limit and were clipped",
                 self.clamped_micropolygons
+            ));
+        }
+        if self.displacement_over_bound > 0 {
+            w.push(format!(
+                "{} displaced points moved farther than their displacementbound (raise Attribute \"displacementbound\" \"sphere\")",
+                self.displacement_over_bound
             ));
         }
         if self.overflow_reruns > 0 {
@@ -107,6 +121,9 @@ impl fmt::Display for RenderStats {
         writeln!(f)?;
         writeln!(f, "clamped micropolys   {}", self.clamped_micropolygons)?;
         writeln!(f, "execution            {}", self.exec)?;
+        writeln!(f, "shading              {}", self.shading)?;
+        writeln!(f, "pipeline build       {:.1} ms", self.pipeline_build_ms)?;
+        writeln!(f, "over displacement bd {}", self.displacement_over_bound)?;
         writeln!(f, "slices               {}", self.slices)?;
         writeln!(
             f,

@@ -13,6 +13,11 @@ pub struct GpuContext {
     pub variant: Variant,
     pub timestamps: bool,
     pub limits: wgpu::Limits,
+    /// The driver's pipeline cache (`Features::PIPELINE_CACHE`), when the
+    /// renderer was asked for one.
+    pub pipeline_cache: Option<wgpu::PipelineCache>,
+    /// Whether the adapter supports pipeline caches.
+    pub pipeline_cache_supported: bool,
 }
 
 const NO_ADAPTER_HELP: &str = "no Vulkan adapter found. The renderer needs a Vulkan driver; \
@@ -44,6 +49,7 @@ impl GpuContext {
         let int64 = wgpu::Features::SHADER_INT64 | wgpu::Features::SHADER_INT64_ATOMIC_MIN_MAX;
         let mut features = wgpu::Features::empty();
         let variant = Variant {
+            rsl: false,
             int64: available.contains(int64),
             coherent: available.contains(wgpu::Features::MEMORY_DECORATION_COHERENT),
         };
@@ -52,6 +58,10 @@ impl GpuContext {
         }
         if variant.coherent {
             features |= wgpu::Features::MEMORY_DECORATION_COHERENT;
+        }
+        let pipeline_cache_supported = available.contains(wgpu::Features::PIPELINE_CACHE);
+        if pipeline_cache_supported {
+            features |= wgpu::Features::PIPELINE_CACHE;
         }
         let timestamps = available.contains(wgpu::Features::TIMESTAMP_QUERY);
         if timestamps {
@@ -75,7 +85,35 @@ impl GpuContext {
             variant,
             timestamps,
             limits,
+            pipeline_cache: None,
+            pipeline_cache_supported,
         })
+    }
+
+    /// Starts using a pipeline cache, seeded with `data` from an earlier
+    /// [`GpuContext::pipeline_cache_data`] (the driver ignores data it
+    /// cannot use). Returns false where the adapter has no pipeline cache.
+    pub fn use_pipeline_cache(&mut self, data: Option<&[u8]>) -> bool {
+        if !self.pipeline_cache_supported {
+            return false;
+        }
+        // SAFETY: wgpu requires the data to come from `get_data` of a cache
+        // on a compatible device; the driver validates its header and
+        // `fallback` makes wgpu start empty when it does not match.
+        let cache = unsafe {
+            self.device
+                .create_pipeline_cache(&wgpu::PipelineCacheDescriptor {
+                    label: Some("reyes pipelines"),
+                    data,
+                    fallback: true,
+                })
+        };
+        self.pipeline_cache = Some(cache);
+        true
+    }
+
+    pub fn pipeline_cache_data(&self) -> Option<Vec<u8>> {
+        self.pipeline_cache.as_ref().and_then(|c| c.get_data())
     }
 
     pub fn is_cpu(&self) -> bool {

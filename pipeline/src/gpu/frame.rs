@@ -25,6 +25,12 @@ pub struct SceneBuffers {
     pub light_indices: wgpu::Buffer,
     pub initial_items: Option<wgpu::Buffer>,
     pub num_patches: u32,
+    /// RSL shading: parameter words, instances, textures, space matrices.
+    pub rsl_params: wgpu::Buffer,
+    pub shader_instances: wgpu::Buffer,
+    pub texture_table: wgpu::Buffer,
+    pub texture_texels: wgpu::Buffer,
+    pub space_matrices: wgpu::Buffer,
 }
 
 impl SceneBuffers {
@@ -45,6 +51,11 @@ impl SceneBuffers {
             initial_items: (!data.initial_items.is_empty())
                 .then(|| storage("initial items", cast_slice(&data.initial_items))),
             num_patches: data.initial_items.len() as u32,
+            rsl_params: storage("rsl params", cast_slice(&data.shading.params)),
+            shader_instances: storage("shader instances", cast_slice(&data.shading.instances)),
+            texture_table: storage("texture table", cast_slice(&data.textures.0)),
+            texture_texels: storage("texture texels", cast_slice(&data.textures.1)),
+            space_matrices: storage("space matrices", cast_slice(&data.shading.matrices)),
         }
     }
 }
@@ -205,6 +216,7 @@ impl FrameBuffers {
     fn entries<'a>(
         &'a self,
         scene: &'a SceneBuffers,
+        rsl: bool,
         extra: &[(u32, &'a wgpu::Buffer)],
     ) -> Vec<wgpu::BindGroupEntry<'a>> {
         let mut list: Vec<(u32, &wgpu::Buffer)> = vec![
@@ -221,6 +233,15 @@ impl FrameBuffers {
         ];
         if let Some(c) = &self.sample_colour {
             list.push((9, c));
+        }
+        if rsl {
+            list.extend([
+                (14, &scene.rsl_params),
+                (15, &scene.shader_instances),
+                (16, &scene.texture_table),
+                (17, &scene.texture_texels),
+                (18, &scene.space_matrices),
+            ]);
         }
         list.extend_from_slice(extra);
         list.into_iter()
@@ -313,12 +334,12 @@ impl FrameRun<'_> {
         let bind = ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("stages"),
             layout,
-            entries: &fb.entries(self.scene, &extra),
+            entries: &fb.entries(self.scene, self.pipelines.rsl, &extra),
         });
         let level_bind = ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("levels"),
             layout: &self.pipelines.level_layout,
-            entries: &fb.entries(self.scene, &[(10, &fb.levels)]),
+            entries: &fb.entries(self.scene, self.pipelines.rsl, &[(10, &fb.levels)]),
         });
         let mut timer = PassTimer {
             queries: fb.queries.as_ref().map(|q| &q.0),

@@ -26,7 +26,8 @@ pub struct FrameUniforms {
     pub filter_kind: u32,
     pub capture_capacity: u32,
     pub aov: u32,
-    pub pad: [u32; 2],
+    pub named_spaces: u32,
+    pub named_space_count: u32,
 }
 
 #[repr(C)]
@@ -43,6 +44,7 @@ pub struct CapturedPoint {
 pub struct GpuPatch {
     pub cp: [[f32; 4]; 16],
     pub uv: [f32; 4],
+    pub st: [[f32; 4]; 2],
     pub attributes: u32,
     pub kind: u32,
     pub pad: [u32; 2],
@@ -64,7 +66,35 @@ pub struct GpuMaterial {
     pub light_start: u32,
     pub light_count: u32,
     pub pad: u32,
+    pub surface_instance: u32,
+    pub displacement_instance: u32,
+    pub object_space: u32,
+    pub displacement_bound: f32,
 }
+
+/// `ShaderInstanceRecord` of rsl_glue.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct GpuShaderInstance {
+    pub code: u32,
+    pub params: u32,
+    pub space: u32,
+    pub categories: u32,
+    pub category_count: u32,
+    pub kind: u32,
+    pub pad: [u32; 2],
+}
+
+/// No RSL instance (rsl_glue.wgsl's `INSTANCE_NONE`).
+pub const INSTANCE_NONE: u32 = u32::MAX;
+
+/// Fixed slots of the space matrices (rsl_glue.wgsl's `SPACE_*`); object,
+/// shader and named spaces follow.
+pub const SPACE_WORLD: u32 = 0;
+pub const SPACE_SCREEN: u32 = 1;
+pub const SPACE_NDC: u32 = 2;
+pub const SPACE_RASTER: u32 = 3;
+pub const FIXED_SPACES: u32 = 4;
 
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
@@ -73,7 +103,8 @@ pub struct GpuLight {
     pub position: [f32; 4],
     pub direction: [f32; 4],
     pub kind: u32,
-    pub pad: [u32; 3],
+    pub instance: u32,
+    pub pad: [u32; 2],
 }
 
 #[repr(C)]
@@ -88,7 +119,7 @@ pub struct WorkItem {
 }
 
 pub const NUM_QUEUES: usize = 4;
-pub const NUM_STATS: usize = 16;
+pub const NUM_STATS: usize = 20;
 
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
@@ -118,6 +149,7 @@ pub mod stat {
     pub const ITERATIONS: usize = 13;
     pub const IDLE: usize = 14;
     pub const CAPTURED: usize = 15;
+    pub const DISPLACEMENT_OVER_BOUND: usize = 16;
 }
 
 /// `Material.surface` ids (common.wgsl's `SURFACE_*`).
@@ -196,9 +228,11 @@ mod tests {
                 filter_kind,
                 capture_capacity,
                 aov,
+                named_spaces,
+                named_space_count,
             ]
         );
-        check!(m, GpuPatch, "Patch", [cp, uv, attributes, kind]);
+        check!(m, GpuPatch, "Patch", [cp, uv, st, attributes, kind]);
         check!(
             m,
             CapturedPoint,
@@ -216,10 +250,14 @@ mod tests {
                 coefficients,
                 surface,
                 light_start,
-                light_count
+                light_count,
+                surface_instance,
+                displacement_instance,
+                object_space,
+                displacement_bound
             ]
         );
-        check!(m, GpuLight, "Light", [color, position, direction, kind]);
+        check!(m, GpuLight, "Light", [color, position, direction, kind, instance]);
         check!(m, WorkItem, "WorkItem", [patch_index, info, u0, u1, v0, v1]);
         check!(
             m,

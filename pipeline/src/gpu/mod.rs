@@ -3,13 +3,15 @@
 pub mod context;
 pub mod frame;
 pub mod layout;
+pub mod link;
 pub mod pipelines;
 pub mod shaders;
 pub mod upload;
+pub mod upload_shading;
 pub mod validate;
 
 use crate::scene::{Camera, Scene};
-use crate::{Exec, Image, RenderSettings, RenderStats};
+use crate::{Exec, Image, RenderSettings, RenderStats, Shading};
 use context::GpuContext;
 use frame::{FrameBuffers, FrameRun, SceneBuffers};
 use layout::{stat, Control};
@@ -66,7 +68,22 @@ pub struct PreparedScene {
     buffers: SceneBuffers,
     camera: Camera,
     subdivision_patches: [u64; 2],
+    named_spaces: (u32, u32),
+    /// The RSL chunk per build mode, with its pipeline cache key; `None`
+    /// when the scene has no RSL shaders.
+    link_chunk: Option<(u64, String)>,
+    inline_chunk: Option<(u64, String)>,
 }
+
+fn keyed(text: String) -> (u64, String) {
+    use std::hash::{Hash, Hasher};
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    text.hash(&mut h);
+    (h.finish(), text)
+}
+
+/// Pipeline sets kept per renderer (inline mode makes one per scene edit).
+const MAX_PIPELINE_SETS: usize = 8;
 
 /// Overflow re-runs after which a frame gives up.
 const MAX_RERUNS: u32 = 12;
@@ -74,7 +91,8 @@ const MAX_RERUNS: u32 = 12;
 /// Owns the GPU device and the compiled pipelines; renders frames.
 pub struct Renderer {
     ctx: GpuContext,
-    pipelines: Vec<(Variant, Pipelines)>,
+    /// Built pipelines by variant and RSL chunk key, oldest first.
+    pipelines: Vec<((Variant, u64), Pipelines)>,
     frame: Option<FrameBuffers>,
     /// Queue capacity that the last frames needed, reused as the next start.
     capacity_hint: u32,
@@ -106,6 +124,24 @@ impl Renderer {
         })
     }
 
+    /// Builds pipelines through a driver pipeline cache seeded with `data`
+    /// (see [`Renderer::pipeline_cache_data`]); forgets built pipelines so
+    /// the next frame builds through it. False: the adapter has none.
+    pub fn use_pipeline_cache(&mut self, data: Option<&[u8]>) -> bool {
+        self.pipelines.clear();
+        self.ctx.use_pipeline_cache(data)
+    }
+
+    /// The pipeline cache's contents, to seed a later renderer.
+    pub fn pipeline_cache_data(&self) -> Option<Vec<u8>> {
+        self.ctx.pipeline_cache_data()
+    }
+
+    /// Forgets every built pipeline (the next frame builds them again).
+    pub fn clear_pipelines(&mut self) {
+        self.pipelines.clear();
+    }
+
     pub fn device(&self) -> &wgpu::Device {
         &self.ctx.device
     }
@@ -133,10 +169,15 @@ impl Renderer {
 
     pub fn prepare(&self, scene: &Scene) -> Result<PreparedScene, RenderError> {
         let data = upload::scene_data(scene)?;
+        let has_rsl = !scene.shaders.instances.is_empty();
+        let chunk = |mode| has_rsl.then(|| keyed(link::chunk(&scene.shaders, mode)));
         Ok(PreparedScene {
             buffers: SceneBuffers::new(&self.ctx, &data),
             camera: scene.camera.clone(),
             subdivision_patches: data.subdivision_patches,
+            named_spaces: data.shading.named_spaces,
+            link_chunk: chunk(link::LinkMode::Link),
+            inline_chunk: chunk(link::LinkMode::Inline),
         })
     }
 
@@ -149,13 +190,42 @@ impl Renderer {
         self.render_prepared(&prepared, settings)
     }
 
-    fn pipelines_index(&mut self, variant: Variant) -> usize {
-        if let Some(i) = self.pipelines.iter().position(|(v, _)| *v == variant) {
-            return i;
+    /// The pipelines for `variant` with the RSL chunk `rsl` (key, text),
+    /// built if needed; returns their index and the build time in ms.
+    fn pipelines_index(&mut self, variant: Variant, rsl: Option<&(u64, String)>) -> (usize, f64) {
+        let key = (variant, rsl.map_or(0, |r| r.0));
+        if let Some(i) = self.pipelines.iter().position(|(k, _)| *k == key) {
+            return (i, 0.0);
         }
+        if self.pipelines.len() >= MAX_PIPELINE_SETS {
+            self.pipelines.remove(0);
+        }
+        let start = std::time::Instant::now();
+        let text = rsl.map_or("", |r| r.1.as_str());
         self.pipelines
-            .push((variant, Pipelines::new(&self.ctx, variant)));
-        self.pipelines.len() - 1
+            .push((key, Pipelines::new(&self.ctx, variant, text)));
+        (self.pipelines.len() - 1, start.elapsed().as_secs_f64() * 1e3)
+    }
+
+    /// Builds (or finds) the pipelines `settings` need for `scene` without
+    /// rendering; returns the build time in ms (0 when already built).
+    pub fn build_pipelines(&mut self, scene: &PreparedScene, settings: &RenderSettings) -> f64 {
+        let (variant, chunk) = self.variant_for(scene, settings);
+        self.pipelines_index(variant, chunk.as_ref()).1
+    }
+
+    fn variant_for(&self, scene: &PreparedScene, settings: &RenderSettings) -> (Variant, Option<(u64, String)>) {
+        let mut variant = self.ctx.variant;
+        if settings.force_depth_fallback {
+            variant.int64 = false;
+        }
+        let chunk = match settings.shading {
+            Shading::Link => scene.link_chunk.clone(),
+            Shading::Inline => scene.inline_chunk.clone(),
+            Shading::Builtin => None,
+        };
+        variant.rsl = chunk.is_some();
+        (variant, chunk)
     }
 
     pub fn render_prepared(
@@ -165,11 +235,9 @@ impl Renderer {
     ) -> Result<Frame, RenderError> {
         let n = scene.buffers.num_patches;
         let mut uniforms = upload::frame_uniforms(&scene.camera, settings, n)?;
-        let mut variant = self.ctx.variant;
-        if settings.force_depth_fallback {
-            variant.int64 = false;
-        }
-        let pi = self.pipelines_index(variant);
+        (uniforms.named_spaces, uniforms.named_space_count) = scene.named_spaces;
+        let (variant, chunk) = self.variant_for(scene, settings);
+        let (pi, pipeline_build_ms) = self.pipelines_index(variant, chunk.as_ref());
         let num_workgroups = settings
             .workgroups
             .unwrap_or(if self.ctx.is_cpu() { 8 } else { 1024 })
@@ -281,6 +349,12 @@ impl Renderer {
                 }
             }
             stats.adapter = self.adapter();
+            stats.pipeline_build_ms = pipeline_build_ms;
+            stats.shading = match (settings.shading, variant.rsl) {
+                (_, false) => "builtin",
+                (Shading::Inline, true) => "inline",
+                _ => "link",
+            };
             stats.depth_path = if variant.int64 {
                 "64-bit atomic min"
             } else {
@@ -323,6 +397,7 @@ fn stats_from(c: &Control, input: u32, capacity: u32) -> RenderStats {
         queue_items: c.reserve.map(|r| r as u64),
         queue_capacity: [capacity as u64; 4],
         steps: s(stat::ITERATIONS),
+        displacement_over_bound: s(stat::DISPLACEMENT_OVER_BOUND),
         idle_steps: s(stat::IDLE),
         ..Default::default()
     }

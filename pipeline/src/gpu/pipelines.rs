@@ -40,7 +40,8 @@ fn layout(ctx: &GpuContext, label: &str, slots: &[(u32, Slot)]) -> wgpu::BindGro
 /// Bindings of the stage modules: uniforms, scene, queues, samples, and
 /// grid capture (13), and binding 10 (+11) that differ between megakernel
 /// and multipass.
-fn stage_slots(int64: bool, extra: &[(u32, Slot)]) -> Vec<(u32, Slot)> {
+fn stage_slots(variant: Variant, extra: &[(u32, Slot)]) -> Vec<(u32, Slot)> {
+    let int64 = variant.int64;
     let mut s = vec![
         (0, Slot::Uniform),
         (1, Slot::Read),
@@ -56,11 +57,17 @@ fn stage_slots(int64: bool, extra: &[(u32, Slot)]) -> Vec<(u32, Slot)> {
     if !int64 {
         s.push((9, Slot::ReadWrite));
     }
+    if variant.rsl {
+        // rsl_params, instances, texture table and texels, space matrices
+        s.extend([14, 15, 16, 17, 18].map(|b| (b, Slot::Read)));
+    }
     s.extend_from_slice(extra);
     s
 }
 
 pub struct Pipelines {
+    /// Built with the RSL shading chunk (binds the shading buffers).
+    pub rsl: bool,
     pub mega_layout: wgpu::BindGroupLayout,
     /// `prepare`'s layout: writes the indirect arguments (binding 11).
     pub multi_layout: wgpu::BindGroupLayout,
@@ -79,19 +86,24 @@ pub struct Pipelines {
 }
 
 impl Pipelines {
-    pub fn new(ctx: &GpuContext, variant: Variant) -> Pipelines {
+    /// `rsl` is the shading chunk used when `variant.rsl` is set.
+    pub fn new(ctx: &GpuContext, variant: Variant, rsl: &str) -> Pipelines {
         let int64 = variant.int64;
         let mega_layout = layout(
             ctx,
             "megakernel",
-            &stage_slots(int64, &[(10, Slot::ReadWrite)]),
+            &stage_slots(variant, &[(10, Slot::ReadWrite)]),
         );
         let multi_layout = layout(
             ctx,
             "multipass",
-            &stage_slots(int64, &[(10, Slot::ReadWrite), (11, Slot::ReadWrite)]),
+            &stage_slots(variant, &[(10, Slot::ReadWrite), (11, Slot::ReadWrite)]),
         );
-        let level_layout = layout(ctx, "levels", &stage_slots(int64, &[(10, Slot::ReadWrite)]));
+        let level_layout = layout(
+            ctx,
+            "levels",
+            &stage_slots(variant, &[(10, Slot::ReadWrite)]),
+        );
         let mut composite_slots = vec![(0, Slot::Uniform), (8, Slot::Read)];
         if !int64 {
             composite_slots.push((9, Slot::Read));
@@ -103,7 +115,7 @@ impl Pipelines {
             ctx.device
                 .create_shader_module(wgpu::ShaderModuleDescriptor {
                     label: Some(&format!("{kind:?}")),
-                    source: wgpu::ShaderSource::Wgsl(source(kind, variant).into()),
+                    source: wgpu::ShaderSource::Wgsl(source(kind, variant, rsl).into()),
                 })
         };
         let mega = module(ModuleKind::Megakernel);
@@ -124,10 +136,11 @@ impl Pipelines {
                     module: m,
                     entry_point: Some(entry),
                     compilation_options: Default::default(),
-                    cache: None,
+                    cache: ctx.pipeline_cache.as_ref(),
                 })
         };
         Pipelines {
+            rsl: variant.rsl,
             megakernel: pipeline(&mega, &mega_layout, "megakernel"),
             mega_init: pipeline(&mega, &mega_layout, "init_frame"),
             multi_init: pipeline(&multi, &multi_layout, "init_frame"),

@@ -18,6 +18,8 @@ const INIT: &str = include_str!("../../shaders/init.wgsl");
 const MEGAKERNEL: &str = include_str!("../../shaders/megakernel.wgsl");
 const MULTIPASS: &str = include_str!("../../shaders/multipass.wgsl");
 const COMPOSITE: &str = include_str!("../../shaders/composite.wgsl");
+/// What the pipeline provides to RSL shaders (with `RSL`).
+pub const RSL_GLUE: &str = include_str!("../../shaders/rsl_glue.wgsl");
 
 /// The shader modules the pipeline builds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -85,6 +87,9 @@ pub struct Variant {
     pub int64: bool,
     /// `@coherent` on the queue payloads (`COHERENT`).
     pub coherent: bool,
+    /// RSL shaders join the dice stage (`RSL`): the module gets the shading
+    /// chunk of [`super::link::chunk`].
+    pub rsl: bool,
 }
 
 impl Variant {
@@ -96,18 +101,26 @@ impl Variant {
         if self.coherent {
             d.insert("COHERENT");
         }
+        if self.rsl {
+            d.insert("RSL");
+        }
         d
     }
 }
 
-/// The WGSL source of one module in one variant.
-pub fn source(kind: ModuleKind, variant: Variant) -> String {
+/// The WGSL source of one module in one variant; `rsl` is the shading
+/// chunk (runtime library, glue, generated dispatch), appended to the stage
+/// modules when `variant.rsl` is set.
+pub fn source(kind: ModuleKind, variant: Variant, rsl: &str) -> String {
     let defines = variant.defines();
     let mut out = String::new();
     for (name, text) in kind.parts() {
         out.push_str(&format!("// ---- {name}\n"));
         out.push_str(&preprocess(text, &defines));
         out.push('\n');
+    }
+    if variant.rsl && kind != ModuleKind::Composite {
+        out.push_str(rsl);
     }
     out
 }

@@ -23,6 +23,9 @@ pub struct SceneData {
     pub light_indices: Vec<u32>,
     /// The split queue's initial content: each patch over its whole range.
     pub initial_items: Vec<WorkItem>,
+    pub shading: super::upload_shading::ShadingData,
+    /// Texture table and texels (placeholder until texture packing lands).
+    pub textures: (Vec<u32>, Vec<u32>),
 }
 
 fn finite(values: &[f32]) -> bool {
@@ -65,14 +68,26 @@ pub fn scene_data(scene: &Scene) -> Result<SceneData, RenderError> {
         for (d, s) in cp.iter_mut().zip(&p.points) {
             *d = [s[0], s[1], s[2], 1.0];
         }
+        // RISpec: s and t default to the primitive's u and v
+        let [u0, u1, v0, v1] = p.uv;
         patches.push(GpuPatch {
             cp,
             uv: p.uv,
+            st: [[u0, v0, u1, v0], [u0, v1, u1, v1]],
             attributes: p.attributes,
             kind: kinds[i],
             pad: [0; 2],
         });
     }
+    let shading = super::upload_shading::shading_data(scene)?;
+    let instance = |what: &str, i: usize, inst: Option<u32>| match inst {
+        Some(k) if k as usize >= scene.shaders.instances.len() => Err(RenderError::Scene(format!(
+            "{what} {i} names shader instance {k} of {}",
+            scene.shaders.instances.len()
+        ))),
+        Some(k) => Ok(k),
+        None => Ok(INSTANCE_NONE),
+    };
     let mut materials = Vec::with_capacity(scene.attributes.len());
     let mut light_indices = Vec::new();
     for (i, a) in scene.attributes.iter().enumerate() {
@@ -123,7 +138,17 @@ pub fn scene_data(scene: &Scene) -> Result<SceneData, RenderError> {
             light_start: light_indices.len() as u32,
             light_count: a.lights.len() as u32,
             pad: 0,
+            surface_instance: instance("attributes", i, a.surface_shader)?,
+            displacement_instance: instance("attributes", i, a.displacement)?,
+            object_space: shading.object_spaces[i],
+            displacement_bound: a.displacement_bound,
         });
+        if !(a.displacement_bound.is_finite() && a.displacement_bound >= 0.0) {
+            return bad(format!(
+                "attributes {i}: displacement bound {} must be finite and not negative",
+                a.displacement_bound
+            ));
+        }
         light_indices.extend_from_slice(&a.lights);
     }
     for (i, l) in scene.lights.iter().enumerate() {
@@ -145,7 +170,10 @@ pub fn scene_data(scene: &Scene) -> Result<SceneData, RenderError> {
             return bad(format!("light {i} has a NaN or infinite parameter"));
         }
     }
-    let lights = scene.lights.iter().map(gpu_light).collect();
+    let mut lights: Vec<GpuLight> = scene.lights.iter().map(gpu_light).collect();
+    for (i, l) in lights.iter_mut().enumerate() {
+        l.instance = instance("light", i, scene.light_shaders.get(i).copied().flatten())?;
+    }
     let initial_items = (0..all_patches.len() as u32)
         .map(|i| WorkItem {
             patch_index: i,
@@ -170,6 +198,8 @@ pub fn scene_data(scene: &Scene) -> Result<SceneData, RenderError> {
         lights,
         light_indices,
         initial_items,
+        shading,
+        textures: (vec![0; 4], vec![0; 4]),
     };
     if data.lights.is_empty() {
         data.lights.push(GpuLight::zeroed());
@@ -191,7 +221,8 @@ fn gpu_light(l: &Light) -> GpuLight {
             position: [0.0; 4],
             direction: [0.0; 4],
             kind: LIGHT_AMBIENT,
-            pad: [0; 3],
+            instance: INSTANCE_NONE,
+            pad: [0; 2],
         },
         Light::Distant {
             intensity,
@@ -206,7 +237,8 @@ fn gpu_light(l: &Light) -> GpuLight {
                 position: [0.0; 4],
                 direction: [d.x, d.y, d.z, 0.0],
                 kind: LIGHT_DISTANT,
-                pad: [0; 3],
+                instance: INSTANCE_NONE,
+                pad: [0; 2],
             }
         }
         Light::Point {
@@ -218,7 +250,8 @@ fn gpu_light(l: &Light) -> GpuLight {
             position: [from[0], from[1], from[2], 1.0],
             direction: [0.0; 4],
             kind: LIGHT_POINT,
-            pad: [0; 3],
+            instance: INSTANCE_NONE,
+            pad: [0; 2],
         },
     }
 }
@@ -302,7 +335,8 @@ pub fn frame_uniforms(
         filter_kind,
         capture_capacity: 0,
         aov: settings.aov as u32,
-        pad: [0; 2],
+        named_spaces: 0,
+        named_space_count: 0,
     })
 }
 

@@ -7,7 +7,14 @@ use naga::valid::{Capabilities, ValidationFlags, Validator};
 
 /// Parses and validates one module; the error names the module and variant.
 pub fn validate(kind: ModuleKind, variant: Variant) -> Result<naga::Module, String> {
-    let text = source(kind, variant);
+    let rsl = super::link::chunk(&Default::default(), super::link::LinkMode::Link);
+    validate_with(kind, variant, &rsl)
+}
+
+/// Parses and validates one module with the RSL chunk `rsl` (used when
+/// `variant.rsl`).
+pub fn validate_with(kind: ModuleKind, variant: Variant, rsl: &str) -> Result<naga::Module, String> {
+    let text = source(kind, variant, rsl);
     let module = naga::front::wgsl::parse_str(&text)
         .map_err(|e| format!("{kind:?} {variant:?}: {}", e.emit_to_string(&text)))?;
     let mut caps = Capabilities::empty();
@@ -23,25 +30,20 @@ pub fn validate(kind: ModuleKind, variant: Variant) -> Result<naga::Module, Stri
     Ok(module)
 }
 
-pub fn all_variants() -> [Variant; 4] {
-    [
-        Variant {
-            int64: false,
-            coherent: false,
-        },
-        Variant {
-            int64: true,
-            coherent: false,
-        },
-        Variant {
-            int64: false,
-            coherent: true,
-        },
-        Variant {
-            int64: true,
-            coherent: true,
-        },
-    ]
+pub fn all_variants() -> Vec<Variant> {
+    let mut out = Vec::new();
+    for rsl in [false, true] {
+        for coherent in [false, true] {
+            for int64 in [false, true] {
+                out.push(Variant {
+                    int64,
+                    coherent,
+                    rsl,
+                });
+            }
+        }
+    }
+    out
 }
 
 #[cfg(test)]

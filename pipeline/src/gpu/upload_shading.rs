@@ -1,0 +1,178 @@
+//! Scene → GPU data for RSL shading: the parameter word buffer, the
+//! instance records, the space matrices (fixed spaces, then one object
+//! space per material, one shader space per instance, then named systems).
+
+use super::layout::*;
+use crate::scene::{Camera, Projection, Scene};
+use crate::shading::ShaderKind;
+use crate::RenderError;
+use glam::{DMat4, DVec4};
+
+pub struct ShadingData {
+    /// Parameter blocks, then light categories, then the named-space table.
+    pub params: Vec<u32>,
+    pub instances: Vec<GpuShaderInstance>,
+    pub matrices: Vec<[[f32; 4]; 4]>,
+    /// Word offset and count of the (hash, matrix) pairs in `params`.
+    pub named_spaces: (u32, u32),
+    /// Index of material `i`'s object space in `matrices`.
+    pub object_spaces: Vec<u32>,
+}
+
+fn finite(m: &[[f32; 4]; 4]) -> bool {
+    m.as_flattened().iter().all(|v| v.is_finite())
+}
+
+fn to_f32(m: DMat4) -> [[f32; 4]; 4] {
+    m.to_cols_array_2d().map(|c| c.map(|x| x as f32))
+}
+
+/// Camera → screen (RISpec: perspective divides by z; screen z maps near
+/// to 0 and far to 1), as a projective matrix.
+fn camera_to_screen(camera: &Camera) -> DMat4 {
+    let [n, f] = camera.clipping.map(f64::from);
+    match camera.projection {
+        Projection::Perspective { fov_degrees } => {
+            let s = 1.0 / (f64::from(fov_degrees).to_radians() * 0.5).tan();
+            let a = f / (f - n);
+            DMat4::from_cols(
+                DVec4::new(s, 0.0, 0.0, 0.0),
+                DVec4::new(0.0, s, 0.0, 0.0),
+                DVec4::new(0.0, 0.0, a, 1.0),
+                DVec4::new(0.0, 0.0, -a * n, 0.0),
+            )
+        }
+        Projection::Orthographic => DMat4::from_cols(
+            DVec4::X,
+            DVec4::Y,
+            DVec4::new(0.0, 0.0, 1.0 / (f - n), 0.0),
+            DVec4::new(0.0, 0.0, -n / (f - n), 1.0),
+        ),
+    }
+}
+
+/// Screen → NDC (x right, y down, 0..1 over the screen window) and NDC →
+/// raster (pixels).
+fn screen_to_ndc(camera: &Camera) -> (DMat4, DMat4) {
+    let [l, r, b, t] = camera.screen_window.map(f64::from);
+    let ndc = DMat4::from_cols(
+        DVec4::new(1.0 / (r - l), 0.0, 0.0, 0.0),
+        DVec4::new(0.0, -1.0 / (t - b), 0.0, 0.0),
+        DVec4::Z,
+        DVec4::new(-l / (r - l), t / (t - b), 0.0, 1.0),
+    );
+    let [w, h] = camera.resolution.map(f64::from);
+    let raster = DMat4::from_scale(glam::DVec3::new(w, h, 1.0));
+    (ndc, raster)
+}
+
+pub fn shading_data(scene: &Scene) -> Result<ShadingData, RenderError> {
+    let bad = |m: String| Err(RenderError::Scene(m));
+    let lib = &scene.shaders;
+    let screen = camera_to_screen(&scene.camera);
+    let (ndc, raster) = screen_to_ndc(&scene.camera);
+    let mut matrices = vec![
+        scene.spaces.world_to_camera,
+        to_f32(screen.inverse()),
+        to_f32((ndc * screen).inverse()),
+        to_f32((raster * ndc * screen).inverse()),
+    ];
+    debug_assert_eq!(matrices.len() as u32, FIXED_SPACES);
+    let mut object_spaces = Vec::with_capacity(scene.attributes.len());
+    for a in &scene.attributes {
+        object_spaces.push(matrices.len() as u32);
+        matrices.push(a.object_to_camera);
+    }
+    let mut params = Vec::new();
+    let mut instances = Vec::with_capacity(lib.instances.len());
+    for (i, inst) in lib.instances.iter().enumerate() {
+        let Some(code) = lib.shaders.get(inst.code as usize) else {
+            return bad(format!(
+                "shader instance {i} names shader {} of {}",
+                inst.code,
+                lib.shaders.len()
+            ));
+        };
+        if inst.params.len() != code.param_words as usize {
+            return bad(format!(
+                "shader instance {i} ({}) has {} parameter words, the shader needs {}",
+                code.name,
+                inst.params.len(),
+                code.param_words
+            ));
+        }
+        let start = params.len() as u32;
+        params.extend_from_slice(&inst.params);
+        let categories = params.len() as u32;
+        params.extend_from_slice(&inst.categories);
+        instances.push(GpuShaderInstance {
+            code: inst.code,
+            params: start,
+            space: matrices.len() as u32,
+            categories,
+            category_count: inst.categories.len() as u32,
+            kind: match code.kind {
+                ShaderKind::Surface => 0,
+                ShaderKind::Displacement => 1,
+                ShaderKind::Light => 2,
+            },
+            pad: [0; 2],
+        });
+        matrices.push(inst.shader_to_camera);
+    }
+    let named_start = params.len() as u32;
+    for (hash, m) in &scene.spaces.named {
+        params.push(*hash);
+        params.push(matrices.len() as u32);
+        matrices.push(*m);
+    }
+    if let Some(i) = matrices.iter().position(|m| !finite(m)) {
+        return bad(format!("coordinate system {i} has a NaN or infinite entry"));
+    }
+    let named_spaces = (named_start, scene.spaces.named.len() as u32);
+    // Storage bindings may not be empty.
+    if params.is_empty() {
+        params.push(0);
+    }
+    if instances.is_empty() {
+        instances.push(GpuShaderInstance::zeroed());
+    }
+    Ok(ShadingData {
+        params,
+        instances,
+        matrices,
+        named_spaces,
+        object_spaces,
+    })
+}
+
+use bytemuck::Zeroable;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn raster_space_maps_to_camera_space() {
+        let camera = Camera {
+            resolution: [640, 480],
+            projection: Projection::Perspective { fov_degrees: 90.0 },
+            clipping: [0.1, 100.0],
+            ..Default::default()
+        };
+        let screen = camera_to_screen(&camera);
+        let (ndc, raster) = screen_to_ndc(&camera);
+        let m = raster * ndc * screen;
+        // a point on the optical axis lands at the image centre
+        let c = m.project_point3(glam::DVec3::new(0.0, 0.0, 10.0));
+        assert!((c.x - 320.0).abs() < 1e-9 && (c.y - 240.0).abs() < 1e-9, "{c}");
+        // screen y up is raster y down; near maps to z = 0, far to 1
+        let top = m.project_point3(glam::DVec3::new(0.0, 1.0, 1.0));
+        assert!(top.y < 240.0);
+        assert!(screen.project_point3(glam::DVec3::new(0.0, 0.0, 0.1f32 as f64)).z.abs() < 1e-12);
+        assert!((screen.project_point3(glam::DVec3::new(0.0, 0.0, 100.0)).z - 1.0).abs() < 1e-12);
+        // the inverse takes raster back to camera space
+        let back = m.inverse().project_point3(c);
+        assert!((back - glam::DVec3::new(0.0, 0.0, 10.0)).length() < 1e-9, "{back}");
+    }
+}
