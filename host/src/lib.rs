@@ -7,5 +7,7 @@ pub mod diag;
 pub mod output;
 pub mod rib;
 pub mod scene_builder;
+pub mod shading;
+pub mod texture_file;
 pub mod tradeoff;
 pub mod view;

@@ -454,9 +454,9 @@ fn surfaces_take_their_defaults_and_parameters() {
         (Surface::Matte { ka: 1.0, kd: 0.3 }, 0)
     );
     assert_eq!(surface("Surface \"constant\""), (Surface::Constant, 0));
-    // An unknown shader warns once and falls back to defaultsurface.
+    // A shader found nowhere warns once and falls back to defaultsurface.
     assert_eq!(
-        surface("Surface \"plastic\" Surface \"wood2\" Surface \"wood2\""),
+        surface("Surface \"plastic\" Surface \"nosuch\" Surface \"nosuch\""),
         (Surface::DefaultSurface, 1)
     );
 }

@@ -45,22 +45,25 @@ fn uteapot_builds_32_patches() {
     assert_eq!(s.lights.len(), 4);
     assert!(matches!(s.lights[0], Light::Ambient { .. }));
     assert!(s.attributes.iter().all(|a| a.lights == [0, 1, 2, 3]));
-    // The later Surface "wood2" wins and falls back to defaultsurface.
+    // The later Surface "wood2" wins: built-in defaultsurface, and the
+    // standard library's RSL wood2 for every patch.
     assert!(s
         .attributes
         .iter()
         .all(|a| a.surface == Surface::DefaultSurface));
     assert_eq!(s.attributes.len(), 1);
     assert_eq!(s.attributes[0].color, [1.0, 0.5, 0.3]);
-    // `set -x` and `wood2`: one warning each, located.
+    let wood2 = s.attributes[0].surface_shader.expect("an RSL surface");
+    let code = s.shaders.instances[wood2 as usize].code;
+    assert_eq!(s.shaders.shaders[code as usize].name, "wood2");
+    // `set -x`: one warning, located (wood2 is in the standard library).
     let w: Vec<String> = job.warnings.iter().map(|w| w.to_string()).collect();
-    assert_eq!(w.len(), 2, "{w:#?}");
+    assert_eq!(w.len(), 1, "{w:#?}");
     assert!(
         w[0].starts_with("bezier/uteapot.rib:1:1: warning: unknown request `set`"),
         "{}",
         w[0]
     );
-    assert!(w[1].contains("\"wood2\""), "{}", w[1]);
     // The teapot sits in front of the camera, about 400 units away.
     for p in &s.patches {
         for q in p.points {

@@ -9,7 +9,7 @@
 var<workgroup> wg_emit_count: array<atomic<u32>, 4>;
 var<workgroup> wg_emit_base: array<u32, 4>;
 var<workgroup> wg_dropped: atomic<u32>;
-var<workgroup> wg_stats: array<atomic<u32>, 16>;
+var<workgroup> wg_stats: array<atomic<u32>, NUM_STATS>;
 
 fn slot(q: u32, index: u32) -> u32 {
     return q * frame.queue_capacity + index;

@@ -238,6 +238,21 @@ impl<'a, T: RiTarget + ?Sized> Parser<'a, '_, T> {
                 let params = self.params()?;
                 self.target.light_source(&at, &lname, &handle, &params)
             }
+            "AreaLightSource" => {
+                let lname = self.string("a shader name")?;
+                let handle = self.light_handle(true)?;
+                let params = self.params()?;
+                self.target.area_light_source(&at, &lname, &handle, &params)
+            }
+            "Displacement" => {
+                let sname = self.string("a shader name")?;
+                let params = self.params()?;
+                self.target.displacement(&at, &sname, &params)
+            }
+            "CoordinateSystem" => {
+                let cname = self.string("a coordinate system name")?;
+                self.target.coordinate_system(&at, &cname)
+            }
             "Illuminate" => {
                 let handle = self.light_handle(false)?;
                 let on_at = self.peek_loc()?;

@@ -150,7 +150,19 @@ pub trait RiTarget {
         handle: &LightHandle,
         params: &ParamList,
     ) -> RiResult;
+    /// `AreaLightSource name handle params` (its geometry follows in the
+    /// attribute block).
+    fn area_light_source(
+        &mut self,
+        at: &Location,
+        name: &str,
+        handle: &LightHandle,
+        params: &ParamList,
+    ) -> RiResult;
     fn illuminate(&mut self, at: &Location, handle: &LightHandle, on: bool) -> RiResult;
+    fn displacement(&mut self, at: &Location, name: &str, params: &ParamList) -> RiResult;
+    /// `CoordinateSystem name`: names the current transform.
+    fn coordinate_system(&mut self, at: &Location, name: &str) -> RiResult;
     fn attribute(&mut self, at: &Location, name: &str, params: &ParamList) -> RiResult;
     fn geometric_approximation(&mut self, at: &Location, kind: &str, value: f64) -> RiResult;
     fn sides(&mut self, at: &Location, sides: i32) -> RiResult;

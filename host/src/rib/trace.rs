@@ -169,8 +169,23 @@ impl RiTarget for Trace {
     ) -> RiResult {
         self.with_params(at, format!("LightSource {name:?} {h}"), params)
     }
+    fn area_light_source(
+        &mut self,
+        at: &Location,
+        name: &str,
+        h: &LightHandle,
+        params: &ParamList,
+    ) -> RiResult {
+        self.with_params(at, format!("AreaLightSource {name:?} {h}"), params)
+    }
     fn illuminate(&mut self, at: &Location, h: &LightHandle, on: bool) -> RiResult {
         self.line(at, format!("Illuminate {h} {}", u8::from(on)))
+    }
+    fn displacement(&mut self, at: &Location, name: &str, params: &ParamList) -> RiResult {
+        self.with_params(at, format!("Displacement {name:?}"), params)
+    }
+    fn coordinate_system(&mut self, at: &Location, name: &str) -> RiResult {
+        self.line(at, format!("CoordinateSystem {name:?}"))
     }
     fn attribute(&mut self, at: &Location, name: &str, params: &ParamList) -> RiResult {
         self.with_params(at, format!("Attribute {name:?}"), params)

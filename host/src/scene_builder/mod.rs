@@ -7,9 +7,12 @@
 //! RIB numbers), so "premultiply the CTM" (RISpec) is `ctm = ctm * t` here,
 //! and `t` applies to points first.
 
+mod displace;
 mod options;
 mod patches;
+mod rsl;
 mod shaders;
+mod spaces;
 mod state;
 mod subdiv;
 mod world;
@@ -19,6 +22,7 @@ use crate::rib::{
     self, BasisArg, Decl, LightHandle, Orientation, ParamList, PatchType, RiTarget, SubdivArgs,
     Wrap,
 };
+use crate::shading::ShaderEnv;
 use glam::DMat4;
 use options::Options;
 use reyes_pipeline::Scene;
@@ -88,9 +92,22 @@ pub fn render_all<'d>(
     out
 }
 
-/// Parses `src` (named `file` in messages) and builds the job.
+/// Parses `src` (named `file` in messages) and builds the job, with RSL
+/// shaders found relative to `file`'s directory and the process-wide
+/// shader cache ([`ShaderEnv::for_file`]).
 pub fn build(src: &str, file: &str, overrides: &Overrides) -> Result<RenderJob, BuildError> {
-    let mut builder = SceneBuilder::new(overrides.clone());
+    build_with_shaders(src, file, overrides, &ShaderEnv::for_file(file))
+}
+
+/// [`build`] with an explicit shader environment (base directory, cache,
+/// or shaders off).
+pub fn build_with_shaders(
+    src: &str,
+    file: &str,
+    overrides: &Overrides,
+    shaders: &ShaderEnv,
+) -> Result<RenderJob, BuildError> {
+    let mut builder = SceneBuilder::with_shaders(overrides.clone(), shaders.clone());
     run(&mut builder, src, file).map(|()| builder.into_job())
 }
 
@@ -102,7 +119,7 @@ pub fn build_with_world(
     file: &str,
     overrides: &Overrides,
 ) -> Result<(RenderJob, WorldScene), BuildError> {
-    let mut builder = SceneBuilder::new(overrides.clone());
+    let mut builder = SceneBuilder::with_shaders(overrides.clone(), ShaderEnv::for_file(file));
     builder.world = Some(WorldScene::default());
     run(&mut builder, src, file)?;
     let mut world = builder.world.take().unwrap_or_default();
@@ -157,13 +174,23 @@ pub struct SceneBuilder {
     /// World-space copies of the patches and lights, kept only for
     /// [`build_with_world`].
     world: Option<WorldScene>,
+    /// RSL shading state; `None` when shaders are off.
+    shading: Option<rsl::Shading>,
+    /// `CoordinateSystem` names → their space to camera (also, as f32,
+    /// `scene.spaces.named`).
+    named_spaces: HashMap<String, DMat4>,
 }
 
 impl SceneBuilder {
+    /// A builder with shaders found relative to the working directory.
     pub fn new(overrides: Overrides) -> SceneBuilder {
+        SceneBuilder::with_shaders(overrides, ShaderEnv::for_file(""))
+    }
+
+    pub fn with_shaders(overrides: Overrides, shaders: ShaderEnv) -> SceneBuilder {
         SceneBuilder {
             overrides,
-            options: Options::default(),
+            options: Options::for_base_dir(&shaders.base_dir),
             state: GraphicsState::default(),
             stack: Vec::new(),
             phase: Phase::BeforeWorld,
@@ -176,6 +203,8 @@ impl SceneBuilder {
             warnings: Vec::new(),
             frozen: None,
             world: None,
+            shading: shaders.enabled.then(|| rsl::Shading::new(shaders)),
+            named_spaces: HashMap::new(),
         }
     }
 
@@ -369,10 +398,28 @@ impl RiTarget for SceneBuilder {
     ) -> RiResult {
         self.light_source_request(at, name, handle, params)
     }
+    fn area_light_source(
+        &mut self,
+        at: &Location,
+        name: &str,
+        handle: &LightHandle,
+        params: &ParamList,
+    ) -> RiResult {
+        self.area_light_source_request(at, name, handle, params)
+    }
     fn illuminate(&mut self, at: &Location, handle: &LightHandle, on: bool) -> RiResult {
         self.illuminate_request(at, handle, on)
     }
-    fn attribute(&mut self, _at: &Location, name: &str, params: &ParamList) -> RiResult {
+    fn displacement(&mut self, at: &Location, name: &str, params: &ParamList) -> RiResult {
+        self.displacement_request(at, name, params)
+    }
+    fn coordinate_system(&mut self, at: &Location, name: &str) -> RiResult {
+        self.coordinate_system_request(at, name)
+    }
+    fn attribute(&mut self, at: &Location, name: &str, params: &ParamList) -> RiResult {
+        if name == "displacementbound" {
+            self.displacement_bound_request(at, params)?;
+        }
         self.state.set_user_attribute(name, params);
         Ok(())
     }

@@ -4,8 +4,10 @@
 use super::{Overrides, SceneBuilder};
 use crate::diag::{Diagnostic, Location, RiResult};
 use crate::rib::{ParamList, Values};
+use crate::shading::searchpath::{self, PathEntry};
 use glam::DMat4;
 use reyes_pipeline::{Camera, FilterKind, PixelFilter, Projection};
+use std::path::{Path, PathBuf};
 
 /// The primary `Display`.
 #[derive(Clone, Debug, PartialEq)]
@@ -42,6 +44,12 @@ pub(super) struct Options {
     pub exposure: [f64; 2],
     pub quantize: Vec<QuantizeSpec>,
     pub user: Vec<(String, ParamList)>,
+    /// `Option "searchpath" "shader"`: where shaders are looked for.
+    pub shader_path: Vec<PathEntry>,
+    /// `Option "searchpath" "texture"`: where textures are looked for.
+    pub texture_path: Vec<PathBuf>,
+    /// The RIB file's directory, which relative searchpaths start from.
+    pub base_dir: PathBuf,
 }
 
 impl Default for Options {
@@ -60,6 +68,9 @@ impl Default for Options {
             exposure: [1.0, 1.0],
             quantize: Vec::new(),
             user: Vec::new(),
+            shader_path: searchpath::default_shader_path(Path::new("")),
+            texture_path: searchpath::default_texture_path(Path::new("")),
+            base_dir: PathBuf::new(),
         }
     }
 }
@@ -74,6 +85,17 @@ pub fn default_screen_window(frame_aspect: f64) -> [f64; 4] {
 }
 
 impl Options {
+    /// The defaults for a RIB file in `base_dir`: shaders from there, then
+    /// the standard library; textures from there.
+    pub fn for_base_dir(base_dir: &Path) -> Options {
+        Options {
+            shader_path: searchpath::default_shader_path(base_dir),
+            texture_path: searchpath::default_texture_path(base_dir),
+            base_dir: base_dir.to_path_buf(),
+            ..Options::default()
+        }
+    }
+
     pub fn camera(&self, overrides: &Overrides) -> Camera {
         let resolution = overrides.resolution.unwrap_or(self.resolution);
         let frame_aspect = self
@@ -359,7 +381,48 @@ impl SceneBuilder {
         if !self.option_allowed(at, "Option") {
             return Ok(());
         }
+        if name == "searchpath" {
+            self.searchpath_option(params)?;
+        }
         self.options.user.push((name.to_string(), params.clone()));
+        Ok(())
+    }
+
+    /// `Option "searchpath" "shader" "a:b:&:@" "texture" "maps:&"`; other
+    /// searchpaths (archive, display, ...) are kept in `user` only.
+    fn searchpath_option(&mut self, params: &ParamList) -> RiResult {
+        let base = self.options.base_dir.clone();
+        for p in &params.params {
+            if p.name != "shader" && p.name != "texture" {
+                continue;
+            }
+            let spec = match &p.values {
+                Values::Strings(v) if v.len() == 1 => v[0].clone(),
+                _ => {
+                    return Err(Diagnostic::error(
+                        &p.loc,
+                        format!(
+                            "searchpath {:?} takes one string (directories separated by ':')",
+                            p.name
+                        ),
+                    ))
+                }
+            };
+            if p.name == "shader" {
+                let previous = std::mem::take(&mut self.options.shader_path);
+                self.options.shader_path = searchpath::parse_shader_path(&spec, &previous, &base);
+            } else {
+                let previous = std::mem::take(&mut self.options.texture_path);
+                let (path, had_stdlib) = searchpath::parse_texture_path(&spec, &previous, &base);
+                self.options.texture_path = path;
+                if had_stdlib {
+                    self.warnings.push(Diagnostic::warning(
+                        &p.loc,
+                        "`@` (the standard shader library) holds no textures; ignored in the texture searchpath",
+                    ));
+                }
+            }
+        }
         Ok(())
     }
 }

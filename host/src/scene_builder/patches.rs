@@ -200,9 +200,11 @@ impl SceneBuilder {
                     Some(i) => i,
                     None => {
                         let i = self.attributes_index(
+                            at,
                             PrimColor::get(&cs, patch, color),
                             PrimColor::get(&os, patch, opacity),
-                        );
+                            &m,
+                        )?;
                         if shared {
                             shared_index = Some(i);
                         }
@@ -308,25 +310,40 @@ impl SceneBuilder {
         })
     }
 
-    /// The (deduplicated) attributes entry for the current state.
-    pub(super) fn attributes_index(&mut self, color: [f64; 3], opacity: [f64; 3]) -> u32 {
+    /// The (deduplicated) attributes entry for the current state and a
+    /// primitive whose object space is `object_to_camera` (the primitive at
+    /// `at`, where making the `defaultsurface` instance could warn).
+    pub(super) fn attributes_index(
+        &mut self,
+        at: &Location,
+        color: [f64; 3],
+        opacity: [f64; 3],
+        object_to_camera: &DMat4,
+    ) -> RiResult<u32> {
+        let surface_shader = match self.state.surface_shader {
+            Some(i) => Some(i),
+            None => self.default_surface_instance(at)?,
+        };
         let a = Attributes {
             surface: self.state.surface,
             color: color.map(|x| x as f32),
             opacity: opacity.map(|x| x as f32),
             shading_rate: self.state.shading_rate as f32,
             lights: self.state.lights.clone(),
-            ..Attributes::default()
+            surface_shader,
+            displacement: self.state.displacement.map(|(i, _)| i),
+            displacement_bound: self.displacement_bound(object_to_camera),
+            object_to_camera: super::rsl::matrix_f32(object_to_camera),
         };
         // Debug text is an exact key: f32 Debug round-trips every value.
         let key = format!("{a:?}");
         if let Some(&i) = self.attribute_index.get(&key) {
-            return i;
+            return Ok(i);
         }
         let i = self.scene.attributes.len() as u32;
         self.scene.attributes.push(a);
         self.attribute_index.insert(key, i);
-        i
+        Ok(i)
     }
 }
 

@@ -30,6 +30,14 @@ pub(super) struct GraphicsState {
     pub approximation: Vec<(String, f64)>,
     /// `Attribute` requests merged by name (stored, not used yet).
     pub user: Vec<(String, ParamList)>,
+    /// The RSL surface instance; `None` until a `Surface` (primitives
+    /// then get `defaultsurface`).
+    pub surface_shader: Option<u32>,
+    /// The RSL displacement instance and its shader space to camera.
+    pub displacement: Option<(u32, DMat4)>,
+    /// `Attribute "displacementbound"`: the radius and the coordinate
+    /// system it is in (converted per primitive).
+    pub displacement_bound: (f64, String),
 }
 
 impl Default for GraphicsState {
@@ -49,6 +57,9 @@ impl Default for GraphicsState {
             orientation: Orientation::Outside,
             approximation: Vec::new(),
             user: Vec::new(),
+            surface_shader: None,
+            displacement: None,
+            displacement_bound: (0.0, "object".to_string()),
         }
     }
 }
@@ -236,6 +247,7 @@ impl SceneBuilder {
         }
         self.phase = Phase::World;
         self.world_to_camera = self.state.ctm;
+        self.scene.spaces.world_to_camera = super::rsl::matrix_f32(&self.world_to_camera);
         self.state.ctm = DMat4::IDENTITY;
         self.scene.camera = self.options.camera(&self.overrides);
         self.frozen = Some(self.options.clone());

@@ -139,7 +139,7 @@ impl SceneBuilder {
             }
             other => (color, other),
         };
-        let attributes = self.attributes_index(color, opacity);
+        let attributes = self.attributes_index(at, color, opacity, &matrix)?;
         let mesh = SubdivisionMesh {
             face_vertex_counts: counts,
             vertex_indices: m.vertices.values.iter().map(|&v| v as u32).collect(),

@@ -53,8 +53,8 @@ impl SceneBuffers {
             num_patches: data.initial_items.len() as u32,
             rsl_params: storage("rsl params", cast_slice(&data.shading.params)),
             shader_instances: storage("shader instances", cast_slice(&data.shading.instances)),
-            texture_table: storage("texture table", cast_slice(&data.textures.0)),
-            texture_texels: storage("texture texels", cast_slice(&data.textures.1)),
+            texture_table: storage("texture table", cast_slice(&data.textures.table)),
+            texture_texels: storage("texture texels", cast_slice(&data.textures.texels)),
             space_matrices: storage("space matrices", cast_slice(&data.shading.matrices)),
         }
     }

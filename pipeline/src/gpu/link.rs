@@ -58,17 +58,7 @@ pub fn builtin_runtime() -> String {
 }
 
 /// Texture lookups (`rsl_texture`, `rsl_environment`, `rsl_shadow`).
-const TEXTURE_WGSL: &str = "
-fn rsl_texture(ctx: ptr<function, ShadingContext>, name: u32, channel: u32, st: RslQuad, opts: RslTexOpts) -> vec4<f32> {
-    return vec4<f32>(opts.fill);
-}
-fn rsl_environment(ctx: ptr<function, ShadingContext>, name: u32, channel: u32, dirs: RslDirQuad, opts: RslTexOpts) -> vec4<f32> {
-    return vec4<f32>(opts.fill);
-}
-fn rsl_shadow(ctx: ptr<function, ShadingContext>, name: u32, channel: u32, points: RslDirQuad, opts: RslTexOpts) -> f32 {
-    return 0.0;
-}
-";
+const TEXTURE_WGSL: &str = include_str!("../../shaders/texture.wgsl");
 
 /// The spaces `rsl_space_matrix` knows by name.
 const SPACE_NAMES: [(&str, &str); 8] = [

@@ -24,8 +24,8 @@ pub struct SceneData {
     /// The split queue's initial content: each patch over its whole range.
     pub initial_items: Vec<WorkItem>,
     pub shading: super::upload_shading::ShadingData,
-    /// Texture table and texels (placeholder until texture packing lands).
-    pub textures: (Vec<u32>, Vec<u32>),
+    /// Texture table and texels (`texture.wgsl`'s bindings).
+    pub textures: crate::texture::TextureBuffers,
 }
 
 fn finite(values: &[f32]) -> bool {
@@ -199,7 +199,7 @@ pub fn scene_data(scene: &Scene) -> Result<SceneData, RenderError> {
         light_indices,
         initial_items,
         shading,
-        textures: (vec![0; 4], vec![0; 4]),
+        textures: crate::texture::pack(&scene.textures),
     };
     if data.lights.is_empty() {
         data.lights.push(GpuLight::zeroed());

@@ -1,14 +1,20 @@
 //! The bundle manifest (`manifest.json`): what the pipeline needs to bind
 //! and call the generated shaders. Field order is fixed by the structs, so
-//! the JSON is deterministic.
+//! the JSON is deterministic. It also deserializes, so that a host can load
+//! prebuilt bundles (optional fields may be absent).
 
 use super::consts::Value;
 use super::lower::{ParamInfo, ShaderOut};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 pub const ABI_VERSION: u32 = 1;
 
-#[derive(Serialize, Debug, Clone, PartialEq)]
+/// The `compiler` field of the manifests this build writes: `rslc <version>`.
+pub fn compiler_version() -> String {
+    format!("rslc {}", env!("CARGO_PKG_VERSION"))
+}
+
+#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
 pub struct Manifest {
     pub compiler: String,
     pub abi_version: u32,
@@ -20,14 +26,14 @@ pub struct Manifest {
     pub shaders: Vec<ShaderEntry>,
 }
 
-#[derive(Serialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
 pub struct SourceEntry {
     pub path: String,
     /// "fnv1a64:<16 hex digits>" of the file's bytes.
     pub hash: String,
 }
 
-#[derive(Serialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
 pub struct ShaderEntry {
     pub name: String,
     pub kind: String,
@@ -42,18 +48,18 @@ pub struct ShaderEntry {
     pub textures: Vec<TextureEntry>,
     pub texture_parameters: Vec<String>,
     pub needs_derivatives: bool,
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub light_type: Option<String>,
     pub light_categories: Vec<String>,
 }
 
-#[derive(Serialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
 pub struct TextureEntry {
     pub kind: String,
     pub name: String,
 }
 
-#[derive(Serialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
 pub struct ParamEntry {
     pub name: String,
     #[serde(rename = "type")]
@@ -68,7 +74,7 @@ pub struct ParamEntry {
     pub default: serde_json::Value,
     /// The coordinate system the default is written in (`"shader"`); the
     /// pipeline transforms it to current space. Absent: current space.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub default_space: Option<String>,
     pub accessor: String,
 }

@@ -1,0 +1,326 @@
+//! RSL shader instances for `Surface`, `Displacement` and `LightSource`:
+//! the shader is found and compiled (`crate::shading`), its code added to
+//! the scene's library once, its parameter block filled in camera space,
+//! and the textures it names loaded. A shader that cannot be had is a
+//! located warning and a fallback (the caller's), never a failed build.
+
+use super::SceneBuilder;
+use crate::diag::{Diagnostic, Location, RiResult};
+use crate::rib::ParamList;
+use crate::shading::params::{fill, Filled, Frames};
+use crate::shading::{convert, load_shader, LoadError, PathEntry, Resolved, ShaderEnv};
+use glam::DMat4;
+use reyes_pipeline::{string_hash, ShaderInstance, ShaderKind};
+use rslc::backend::manifest::{compiler_version, ShaderEntry};
+use std::collections::HashMap;
+use std::path::PathBuf;
+
+/// The builder's RSL state for one build (present when shaders are on).
+pub(super) struct Shading {
+    pub env: ShaderEnv,
+    /// Lookups of this build: (name, searchpath) → bundle or error, so that
+    /// a hundred `Surface "plastic"` read the searchpath once.
+    resolved: HashMap<(String, Vec<PathEntry>), Result<Resolved, LoadError>>,
+    /// (source hash and compiler, shader name) → index into the library.
+    codes: HashMap<(String, String), u32>,
+    /// `Debug` text of an instance → its index (identical requests share).
+    instances: HashMap<String, u32>,
+    /// The `defaultsurface` instance, made on first use.
+    default_surface: Option<Option<u32>>,
+    /// Texture names → index into `Scene::textures`, `None` if not loaded.
+    textures: HashMap<String, Option<u32>>,
+}
+
+impl Shading {
+    pub fn new(env: ShaderEnv) -> Shading {
+        Shading {
+            env,
+            resolved: HashMap::new(),
+            codes: HashMap::new(),
+            instances: HashMap::new(),
+            default_surface: None,
+            textures: HashMap::new(),
+        }
+    }
+}
+
+/// A new instance and what the caller may still need of it.
+pub(super) struct Made {
+    pub index: u32,
+    pub entry: ShaderEntry,
+    pub filled: Filled,
+}
+
+/// The f32 matrix the pipeline takes: columns, `m[c][r]`.
+pub(super) fn matrix_f32(m: &DMat4) -> [[f32; 4]; 4] {
+    m.to_cols_array_2d().map(|c| c.map(|x| x as f32))
+}
+
+fn kind_word(kind: ShaderKind) -> &'static str {
+    match kind {
+        ShaderKind::Surface => "surface",
+        ShaderKind::Displacement => "displacement",
+        ShaderKind::Light => "light",
+    }
+}
+
+impl SceneBuilder {
+    /// The current transform at a request: its space to camera space.
+    pub(super) fn current_to_camera(&self) -> DMat4 {
+        self.world_to_camera * self.state.ctm
+    }
+
+    /// An instance of shader `name` for the request `request` at `at`.
+    /// `Ok(None)`: shaders are off, or it could not be had (warned, with
+    /// `fallback` saying what happens instead).
+    pub(super) fn rsl_instance(
+        &mut self,
+        at: &Location,
+        request: &str,
+        name: &str,
+        params: &ParamList,
+        kind: ShaderKind,
+        fallback: &str,
+    ) -> RiResult<Option<Made>> {
+        let Some(shading) = self.shading.as_mut() else {
+            return Ok(None);
+        };
+        let path = self.options.shader_path.clone();
+        let key = (name.to_string(), path);
+        let resolved = match shading.resolved.get(&key) {
+            Some(r) => r.clone(),
+            None => {
+                let r = load_shader(name, &key.1, &shading.env.cache);
+                shading.resolved.insert(key, r.clone());
+                r
+            }
+        };
+        let found = resolved.map_err(|e| e.describe(name, fallback)).and_then(|r| {
+            let entry = r.bundle.shader(name).cloned().ok_or_else(|| {
+                format!("shader {name:?} is not in {}; {fallback}", r.origin)
+            })?;
+            if entry.kind != kind_word(kind) {
+                return Err(format!(
+                    "{request}: shader {name:?} ({}) is a {} shader, not a {} shader; {fallback}",
+                    r.origin,
+                    entry.kind,
+                    kind_word(kind)
+                ));
+            }
+            if r.bundle.manifest.compiler != compiler_version() {
+                return Err(format!(
+                    "shader {name:?} ({}) was compiled by {:?}, but a scene's shaders share one runtime library and this renderer's is {:?}'s: recompile it; {fallback}",
+                    r.origin,
+                    r.bundle.manifest.compiler,
+                    compiler_version()
+                ));
+            }
+            Ok((r, entry))
+        });
+        let (resolved, entry) = match found {
+            Ok(f) => f,
+            Err(message) => {
+                self.warn_once(format!("shader {request} {name}"), at, message);
+                return Ok(None);
+            }
+        };
+        let code = match self.shader_code_index(&resolved, &entry) {
+            Ok(c) => c,
+            Err(e) => {
+                let message = format!("shader {name:?} ({}): {e}; {fallback}", resolved.origin);
+                self.warn_once(format!("shader {request} {name}"), at, message);
+                return Ok(None);
+            }
+        };
+        let current = self.current_to_camera();
+        let frames = Frames {
+            current,
+            world_to_camera: self.world_to_camera,
+            named: &self.named_spaces,
+        };
+        let filled = fill(name, &entry, params, &frames, at)?;
+        for (key, w) in filled.warnings.clone() {
+            match key {
+                Some(k) => self.warn_once(k, &w.loc, w.message),
+                None => self.warnings.push(w),
+            }
+        }
+        let categories = if kind == ShaderKind::Light {
+            let text = match filled.strings.get("__category") {
+                Some(v) => v.join(","),
+                None => entry.light_categories.join(","),
+            };
+            text.split(',')
+                .map(str::trim)
+                .filter(|c| !c.is_empty())
+                .map(string_hash)
+                .collect()
+        } else {
+            Vec::new()
+        };
+        self.shader_textures(at, name, &entry, &filled, &resolved);
+        let instance = ShaderInstance {
+            code,
+            params: filled.words.clone(),
+            shader_to_camera: matrix_f32(&current),
+            categories,
+        };
+        let index = self.add_instance(instance);
+        Ok(Some(Made {
+            index,
+            entry,
+            filled,
+        }))
+    }
+
+    /// The library index of a shader's code, added on first use.
+    fn shader_code_index(&mut self, r: &Resolved, entry: &ShaderEntry) -> Result<u32, String> {
+        let code = convert::shader_code(&r.bundle, entry)?;
+        let key = (code.source_hash.clone(), code.name.clone());
+        let shading = self.shading.as_mut().expect("shaders are on");
+        if let Some(&i) = shading.codes.get(&key) {
+            return Ok(i);
+        }
+        let library = &mut self.scene.shaders;
+        if library.runtime.is_empty() {
+            // Every accepted bundle comes from this compiler version, so
+            // its runtime library is the one all of them were validated with.
+            library.runtime = rslc::backend::runtime::library();
+        }
+        let i = library.shaders.len() as u32;
+        library.shaders.push(code);
+        shading.codes.insert(key, i);
+        Ok(i)
+    }
+
+    fn add_instance(&mut self, instance: ShaderInstance) -> u32 {
+        let key = format!("{instance:?}");
+        let shading = self.shading.as_mut().expect("shaders are on");
+        if let Some(&i) = shading.instances.get(&key) {
+            return i;
+        }
+        let instances = &mut self.scene.shaders.instances;
+        let i = instances.len() as u32;
+        instances.push(instance);
+        shading.instances.insert(key, i);
+        i
+    }
+
+    /// The standard library's `defaultsurface`, whatever the searchpath:
+    /// what primitives without a `Surface` (or with one that failed) get.
+    pub(super) fn default_surface_instance(&mut self, at: &Location) -> RiResult<Option<u32>> {
+        let Some(shading) = self.shading.as_mut() else {
+            return Ok(None);
+        };
+        if let Some(made) = shading.default_surface {
+            return Ok(made);
+        }
+        // Made in camera space: defaultsurface has no spatial parameters.
+        let saved = (
+            self.options.shader_path.clone(),
+            self.state.ctm,
+            self.world_to_camera,
+        );
+        self.options.shader_path = vec![PathEntry::Stdlib];
+        self.state.ctm = DMat4::IDENTITY;
+        self.world_to_camera = DMat4::IDENTITY;
+        let made = self.rsl_instance(
+            at,
+            "Surface",
+            "defaultsurface",
+            &ParamList::default(),
+            ShaderKind::Surface,
+            "these primitives have no RSL surface shader",
+        );
+        (
+            self.options.shader_path,
+            self.state.ctm,
+            self.world_to_camera,
+        ) = saved;
+        let index = made?.map(|m| m.index);
+        if let Some(shading) = self.shading.as_mut() {
+            shading.default_surface = Some(index);
+        }
+        Ok(index)
+    }
+
+    /// Loads the textures an instance names (the manifest's constant names
+    /// and the values of its texture-name parameters) through the texture
+    /// searchpath, each name once per scene. Missing ones warn here, at the
+    /// request; the GPU lookup then returns black (or the fill value).
+    fn shader_textures(
+        &mut self,
+        at: &Location,
+        shader: &str,
+        entry: &ShaderEntry,
+        filled: &Filled,
+        resolved: &Resolved,
+    ) {
+        let uses_shadow = entry.textures.iter().any(|t| t.kind == "shadow")
+            || resolved
+                .bundle
+                .wgsl(entry)
+                .is_some_and(|w| w.contains("rsl_shadow("));
+        if uses_shadow {
+            self.warn_once(
+                format!("shadow {shader}"),
+                at,
+                format!(
+                    "shader {shader:?} calls shadow(): shadow maps are not supported, the lookups are unshadowed (reported once)"
+                ),
+            );
+        }
+        let mut names: Vec<String> = entry
+            .textures
+            .iter()
+            .filter(|t| t.kind != "shadow")
+            .map(|t| t.name.clone())
+            .collect();
+        for p in &entry.texture_parameters {
+            names.extend(filled.strings.get(p).into_iter().flatten().cloned());
+        }
+        for name in names {
+            self.load_texture_named(at, shader, &name);
+        }
+    }
+
+    fn load_texture_named(&mut self, at: &Location, shader: &str, name: &str) {
+        let Some(shading) = self.shading.as_mut() else {
+            return;
+        };
+        if name.is_empty() || shading.textures.contains_key(name) {
+            return;
+        }
+        let dirs: Vec<PathBuf> = self.options.texture_path.clone();
+        let base = shading.env.base_dir.clone();
+        let loaded = match crate::texture_file::resolve_texture(name, &dirs, &base) {
+            None => Err(format!(
+                "texture {name:?} (shader {shader:?}) not found on the texture searchpath {:?}; its lookups return black",
+                dirs.iter()
+                    .map(|d| d.display().to_string())
+                    .collect::<Vec<_>>()
+                    .join(":")
+            )),
+            Some(path) => crate::texture_file::load_texture(&path, name).map_err(|e| {
+                format!(
+                    "texture {name:?} (shader {shader:?}, {}) cannot be read: {e}; its lookups return black",
+                    path.display()
+                )
+            }),
+        };
+        let index = match loaded {
+            Ok(texture) => {
+                let i = self.scene.textures.len() as u32;
+                self.scene.textures.push(texture);
+                Some(i)
+            }
+            Err(message) => {
+                self.warnings.push(Diagnostic::warning(at, message));
+                None
+            }
+        };
+        if let Some(shading) = self.shading.as_mut() {
+            shading.textures.insert(name.to_string(), index);
+        }
+    }
+}

@@ -1,0 +1,359 @@
+// Texture lookups for RSL texture(), environment() and shadow() (see
+// rslc/ABI.md "Textures"). Needs context.wgsl (ShadingContext, RslQuad,
+// RslDirQuad, RslTexOpts) before it. pipeline/src/texture.rs packs the
+// buffers and holds the f64 reference of exactly this filter; keep the two
+// in step (tests/texture_filter.rs compares them on the GPU).
+//
+// texture_table: [count, version, 0, 0], then `count` records of 8 words
+//   [name hash, channels, format, levels, width, height, first level
+//   record, words per texel], then level records of 4 words [width, height,
+//   first texel word, 0], finest first.
+// texture_texels: the levels' texels, row-major, top row first; format 0:
+//   rgba8 unorm in one word; 1: unorm16 pairs; 2: f16 pairs (one word for
+//   1-2 channels, two for 3-4), channel 0 in the low bits.
+//
+// Conventions: s = t = 0 is the top-left of the image, t grows downward;
+// texture() wraps periodically in s and t. A missing texture gives
+// opts.fill in every component (the host warns). No barriers (callers may
+// be in non-uniform control flow) and every loop has a small constant bound.
+
+@group(0) @binding(16) var<storage, read> texture_table: array<u32>;
+@group(0) @binding(17) var<storage, read> texture_texels: array<u32>;
+
+const RSL_TEX_HEADER: u32 = 4u;
+const RSL_TEX_RECORD: u32 = 8u;
+const RSL_TEX_LEVEL: u32 = 4u;
+// The search bound, texture.rs MAX_TEXTURES.
+const RSL_TEX_MAX_TEXTURES: u32 = 4096u;
+// The most taps a lookup takes, texture.rs MAX_TAPS.
+const RSL_TEX_MAX_TAPS: u32 = 16u;
+// FNV-1a 32 of the filter names; any other name (or 0) is gaussian.
+const RSL_TEX_FILTER_BOX: u32 = 0x70c67e32u;
+const RSL_TEX_FILTER_TRIANGLE: u32 = 0x05025085u;
+const RSL_TEX_FILTER_DISK: u32 = 0x456040a4u;
+
+struct RslTexRecord {
+    found: bool,
+    // records visited by the search (loop iterations, for the budget)
+    visited: u32,
+    channels: u32,
+    format: u32,
+    levels: u32,
+    size: vec2<f32>,
+    level_base: u32,
+    words: u32,
+}
+
+// The first record of hash `name` (found = false if none).
+fn rsl_tex_find(name: u32) -> RslTexRecord {
+    var rec = RslTexRecord(false, 0u, 0u, 0u, 1u, vec2<f32>(1.0), 0u, 1u);
+    let count = min(texture_table[0], RSL_TEX_MAX_TEXTURES);
+    for (var i = 0u; i < RSL_TEX_MAX_TEXTURES; i++) {
+        if i >= count {
+            break;
+        }
+        rec.visited = i + 1u;
+        let r = RSL_TEX_HEADER + i * RSL_TEX_RECORD;
+        if texture_table[r] == name {
+            rec.found = true;
+            rec.channels = texture_table[r + 1u];
+            rec.format = texture_table[r + 2u];
+            rec.levels = max(texture_table[r + 3u], 1u);
+            rec.size = vec2<f32>(f32(texture_table[r + 4u]), f32(texture_table[r + 5u]));
+            rec.level_base = texture_table[r + 6u];
+            rec.words = texture_table[r + 7u];
+            break;
+        }
+    }
+    return rec;
+}
+
+fn rsl_tex_texel(rec: RslTexRecord, i: u32) -> vec4<f32> {
+    let w0 = texture_texels[i];
+    if rec.format == 0u {
+        return unpack4x8unorm(w0);
+    }
+    var w1 = 0u;
+    if rec.words == 2u {
+        w1 = texture_texels[i + 1u];
+    }
+    if rec.format == 1u {
+        return vec4<f32>(unpack2x16unorm(w0), unpack2x16unorm(w1));
+    }
+    return vec4<f32>(rsl_tex_half(w0), rsl_tex_half(w0 >> 16u), rsl_tex_half(w1), rsl_tex_half(w1 >> 16u));
+}
+
+// The IEEE half in the low 16 bits of h, exactly. By hand rather than
+// unpack2x16float, which naga validates only with the
+// SHADER_FLOAT16_IN_FLOAT32 capability.
+fn rsl_tex_half(h: u32) -> f32 {
+    let sign = (h & 0x8000u) << 16u;
+    let e = (h >> 10u) & 0x1fu;
+    let m = h & 0x3ffu;
+    if e == 0u {
+        // zero or subnormal: m 2^-24
+        return bitcast<f32>(sign | bitcast<u32>(f32(m) * (1.0 / 16777216.0)));
+    }
+    if e == 31u {
+        return bitcast<f32>(sign | 0x7f800000u | (m << 13u));
+    }
+    return bitcast<f32>(sign | ((e + 112u) << 23u) | (m << 13u));
+}
+
+// i modulo n into [0, n), for any i (NaN coordinates end up somewhere valid).
+fn rsl_tex_wrap(i: i32, n: u32) -> u32 {
+    let m = i32(n);
+    return u32(((i % m) + m) % m);
+}
+
+// Bilinear at one level; clamp_t clamps t (lat-long maps) instead of
+// wrapping it.
+fn rsl_tex_bilinear(rec: RslTexRecord, level: u32, st: vec2<f32>, clamp_t: bool) -> vec4<f32> {
+    let lr = rec.level_base + level * RSL_TEX_LEVEL;
+    let w = max(texture_table[lr], 1u);
+    let h = max(texture_table[lr + 1u], 1u);
+    let off = texture_table[lr + 2u];
+    let s = st.x - floor(st.x);
+    var t = st.y - floor(st.y);
+    if clamp_t {
+        t = clamp(st.y, 0.0, 1.0);
+    }
+    let x = s * f32(w) - 0.5;
+    let y = t * f32(h) - 0.5;
+    let xf = floor(x);
+    let yf = floor(y);
+    let fx = x - xf;
+    let fy = y - yf;
+    let x0 = rsl_tex_wrap(i32(xf), w);
+    let x1 = rsl_tex_wrap(i32(xf) + 1, w);
+    var y0 = rsl_tex_wrap(i32(yf), h);
+    var y1 = rsl_tex_wrap(i32(yf) + 1, h);
+    if clamp_t {
+        y0 = u32(clamp(i32(yf), 0, i32(h) - 1));
+        y1 = u32(clamp(i32(yf) + 1, 0, i32(h) - 1));
+    }
+    let v00 = rsl_tex_texel(rec, off + (y0 * w + x0) * rec.words);
+    let v10 = rsl_tex_texel(rec, off + (y0 * w + x1) * rec.words);
+    let v01 = rsl_tex_texel(rec, off + (y1 * w + x0) * rec.words);
+    let v11 = rsl_tex_texel(rec, off + (y1 * w + x1) * rec.words);
+    let top = v00 + (v10 - v00) * fx;
+    let bottom = v01 + (v11 - v01) * fx;
+    return top + (bottom - top) * fy;
+}
+
+fn rsl_tex_trilinear(rec: RslTexRecord, st: vec2<f32>, lod: f32, clamp_t: bool) -> vec4<f32> {
+    let l0f = floor(lod);
+    let f = lod - l0f;
+    let l0 = min(u32(l0f), rec.levels - 1u);
+    var v = rsl_tex_bilinear(rec, l0, st, clamp_t);
+    if f > 0.0 {
+        let v1 = rsl_tex_bilinear(rec, min(l0 + 1u, rec.levels - 1u), st, clamp_t);
+        v = v + (v1 - v) * f;
+    }
+    return v;
+}
+
+// The weight of a tap at u in (-1, 1) along the footprint's major axis.
+fn rsl_tex_weight(kind: u32, u: f32) -> f32 {
+    switch kind {
+        case RSL_TEX_FILTER_BOX: {
+            return 1.0;
+        }
+        case RSL_TEX_FILTER_TRIANGLE: {
+            return 1.0 - abs(u);
+        }
+        case RSL_TEX_FILTER_DISK: {
+            return sqrt(max(1.0 - u * u, 0.0));
+        }
+        default: {
+            return exp(-2.0 * u * u);
+        }
+    }
+}
+
+// The footprint centred at c with axes a, b (st units, width applied),
+// convolved with a box of opts.blur: its second moments (times 12, in
+// level-0 texels) give a major width along `dir` and a minor width; up to
+// RSL_TEX_MAX_TAPS trilinear taps spread over the major width at the level
+// of max(minor, major / taps), weighted by the filter.
+fn rsl_tex_filter(rec: RslTexRecord, c: vec2<f32>, a: vec2<f32>, b: vec2<f32>, opts: RslTexOpts, clamp_t: bool) -> vec4<f32> {
+    let lim = vec2<f32>(1e8);
+    let sz = rec.size;
+    let ta = clamp(a * sz, -lim, lim);
+    let tb = clamp(b * sz, -lim, lim);
+    let bl = clamp(abs(opts.blur) * sz, vec2<f32>(0.0), lim);
+    let p = bl.x * bl.x;
+    let q = bl.y * bl.y;
+    let ca = ta.x * ta.x + tb.x * tb.x + p;
+    let cc = ta.y * ta.y + tb.y * tb.y + q;
+    let cb = ta.x * ta.y + tb.x * tb.y;
+    // The determinant as a sum of non-negative terms (no cancellation).
+    let cr = ta.x * tb.y - ta.y * tb.x;
+    let det = cr * cr + p * (ta.y * ta.y + tb.y * tb.y) + q * (ta.x * ta.x + tb.x * tb.x) + p * q;
+    let d = 0.5 * (ca - cc);
+    let r = sqrt(d * d + cb * cb);
+    let l1 = 0.5 * (ca + cc) + r;
+    var l2 = 0.0;
+    if l1 > 0.0 {
+        l2 = det / l1;
+    }
+    let major = sqrt(l1);
+    let minor = sqrt(max(l2, 0.0));
+    var dir = vec2<f32>(cb, r - d);
+    if d >= 0.0 {
+        dir = vec2<f32>(d + r, cb);
+    }
+    let len = length(dir);
+    if len > 0.0 {
+        dir = dir / len;
+    } else {
+        dir = vec2<f32>(1.0, 0.0);
+    }
+    // Taps no further apart than the minor width or a texel; the slack keeps
+    // a round footprint at one tap despite rounding.
+    let maxf = f32(RSL_TEX_MAX_TAPS);
+    var taps = clamp(ceil(major / max(minor, 1.0) - 0.01), 1.0, maxf);
+    taps = max(taps, clamp(floor(opts.samples), 1.0, maxf));
+    let n = clamp(u32(taps), 1u, RSL_TEX_MAX_TAPS);
+    let nf = f32(n);
+    let size = max(minor, major / nf);
+    let lod = clamp(log2(max(size, 1.0)), 0.0, f32(rec.levels - 1u));
+    var acc = vec4<f32>(0.0);
+    var wsum = 0.0;
+    for (var k = 0u; k < RSL_TEX_MAX_TAPS; k++) {
+        if k >= n {
+            break;
+        }
+        let u = f32(2u * k + 1u) / nf - 1.0;
+        let w = rsl_tex_weight(opts.filter_name, u);
+        let h = major * 0.5 * u;
+        let st = c + dir * h / sz;
+        acc += w * rsl_tex_trilinear(rec, st, lod, clamp_t);
+        wsum += w;
+    }
+    return acc / wsum;
+}
+
+// Channels channel .. channel + 3 of a filtered texel, fill where the
+// texture has none. A grey texture (1 channel, or 2: grey and alpha) read
+// from channel 0 gives its grey in x, y and z (w: the alpha, or fill): PRMan
+// and Aqsis replicate a one-channel map for a colour lookup, and a float
+// lookup (.x) sees the grey either way.
+fn rsl_tex_select(v: vec4<f32>, channels: u32, channel: u32, fill: f32) -> vec4<f32> {
+    if channels <= 2u && channel == 0u {
+        var w = fill;
+        if channels == 2u {
+            w = v.y;
+        }
+        return vec4<f32>(v.x, v.x, v.x, w);
+    }
+    var res = vec4<f32>(fill);
+    for (var k = 0u; k < 4u; k++) {
+        if k < channels && channel < channels - k {
+            res[k] = v[channel + k];
+        }
+    }
+    return res;
+}
+
+// The loop iterations of a lookup go into ctx.iterations, which the
+// megakernel's back-edge budget counts: the search, the taps, the channels.
+fn rsl_tex_count(ctx: ptr<function, ShadingContext>, rec: RslTexRecord) {
+    (*ctx).iterations += rec.visited + select(0u, RSL_TEX_MAX_TAPS + 4u, rec.found);
+}
+
+// texture(): the footprint is the parallelogram from corner 0 with axes
+// corner 1 - corner 0 and corner 3 - corner 0 scaled by opts.width, centred
+// at the corners' mean. opts.bias (for shadow maps) is ignored.
+fn rsl_texture(ctx: ptr<function, ShadingContext>, name: u32, channel: u32, st: RslQuad, opts: RslTexOpts) -> vec4<f32> {
+    let rec = rsl_tex_find(name);
+    rsl_tex_count(ctx, rec);
+    if !rec.found {
+        return vec4<f32>(opts.fill);
+    }
+    let c = vec2<f32>(dot(st.s, vec4<f32>(0.25)), dot(st.t, vec4<f32>(0.25)));
+    let a = vec2<f32>(st.s.y - st.s.x, st.t.y - st.t.x) * opts.width;
+    let b = vec2<f32>(st.s.w - st.s.x, st.t.w - st.t.x) * opts.width;
+    return rsl_tex_select(rsl_tex_filter(rec, c, a, b, opts, false), rec.channels, channel, opts.fill);
+}
+
+// atan of r in [0, 1]: halved once (atan r = 2 atan(r / (1 + sqrt(1 +
+// r^2))), leaving |z| <= tan(pi/8)) and summed to z^15, truncation error
+// < 4e-8. By hand because Vulkan lets atan/acos be loose: with lavapipe's
+// built-ins, environment lookups in tests/texture_filter.rs were off from
+// the f64 reference by up to 5e-4 (relative); with these, by < 1e-6.
+fn rsl_tex_atan01(r: f32) -> f32 {
+    let z = r / (1.0 + sqrt(1.0 + r * r));
+    let z2 = z * z;
+    var p = -1.0 / 15.0;
+    p = p * z2 + 1.0 / 13.0;
+    p = p * z2 - 1.0 / 11.0;
+    p = p * z2 + 1.0 / 9.0;
+    p = p * z2 - 1.0 / 7.0;
+    p = p * z2 + 1.0 / 5.0;
+    p = p * z2 - 1.0 / 3.0;
+    p = p * z2 + 1.0;
+    return 2.0 * z * p;
+}
+
+// atan2(y, x) in [-pi, pi]; 0 for (0, 0).
+fn rsl_tex_atan2(y: f32, x: f32) -> f32 {
+    let ax = abs(x);
+    let ay = abs(y);
+    let hi = max(ax, ay);
+    if !(hi > 0.0) {
+        return 0.0;
+    }
+    var a = rsl_tex_atan01(min(ax, ay) / hi);
+    if ay > ax {
+        a = 0.5 * RSL_PI - a;
+    }
+    if x < 0.0 {
+        a = RSL_PI - a;
+    }
+    if y < 0.0 {
+        a = -a;
+    }
+    return a;
+}
+
+// A direction's (s, t) in a lat-long map, RISpec MakeLatLongEnvironment: s
+// = longitude / 2pi measured from +x towards +y, t = 0 at +z (the image's
+// top row) to 1 at -z (t = colatitude / pi, as atan2, which stays accurate
+// at the poles). The zero vector maps to (0, 0.5).
+fn rsl_tex_latlong(d: vec3<f32>) -> vec2<f32> {
+    let m = max(max(abs(d.x), abs(d.y)), abs(d.z));
+    if !(m > 0.0) || m > 3.0e38 {
+        return vec2<f32>(0.0, 0.5);
+    }
+    let n = d / m;
+    let s = rsl_tex_atan2(n.y, n.x) / (2.0 * RSL_PI);
+    return vec2<f32>(s - floor(s), rsl_tex_atan2(length(n.xy), n.z) / RSL_PI);
+}
+
+// environment(): the four directions go to lat-long (s, t), corners 1-3
+// unwrapped in s to within half a turn of corner 0; filtered as texture()
+// but with t clamped at the poles rather than wrapped.
+fn rsl_environment(ctx: ptr<function, ShadingContext>, name: u32, channel: u32, dirs: RslDirQuad, opts: RslTexOpts) -> vec4<f32> {
+    let rec = rsl_tex_find(name);
+    rsl_tex_count(ctx, rec);
+    if !rec.found {
+        return vec4<f32>(opts.fill);
+    }
+    let st0 = rsl_tex_latlong(dirs.d0);
+    let st1 = rsl_tex_latlong(dirs.d1);
+    let st2 = rsl_tex_latlong(dirs.d2);
+    let st3 = rsl_tex_latlong(dirs.d3);
+    let e = vec3<f32>(st1.x, st2.x, st3.x) - st0.x;
+    let ds = e - floor(e + 0.5);
+    let c = vec2<f32>(st0.x + (ds.x + ds.y + ds.z) * 0.25, (st0.y + st1.y + st2.y + st3.y) * 0.25);
+    let a = vec2<f32>(ds.x, st1.y - st0.y) * opts.width;
+    let b = vec2<f32>(ds.z, st3.y - st0.y) * opts.width;
+    return rsl_tex_select(rsl_tex_filter(rec, c, a, b, opts, true), rec.channels, channel, opts.fill);
+}
+
+// shadow(): the renderer makes no shadow maps yet, so every point is
+// unshadowed (0); the host warns when a shader names one.
+fn rsl_shadow(ctx: ptr<function, ShadingContext>, name: u32, channel: u32, points: RslDirQuad, opts: RslTexOpts) -> f32 {
+    return 0.0;
+}

@@ -1,0 +1,489 @@
+//! The WGSL texture sampler (`shaders/texture.wgsl`) against its f64 CPU
+//! reference (`reyes_pipeline::texture`), on the GPU (lavapipe in CI): point,
+//! isotropic, anisotropic and grazing footprints, blur, width, samples, the
+//! filters, wrap across the edges, 1 to 4 channels and the three storage
+//! formats, fill, a missing texture, environment() and shadow().
+//!
+//! Tolerance: 1e-4 relative to max(1, |value|). The GPU computes in f32
+//! and the reference in f64 on the same packed texels, so they differ by
+//! rounding only; queries keep away from the filter's discontinuities (tap
+//! counts changing, the major axis of a near-round footprint with forced
+//! taps, the poles of a lat-long map).
+
+use reyes_pipeline::gpu::context::GpuContext;
+use reyes_pipeline::string_hash;
+use reyes_pipeline::texture::{
+    pack, sample_environment, sample_texture, TexOpts, Texture, TextureBuffers,
+};
+use wgpu::util::DeviceExt;
+
+const CONTEXT: &str = include_str!("../../shaderlibs/wgsl/context.wgsl");
+const MATH: &str = include_str!("../../shaderlibs/wgsl/math.wgsl");
+const TEXTURE: &str = include_str!("../shaders/texture.wgsl");
+
+/// Words per query: s[4] t[4] dirs[12] blur[2] width[2] samples bias fill
+/// filter name channel kind (0 texture, 1 environment, 2 shadow) pad.
+const Q: usize = 32;
+
+const ENTRY: &str = r#"
+@group(0) @binding(0) var<storage, read> queries: array<u32>;
+@group(0) @binding(1) var<storage, read_write> results: array<vec4<f32>>;
+@group(0) @binding(3) var<storage, read_write> iterations: array<u32>;
+
+fn qf(i: u32, k: u32) -> f32 {
+    return bitcast<f32>(queries[i * 32u + k]);
+}
+
+fn qv(i: u32, k: u32) -> vec3<f32> {
+    return vec3<f32>(qf(i, k), qf(i, k + 1u), qf(i, k + 2u));
+}
+
+@compute @workgroup_size(64)
+fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    if i >= arrayLength(&results) {
+        return;
+    }
+    var ctx: ShadingContext;
+    let b = i * 32u;
+    let opts = RslTexOpts(vec2<f32>(qf(i, 20u), qf(i, 21u)), vec2<f32>(qf(i, 22u), qf(i, 23u)),
+                          qf(i, 24u), qf(i, 25u), qf(i, 26u), queries[b + 27u]);
+    let name = queries[b + 28u];
+    let channel = queries[b + 29u];
+    let kind = queries[b + 30u];
+    if kind == 0u {
+        let st = RslQuad(vec4<f32>(qf(i, 0u), qf(i, 1u), qf(i, 2u), qf(i, 3u)),
+                         vec4<f32>(qf(i, 4u), qf(i, 5u), qf(i, 6u), qf(i, 7u)));
+        results[i] = rsl_texture(&ctx, name, channel, st, opts);
+    } else {
+        let d = RslDirQuad(qv(i, 8u), qv(i, 11u), qv(i, 14u), qv(i, 17u));
+        if kind == 1u {
+            results[i] = rsl_environment(&ctx, name, channel, d, opts);
+        } else {
+            results[i] = vec4<f32>(rsl_shadow(&ctx, name, channel, d, opts));
+        }
+    }
+    iterations[i] = ctx.iterations;
+}
+"#;
+
+#[derive(Clone, Copy, Debug)]
+enum Lookup {
+    Texture { s: [f32; 4], t: [f32; 4] },
+    Environment([[f32; 3]; 4]),
+    Shadow,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Query {
+    lookup: Lookup,
+    name: &'static str,
+    channel: u32,
+    opts: TexOpts,
+}
+
+impl Query {
+    fn words(&self) -> [u32; Q] {
+        let mut w = [0u32; Q];
+        let (kind, dirs) = match self.lookup {
+            Lookup::Texture { s, t } => {
+                for k in 0..4 {
+                    w[k] = s[k].to_bits();
+                    w[4 + k] = t[k].to_bits();
+                }
+                (0, [[0.0; 3]; 4])
+            }
+            Lookup::Environment(d) => (1, d),
+            Lookup::Shadow => (2, [[1.0, 0.0, 0.0]; 4]),
+        };
+        for (k, d) in dirs.iter().enumerate() {
+            for j in 0..3 {
+                w[8 + 3 * k + j] = d[j].to_bits();
+            }
+        }
+        let o = &self.opts;
+        let f = [
+            o.blur[0], o.blur[1], o.width[0], o.width[1], o.samples, o.bias, o.fill,
+        ];
+        for (k, x) in f.iter().enumerate() {
+            w[20 + k] = x.to_bits();
+        }
+        w[27] = o.filter;
+        w[28] = string_hash(self.name);
+        w[29] = self.channel;
+        w[30] = kind;
+        w
+    }
+
+    fn reference(&self, b: &TextureBuffers) -> [f32; 4] {
+        let name = string_hash(self.name);
+        match self.lookup {
+            Lookup::Texture { s, t } => sample_texture(b, name, self.channel, s, t, &self.opts),
+            Lookup::Environment(d) => sample_environment(b, name, self.channel, d, &self.opts),
+            Lookup::Shadow => [0.0; 4],
+        }
+    }
+}
+
+/// A small deterministic generator (tests must not depend on a seed file).
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> f32 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 40) as f32 / (1u64 << 24) as f32
+    }
+    fn range(&mut self, a: f32, b: f32) -> f32 {
+        a + (b - a) * self.next()
+    }
+}
+
+fn textures() -> Vec<Texture> {
+    let make = |name: &str, w: u32, h: u32, c: u32, f: &dyn Fn(u32, u32, u32) -> f32| {
+        let mut texels = Vec::new();
+        for y in 0..h {
+            for x in 0..w {
+                for k in 0..c {
+                    texels.push(f(x, y, k));
+                }
+            }
+        }
+        Texture::new(name, w, h, c, texels)
+    };
+    vec![
+        // 8-bit RGB checkerboard of 4-texel checks, a colour per channel.
+        make("checker", 64, 64, 3, &|x, y, k| {
+            if (x / 4 + y / 4) % 2 == 0 {
+                [1.0, 0.2, 0.6][k as usize]
+            } else {
+                [0.0, 0.8, 0.4][k as usize]
+            }
+        }),
+        // 16-bit grey, odd sizes (so odd mip reductions).
+        make("grey16", 37, 23, 1, &|x, y, _| {
+            ((x * 1777 + y * 3331 + x * y * 13) % 65536) as f32 / 65535.0
+        }),
+        // Float RGBA beyond 0..1.
+        make("float4", 16, 8, 4, &|x, y, k| {
+            (x as f32 * 0.37 + y as f32 * 1.3 + k as f32).sin() * 3.0 + 0.5
+        }),
+        // 8-bit grey + alpha.
+        make("ga", 5, 7, 2, &|x, y, k| {
+            ((x * 40 + y * 17 + k * 100) % 256) as f32 / 255.0
+        }),
+        // A float lat-long map.
+        make("env", 32, 16, 3, &|x, y, k| {
+            ((x as f32 * 0.4).cos() + (y as f32 * 0.7).sin() * (k + 1) as f32) * 0.5 + 1.0
+        }),
+    ]
+}
+
+fn filters() -> [u32; 5] {
+    [
+        0,
+        string_hash("box"),
+        string_hash("triangle"),
+        string_hash("disk"),
+        string_hash("gaussian"),
+    ]
+}
+
+/// A parallelogram footprint centred at (s, t): major axis `len` texels at
+/// `angle`, minor axis len / ratio, in a `size`-texel texture.
+fn footprint(s: f32, t: f32, len: f32, ratio: f32, angle: f32, size: [f32; 2]) -> Lookup {
+    let (c, sn) = (angle.cos(), angle.sin());
+    let a = [c * len / size[0], sn * len / size[1]];
+    let m = len / ratio;
+    let b = [-sn * m / size[0], c * m / size[1]];
+    let s0 = s - 0.5 * (a[0] + b[0]);
+    let t0 = t - 0.5 * (a[1] + b[1]);
+    Lookup::Texture {
+        s: [s0, s0 + a[0], s0 + a[0] + b[0], s0 + b[0]],
+        t: [t0, t0 + a[1], t0 + a[1] + b[1], t0 + b[1]],
+    }
+}
+
+fn queries() -> Vec<Query> {
+    let mut rng = Rng(0x5eed_7e57);
+    let mut out = Vec::new();
+    let o = TexOpts::default();
+    let names: [(&str, [f32; 2], u32); 4] = [
+        ("checker", [64.0, 64.0], 3),
+        ("grey16", [37.0, 23.0], 1),
+        ("float4", [16.0, 8.0], 4),
+        ("ga", [5.0, 7.0], 2),
+    ];
+    for (name, size, channels) in names {
+        for i in 0..300 {
+            let s = rng.range(-2.0, 3.0);
+            let t = rng.range(-2.0, 3.0);
+            // Point, isotropic, anisotropic (ratio 2..8 with taps in
+            // between the integers), grazing (ratio 20..200).
+            let (len, ratio) = match i % 5 {
+                0 => (0.0, 1.0),
+                1 => (rng.range(0.2, 40.0), 1.0),
+                2 => (rng.range(0.5, 20.0), rng.range(2.2, 2.8)),
+                3 => (rng.range(2.0, 60.0), rng.range(5.2, 7.8)),
+                _ => (rng.range(10.0, 300.0), rng.range(20.0, 200.0)),
+            };
+            let angle = rng.range(0.0, std::f32::consts::TAU);
+            let mut opts = TexOpts {
+                filter: filters()[i % 5],
+                fill: 0.7,
+                ..o
+            };
+            match (i / 5) % 6 {
+                1 => opts.blur = [rng.range(0.0, 0.2), rng.range(0.0, 0.2)],
+                2 => opts.width = [rng.range(0.0, 3.0), rng.range(0.0, 3.0)],
+                3 if ratio > 1.0 => opts.samples = rng.range(1.0, 16.0).floor() + 0.5,
+                _ => {}
+            }
+            out.push(Query {
+                lookup: footprint(s, t, len, ratio, angle, size),
+                name,
+                channel: (i as u32 / 30) % (channels + 1),
+                opts,
+            });
+        }
+    }
+    // Wrap across the edges (s and t near 0/1 and negative).
+    for (s, t) in [(0.0, 0.0), (1.0, 1.0), (-0.01, 0.995), (0.999, -3.0005)] {
+        for name in ["checker", "float4", "grey16"] {
+            out.push(Query {
+                lookup: Lookup::Texture {
+                    s: [s - 0.02, s + 0.02, s + 0.02, s - 0.02],
+                    t: [t - 0.01, t - 0.01, t + 0.01, t + 0.01],
+                },
+                name,
+                channel: 0,
+                opts: o,
+            });
+        }
+    }
+    // A missing texture: fill everywhere; shadow(): 0.
+    for lookup in [
+        Lookup::Texture {
+            s: [0.5; 4],
+            t: [0.5; 4],
+        },
+        Lookup::Environment([[0.0, 1.0, 0.0]; 4]),
+        Lookup::Shadow,
+    ] {
+        out.push(Query {
+            lookup,
+            name: "no such texture",
+            channel: 0,
+            opts: TexOpts { fill: 0.25, ..o },
+        });
+    }
+    // Environment: directions away from the poles, small and large
+    // footprints, the seam at +x.
+    for i in 0..200 {
+        let lon = rng.range(-3.2, 3.2);
+        let lat = rng.range(-1.0, 1.0);
+        let dir = |lon: f32, lat: f32| [lon.cos() * lat.cos(), lon.sin() * lat.cos(), lat.sin()];
+        let (dl, dt) = match i % 3 {
+            0 => (0.0, 0.0),
+            1 => (rng.range(0.001, 0.05), rng.range(0.001, 0.05)),
+            _ => (rng.range(0.05, 0.4), rng.range(0.001, 0.02)),
+        };
+        let lon = if i % 10 == 0 { 0.0 } else { lon };
+        let scale = rng.range(0.5, 3.0);
+        let d = [
+            dir(lon - dl, lat - dt),
+            dir(lon + dl, lat - dt),
+            dir(lon + dl, lat + dt),
+            dir(lon - dl, lat + dt),
+        ]
+        .map(|v| v.map(|x| x * scale));
+        out.push(Query {
+            lookup: Lookup::Environment(d),
+            name: "env",
+            channel: (i % 4) as u32,
+            opts: TexOpts {
+                filter: filters()[i % 5],
+                blur: if i % 7 == 0 { [0.05, 0.02] } else { [0.0; 2] },
+                ..o
+            },
+        });
+    }
+    out
+}
+
+/// What the pipeline provides to context.wgsl and math.wgsl besides the
+/// textures: `rsl_params` (unused here, so not bound) and spaces.
+const PARAMS: &str = "
+@group(0) @binding(2) var<storage, read> rsl_params: array<u32>;
+fn rsl_space_matrix(ctx: ptr<function, ShadingContext>, space: u32) -> mat4x4<f32> {
+    return mat4x4<f32>(vec4<f32>(1.0, 0.0, 0.0, 0.0), vec4<f32>(0.0, 1.0, 0.0, 0.0),
+                       vec4<f32>(0.0, 0.0, 1.0, 0.0), vec4<f32>(0.0, 0.0, 0.0, 1.0));
+}
+";
+
+fn module_source(entry: &str) -> String {
+    format!("{CONTEXT}\n{MATH}\n{PARAMS}\n{TEXTURE}\n{entry}")
+}
+
+#[test]
+fn texture_wgsl_validates_with_naga() {
+    for (what, text) in [
+        ("texture.wgsl", module_source("")),
+        ("test entry", module_source(ENTRY)),
+    ] {
+        let module = naga::front::wgsl::parse_str(&text)
+            .unwrap_or_else(|e| panic!("{what}: {}", e.emit_to_string(&text)));
+        naga::valid::Validator::new(
+            naga::valid::ValidationFlags::all(),
+            naga::valid::Capabilities::empty(),
+        )
+        .validate(&module)
+        .unwrap_or_else(|e| panic!("{what}: {}", e.emit_to_string(&text)));
+    }
+    // The bindings the pipeline relies on.
+    for decl in [
+        "@group(0) @binding(16) var<storage, read> texture_table: array<u32>;",
+        "@group(0) @binding(17) var<storage, read> texture_texels: array<u32>;",
+    ] {
+        assert!(TEXTURE.contains(decl), "{decl}");
+    }
+}
+
+/// The results and each lookup's `ctx.iterations`.
+fn run_gpu(buffers: &TextureBuffers, queries: &[Query]) -> (Vec<[f32; 4]>, Vec<u32>) {
+    let ctx = GpuContext::new(&GpuContext::instance(), None).expect("a Vulkan adapter");
+    let device = &ctx.device;
+    let words: Vec<u32> = queries.iter().flat_map(|q| q.words()).collect();
+    let storage = |label: &str, data: &[u32]| {
+        device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some(label),
+            contents: bytemuck::cast_slice(data),
+            usage: wgpu::BufferUsages::STORAGE,
+        })
+    };
+    let table = storage("texture table", &buffers.table);
+    let texels = storage("texture texels", &buffers.texels);
+    let query_buf = storage("queries", &words);
+    let size = (queries.len() * 16) as u64;
+    let results = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("results"),
+        size,
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+        mapped_at_creation: false,
+    });
+    let counts = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("iterations"),
+        size: size / 4,
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+        mapped_at_creation: false,
+    });
+    let readback = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("readback"),
+        size: size + size / 4,
+        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("texture test"),
+        source: wgpu::ShaderSource::Wgsl(module_source(ENTRY).into()),
+    });
+    let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: Some("texture test"),
+        layout: None,
+        module: &module,
+        entry_point: Some("main"),
+        compilation_options: Default::default(),
+        cache: None,
+    });
+    let entries: Vec<wgpu::BindGroupEntry> = [
+        (0, &query_buf),
+        (1, &results),
+        (3, &counts),
+        (16, &table),
+        (17, &texels),
+    ]
+    .into_iter()
+    .map(|(binding, b)| wgpu::BindGroupEntry {
+        binding,
+        resource: b.as_entire_binding(),
+    })
+    .collect();
+    let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("texture test"),
+        layout: &pipeline.get_bind_group_layout(0),
+        entries: &entries,
+    });
+    let mut enc = device.create_command_encoder(&Default::default());
+    {
+        let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some("texture test"),
+            timestamp_writes: None,
+        });
+        pass.set_pipeline(&pipeline);
+        pass.set_bind_group(0, &bind, &[]);
+        pass.dispatch_workgroups((queries.len() as u32).div_ceil(64), 1, 1);
+    }
+    enc.copy_buffer_to_buffer(&results, 0, &readback, 0, size);
+    enc.copy_buffer_to_buffer(&counts, 0, &readback, size, size / 4);
+    ctx.queue.submit([enc.finish()]);
+    let flat: Vec<u32> = ctx.read_buffer_as(&readback).expect("readback");
+    let (values, counts) = flat.split_at(queries.len() * 4);
+    let values = values
+        .chunks_exact(4)
+        .map(|c| [0, 1, 2, 3].map(|k| f32::from_bits(c[k])))
+        .collect();
+    (values, counts.to_vec())
+}
+
+#[test]
+fn texture_gpu_matches_cpu_reference() {
+    let buffers = pack(&textures());
+    let queries = queries();
+    let (gpu, iterations) = run_gpu(&buffers, &queries);
+    assert_eq!(gpu.len(), queries.len());
+    // Worst relative error of texture() and environment() lookups.
+    let mut worst = [(0.0f32, 0usize); 2];
+    let mut failures = Vec::new();
+    for (i, (q, g)) in queries.iter().zip(&gpu).enumerate() {
+        let r = q.reference(&buffers);
+        let kind = matches!(q.lookup, Lookup::Environment(_)) as usize;
+        for k in 0..4 {
+            let err = (g[k] - r[k]).abs() / r[k].abs().max(1.0);
+            if err.is_nan() || err > 1e-4 {
+                failures.push(format!("query {i} {q:?}: gpu {g:?} cpu {r:?}"));
+                break;
+            }
+            if err > worst[kind].0 {
+                worst[kind] = (err, i);
+            }
+        }
+    }
+    eprintln!(
+        "{} lookups; worst relative error: texture {:.2e} (query {}), environment {:.2e} (query {})",
+        queries.len(),
+        worst[0].0,
+        worst[0].1,
+        worst[1].0,
+        worst[1].1
+    );
+    assert!(
+        failures.is_empty(),
+        "{} of {} lookups differ:\n{}",
+        failures.len(),
+        queries.len(),
+        failures[..failures.len().min(10)].join("\n")
+    );
+    // The fixed cases: missing texture and shadow.
+    let n = queries.len();
+    let missing = &gpu[n - 203..n - 200];
+    assert_eq!(missing[0], [0.25; 4]);
+    assert_eq!(missing[1], [0.25; 4]);
+    assert_eq!(missing[2], [0.0; 4]);
+    // Loop iterations reach ctx.iterations: the records searched (5 when
+    // missing), and the most taps and channels when found.
+    assert_eq!(iterations[n - 203..n - 200], [5, 5, 0]);
+    assert_eq!(iterations[0], 1 + 16 + 4); // "checker", the first texture
+    assert_eq!(iterations[n - 1], 5 + 16 + 4); // "env", the last
+}
