@@ -76,6 +76,10 @@ pub struct BezierPatch {
     /// The patch's (u, v) range within its primitive: `[u0, u1, v0, v1]`
     /// (a `PatchMesh` sub-patch covers part of the mesh's 0..1 range).
     pub uv: [f32; 4],
+    /// Texture coordinates (s, t) at the patch corners (u0 v0, u1 v0,
+    /// u0 v1, u1 v1), from the primitive's "st" (or "s", "t"); `None`: the
+    /// RISpec default s = u, t = v.
+    pub st: Option<[[f32; 2]; 4]>,
 }
 
 /// The built-in surface shaders (RSL shaders arrive with the shading issue;

@@ -118,6 +118,7 @@ fn bezier_from_bspline(grid: &[[DVec3; 4]; 4], attributes: u32) -> BezierPatch {
         points,
         attributes,
         uv: [0.0, 1.0, 0.0, 1.0],
+        st: None,
     }
 }
 
@@ -145,6 +146,7 @@ fn limit_bilinear(mesh: &Mesh, f: u32, attributes: u32) -> BezierPatch {
         points,
         attributes,
         uv: [0.0, 1.0, 0.0, 1.0],
+        st: None,
     }
 }
 

@@ -35,6 +35,7 @@ fn scene() -> Scene {
             points,
             attributes: 0,
             uv: [0.0, 1.0, 0.0, 1.0],
+            st: None,
         });
     }
     Scene {

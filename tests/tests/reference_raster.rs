@@ -24,6 +24,7 @@ fn dragonhead(rib: &str) -> Scene {
             points: std::array::from_fn(|k| [v[3 * k], v[3 * k + 1], v[3 * k + 2] + 4.0]),
             attributes: 0,
             uv: [0.0, 1.0, 0.0, 1.0],
+            st: None,
         });
     }
     Scene {

@@ -28,7 +28,51 @@ struct Shape {
     vpatches: usize,
 }
 
+/// One texture coordinate of a primitive.
+enum Channel {
+    /// RISpec default: s = u, t = v.
+    Default,
+    Constant(f64),
+    /// Per patch corner, `nu x nv` (u fastest).
+    Varying(Vec<f64>),
+}
+
+/// A primitive's s and t.
+struct PrimSt {
+    s: Channel,
+    t: Channel,
+    nu: usize,
+    nv: usize,
+}
+
+impl PrimSt {
+    /// (s, t) at the corners of sub-patch (pu, pv): u0 v0, u1 v0, u0 v1, u1 v1.
+    fn corners(&self, shape: &Shape, pu: usize, pv: usize) -> [[f32; 2]; 4] {
+        let corner = |du: usize, dv: usize| {
+            let (i, j) = ((pu + du) % self.nu, (pv + dv) % self.nv);
+            let u = (pu + du) as f64 / shape.upatches as f64;
+            let v = (pv + dv) as f64 / shape.vpatches as f64;
+            let value = |c: &Channel, default: f64| match c {
+                Channel::Default => default,
+                Channel::Constant(x) => *x,
+                Channel::Varying(values) => values[j * self.nu + i],
+            };
+            [value(&self.s, u) as f32, value(&self.t, v) as f32]
+        };
+        [corner(0, 0), corner(1, 0), corner(0, 1), corner(1, 1)]
+    }
+}
+
 impl Shape {
+    /// Varying (corner) values along u and v.
+    fn varying_counts(&self) -> (usize, usize) {
+        let varying = |patches: usize, wrap: Wrap| match wrap {
+            Wrap::Nonperiodic => patches + 1,
+            Wrap::Periodic => patches,
+        };
+        (varying(self.upatches, self.uwrap), varying(self.vpatches, self.vwrap))
+    }
+
     /// How many elements a variable of `class` has, and what they are.
     fn expected(&self, class: Class) -> (usize, &'static str) {
         let varying = |patches: usize, wrap: Wrap| match wrap {
@@ -171,6 +215,7 @@ impl SceneBuilder {
         };
         self.check_counts(&what, &shape, params)?;
         let positions = positions(at, &what, params)?;
+        let st = self.prim_st(params, &shape)?;
         let cs = self.prim_color(params, "Cs")?;
         let os = self.prim_color(params, "Os")?;
         let m = self.object_to_camera(at, "a patch")?;
@@ -215,6 +260,7 @@ impl SceneBuilder {
                     points,
                     attributes,
                     uv: uv.map(|x| x as f32),
+                    st: st.as_ref().map(|st| st.corners(&shape, pu, pv)),
                 });
             }
         }
@@ -223,7 +269,9 @@ impl SceneBuilder {
 
     /// Every declared variable must have as many elements as its class says.
     fn check_counts(&mut self, what: &str, shape: &Shape, params: &ParamList) -> RiResult {
-        let supported = |name: &str| POSITIONS.contains(&name) || name == "Cs" || name == "Os";
+        let supported = |name: &str| {
+            POSITIONS.contains(&name) || ["Cs", "Os", "st", "s", "t"].contains(&name)
+        };
         self.check_primvar_counts(what, params, |class| shape.expected(class), supported)
     }
 
@@ -274,6 +322,64 @@ impl SceneBuilder {
             }
         }
         Ok(())
+    }
+
+    /// The primitive's texture coordinates: "st" (`float[2]`), or "s" and
+    /// "t" (either may be missing: it then follows u or v), one value per
+    /// patch corner (varying) or one for the primitive (constant).
+    fn prim_st(&mut self, params: &ParamList, shape: &Shape) -> RiResult<Option<PrimSt>> {
+        let get = |name: &str| params.get(name).filter(|p| p.source != DeclSource::Inferred);
+        let floats = |p: &Param, per: usize| -> RiResult<Vec<f64>> {
+            let ok = p.decl.ty == Type::Float && p.decl.array == per;
+            match p.floats().filter(|_| ok) {
+                Some(v) => Ok(v),
+                None => Err(Diagnostic::error(
+                    &p.loc,
+                    format!(
+                        "{:?} must be a float{}, not `{}`",
+                        p.name,
+                        if per == 2 { "[2]" } else { "" },
+                        p.decl
+                    ),
+                )),
+            }
+        };
+        let (nu, nv) = shape.varying_counts();
+        // (values, values per element, component) for s and for t
+        let (s, t) = if let Some(p) = get("st") {
+            let v = floats(p, 2)?;
+            (Some((v.clone(), 2, 0, p.decl.class)), Some((v, 2, 1, p.decl.class)))
+        } else {
+            let one = |p: Option<&Param>| -> RiResult<_> {
+                p.map(|p| Ok((floats(p, 1)?, 1, 0, p.decl.class))).transpose()
+            };
+            (one(get("s"))?, one(get("t"))?)
+        };
+        if s.is_none() && t.is_none() {
+            return Ok(None);
+        }
+        let channel = |c: Option<(Vec<f64>, usize, usize, Class)>, name: &str| -> RiResult<Channel> {
+            Ok(match c {
+                None => Channel::Default,
+                Some((v, _, k, Class::Constant)) => Channel::Constant(v[k]),
+                Some((v, n, k, Class::Varying | Class::FaceVarying)) => {
+                    Channel::Varying(v.chunks_exact(n).map(|e| e[k]).collect())
+                }
+                Some((_, _, _, class)) => {
+                    let loc = get(name).or(get("st")).map(|p| p.loc.clone());
+                    return Err(Diagnostic::error(
+                        loc.as_ref().expect("the variable exists"),
+                        format!("{class:?} {name:?} is not supported: give it per patch corner (varying) or constant"),
+                    ));
+                }
+            })
+        };
+        Ok(Some(PrimSt {
+            s: channel(s, "s")?,
+            t: channel(t, "t")?,
+            nu,
+            nv,
+        }))
     }
 
     fn prim_color(&mut self, params: &ParamList, name: &str) -> RiResult<Option<PrimColor>> {

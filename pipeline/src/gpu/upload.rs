@@ -70,10 +70,17 @@ pub fn scene_data(scene: &Scene) -> Result<SceneData, RenderError> {
         }
         // RISpec: s and t default to the primitive's u and v
         let [u0, u1, v0, v1] = p.uv;
+        let st = p.st.unwrap_or([[u0, v0], [u1, v0], [u0, v1], [u1, v1]]);
+        if !finite(st.as_flattened()) {
+            return bad(format!("patch {i} has a NaN or infinite texture coordinate"));
+        }
         patches.push(GpuPatch {
             cp,
             uv: p.uv,
-            st: [[u0, v0, u1, v0], [u0, v1, u1, v1]],
+            st: [
+                [st[0][0], st[0][1], st[1][0], st[1][1]],
+                [st[2][0], st[2][1], st[3][0], st[3][1]],
+            ],
             attributes: p.attributes,
             kind: kinds[i],
             pad: [0; 2],
@@ -355,6 +362,7 @@ mod tests {
                 points,
                 attributes: 0,
                 uv: [0.0, 1.0, 0.0, 1.0],
+                st: None,
             }],
             attributes: vec![Attributes::default()],
             ..Default::default()
