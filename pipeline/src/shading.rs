@@ -40,6 +40,19 @@ impl ParamType {
     }
 }
 
+/// How a parameter's value follows a change of camera: points by the whole
+/// matrix, vectors by its linear part, normals by the inverse transpose,
+/// matrices by composition; colours, floats and strings not at all.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum ParamSpace {
+    #[default]
+    None,
+    Point,
+    Vector,
+    Normal,
+    Matrix,
+}
+
 /// One parameter of a shader's block: where it lives and the WGSL function
 /// that reads it (inline mode replaces that function by a constant).
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
@@ -54,6 +67,7 @@ pub struct ParamSlot {
     /// Output parameters are locals: inline mode still folds their initial
     /// value.
     pub output: bool,
+    pub space: ParamSpace,
 }
 
 /// One compiled shader (one `sh_<name>.wgsl` of a bundle).
@@ -99,6 +113,65 @@ pub struct ShaderLibrary {
     pub instances: Vec<ShaderInstance>,
 }
 
+impl ShaderLibrary {
+    /// Re-expresses every instance for a camera moved by `relative` (new
+    /// camera space from old): parameter values and shader spaces. The
+    /// instances in `fixed` (declared before `WorldBegin`) stay.
+    pub fn move_camera(&mut self, relative: glam::DMat4, fixed: &[u32]) {
+        let normal = relative.inverse().transpose();
+        for (k, inst) in self.instances.iter_mut().enumerate() {
+            if fixed.contains(&(k as u32)) {
+                continue;
+            }
+            inst.shader_to_camera = apply(relative, inst.shader_to_camera);
+            let Some(code) = self.shaders.get(inst.code as usize) else {
+                continue;
+            };
+            for p in &code.params {
+                let n = p.ty.words() as usize;
+                for e in 0..p.array_length.unwrap_or(1) as usize {
+                    let at = p.offset as usize + e * n;
+                    let Some(words) = inst.params.get_mut(at..at + n) else {
+                        continue;
+                    };
+                    let f = |i: usize| f32::from_bits(words[i]) as f64;
+                    let moved: Option<Vec<f32>> = match p.space {
+                        ParamSpace::None => None,
+                        ParamSpace::Point => {
+                            let v = relative.transform_point3(glam::DVec3::new(f(0), f(1), f(2)));
+                            Some(vec![v.x as f32, v.y as f32, v.z as f32])
+                        }
+                        ParamSpace::Vector | ParamSpace::Normal => {
+                            let m = if p.space == ParamSpace::Normal { normal } else { relative };
+                            let v = m.transform_vector3(glam::DVec3::new(f(0), f(1), f(2)));
+                            Some(vec![v.x as f32, v.y as f32, v.z as f32])
+                        }
+                        ParamSpace::Matrix => {
+                            // RSL row-major words = the columns of the GPU matrix
+                            let mut cols = [[0f32; 4]; 4];
+                            for (i, c) in cols.as_flattened_mut().iter_mut().enumerate() {
+                                *c = f32::from_bits(words[i]);
+                            }
+                            Some(apply(relative, cols).as_flattened().to_vec())
+                        }
+                    };
+                    if let Some(values) = moved {
+                        for (w, v) in words.iter_mut().zip(values) {
+                            *w = v.to_bits();
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// `relative * m` for a column-stored matrix.
+pub fn apply(relative: glam::DMat4, m: [[f32; 4]; 4]) -> [[f32; 4]; 4] {
+    let m = glam::DMat4::from_cols_array_2d(&m.map(|c| c.map(f64::from)));
+    (relative * m).to_cols_array_2d().map(|c| c.map(|x| x as f32))
+}
+
 /// Coordinate systems a shader may name, each as a matrix to camera space
 /// (column-vector convention: `m * vec4(p, 1)`, projective ones divide).
 #[derive(Clone, Debug, PartialEq)]
@@ -137,6 +210,58 @@ pub fn string_hash(s: &str) -> u32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn moving_the_camera_moves_points_and_spaces_not_colours() {
+        let slot = |name: &str, offset, space| ParamSlot {
+            name: name.into(),
+            accessor: format!("sh_x__p_{name}"),
+            ty: ParamType::Triple,
+            array_length: None,
+            offset,
+            output: false,
+            space,
+        };
+        let mut lib = ShaderLibrary {
+            shaders: vec![ShaderCode {
+                name: "x".into(),
+                kind: ShaderKind::Light,
+                entry: "sh_x".into(),
+                wgsl: String::new(),
+                params: vec![
+                    slot("from", 0, ParamSpace::Point),
+                    slot("dir", 3, ParamSpace::Vector),
+                    slot("colour", 6, ParamSpace::None),
+                ],
+                param_words: 9,
+                globals_read: vec![],
+                needs_derivatives: false,
+                source_hash: String::new(),
+            }],
+            instances: vec![ShaderInstance {
+                code: 0,
+                params: [1.0f32, 2.0, 3.0, 0.0, 0.0, 1.0, 0.5, 0.5, 0.5].map(f32::to_bits).to_vec(),
+                shader_to_camera: IDENTITY,
+                categories: vec![],
+            }],
+            ..Default::default()
+        };
+        let mut fixed = lib.clone();
+        let m = glam::DMat4::from_translation(glam::DVec3::new(10.0, 0.0, 0.0))
+            * glam::DMat4::from_rotation_y(std::f64::consts::FRAC_PI_2);
+        lib.move_camera(m, &[]);
+        let v: Vec<f32> = lib.instances[0].params.iter().map(|&w| f32::from_bits(w)).collect();
+        let close = |a: &[f32], b: [f32; 3]| a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-5);
+        // rotate (1, 2, 3) by 90 degrees about y: (3, 2, -1), then translate
+        assert!(close(&v[0..3], [13.0, 2.0, -1.0]), "{v:?}");
+        assert!(close(&v[3..6], [1.0, 0.0, 0.0]), "{v:?}");
+        assert!(close(&v[6..9], [0.5, 0.5, 0.5]), "{v:?}");
+        assert_eq!(lib.instances[0].shader_to_camera[3][0], 10.0);
+        // fixed instances (lights declared before WorldBegin) stay
+        let before = fixed.instances[0].clone();
+        fixed.move_camera(m, &[0]);
+        assert_eq!(fixed.instances[0], before);
+    }
 
     #[test]
     fn string_hash_matches_the_abi() {

@@ -140,6 +140,23 @@ impl WorldScene {
         }
         let relative = m * self.world_to_camera.inverse();
         if relative.is_finite() {
+            // RSL data in camera space: instances (except lights fixed to
+            // the camera), object and named spaces
+            let fixed: Vec<u32> = scene
+                .light_shaders
+                .iter()
+                .zip(&self.lights)
+                .filter(|(_, l)| l.camera_fixed)
+                .filter_map(|(inst, _)| *inst)
+                .collect();
+            scene.shaders.move_camera(relative, &fixed);
+            for a in &mut scene.attributes {
+                a.object_to_camera = reyes_pipeline::apply(relative, a.object_to_camera);
+            }
+            scene.spaces.world_to_camera = reyes_pipeline::apply(relative, scene.spaces.world_to_camera);
+            for (_, n) in &mut scene.spaces.named {
+                *n = reyes_pipeline::apply(relative, *n);
+            }
             for mesh in &mut scene.subdivision_meshes {
                 for p in &mut mesh.positions {
                     *p = apply(&relative, p.map(f64::from))?;

@@ -1,7 +1,7 @@
 //! A manifest entry and its WGSL → the pipeline's [`ShaderCode`].
 
 use super::bundle::LoadedBundle;
-use reyes_pipeline::{ParamSlot, ParamType, ShaderCode, ShaderKind};
+use reyes_pipeline::{ParamSlot, ParamSpace, ParamType, ShaderCode, ShaderKind};
 use rslc::backend::manifest::ShaderEntry;
 
 /// The pipeline type of a manifest parameter type (`"float"`, `"color"`, ...).
@@ -50,6 +50,13 @@ pub fn shader_code(bundle: &LoadedBundle, entry: &ShaderEntry) -> Result<ShaderC
             array_length: p.array_length,
             offset: p.offset,
             output: p.output,
+            space: match p.ty.as_str() {
+                "point" => ParamSpace::Point,
+                "vector" => ParamSpace::Vector,
+                "normal" => ParamSpace::Normal,
+                "matrix" => ParamSpace::Matrix,
+                _ => ParamSpace::None,
+            },
         });
     }
     let source = bundle
