@@ -48,3 +48,38 @@ fn dragonhead_matches_its_reference() {
         &shared.join("scenes/bezier/dragonhead.rib"),
     );
 }
+
+/// uteapot.rib's `Surface "wood2" "txtscale" [0.1]` is compiled from our
+/// standard library: the teapot is wood — brown (red over green over blue)
+/// with rings (the brightness varies across the body) — and differs from
+/// the built-in shading of the same scene.
+#[test]
+fn uteapot_renders_wood2() {
+    let shared = reyes_tests::shared_or_skip!("uteapot with wood2");
+    let rib = shared.join("scenes/bezier/uteapot.rib");
+    let scene = load_scene(&rib, &overrides(Some([160, 120]), None));
+    let frame = render("uteapot wood2", &scene, &RenderSettings::default());
+    let covered: Vec<&[f32]> = frame
+        .image
+        .rgba
+        .chunks(4)
+        .filter(|p| p[3] > 0.999)
+        .collect();
+    assert!(covered.len() > 3000, "teapot covers {} pixels", covered.len());
+    let n = covered.len() as f64;
+    let mean = |c: usize| covered.iter().map(|p| p[c] as f64).sum::<f64>() / n;
+    let (r, g, b) = (mean(0), mean(1), mean(2));
+    let luma: Vec<f64> = covered
+        .iter()
+        .map(|p| 0.3 * p[0] as f64 + 0.59 * p[1] as f64 + 0.11 * p[2] as f64)
+        .collect();
+    let lm = luma.iter().sum::<f64>() / n;
+    let spread = (luma.iter().map(|l| (l - lm).powi(2)).sum::<f64>() / n).sqrt();
+    println!("wood2 teapot: mean rgb {r:.3} {g:.3} {b:.3}, brightness spread {spread:.3}");
+    assert!(r > 1.3 * g && g > b, "not wood-coloured: {r} {g} {b}");
+    assert!(spread > 0.03, "no grain: brightness spread {spread}");
+    match check_ref("uteapot_wood2_160x120", &frame.image, REF_TOLERANCE) {
+        Ok(c) => println!("uteapot_wood2_160x120: {c}"),
+        Err(e) => panic!("{e}\n{}", frame.stats),
+    }
+}
