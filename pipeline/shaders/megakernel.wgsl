@@ -12,8 +12,12 @@ const ACTION_WORK: u32 = 1u;
 const ACTION_DONE: u32 = 2u;
 
 // Back-edges a slice may spend, and the most one step can spend (a clamped
-// micropolygon, the light loop, the bound loops).
-const EDGE_BUDGET: u32 = 60000u;
+// micropolygon, the light loop, the bound loops). RSL shaders make a step's
+// cost scene-dependent: a slice also stops when twice the costliest step it
+// has seen would not fit. The counts are estimates (library and driver
+// loops are not all counted; measured up to ~2x low on shader-heavy
+// scenes), so the budget keeps a 2x margin below lavapipe's 65,535.
+const EDGE_BUDGET: u32 = 30000u;
 const MAX_STEP_EDGES: u32 = 1700u;
 // Consecutive idle steps after which a workgroup ends its slice early.
 const IDLE_LIMIT: u32 = 256u;
@@ -69,6 +73,8 @@ fn megakernel(@builtin(local_invocation_index) lid: u32, @builtin(workgroup_id) 
     }
     workgroupBarrier();
     var edges = 0u;
+    var step_max = MAX_STEP_EDGES;
+    var seen = 0u;
     var idle = 0u;
     var steps = 0u;
     var idle_steps = 0u;
@@ -84,7 +90,11 @@ fn megakernel(@builtin(local_invocation_index) lid: u32, @builtin(workgroup_id) 
         if action.x == ACTION_IDLE {
             idle += 1u;
             idle_steps += 1u;
-            if idle >= IDLE_LIMIT || edges + MAX_STEP_EDGES > EDGE_BUDGET {
+            // Uniform: `seen` is the workgroup's largest count at its last
+            // step and every lane adds 12 per loop since (the lanes' own
+            // `edges` differ, and lanes leaving the loop apart would break
+            // the barriers).
+            if idle >= IDLE_LIMIT || seen + 12u * idle + step_max > EDGE_BUDGET {
                 break;
             }
             continue;
@@ -116,7 +126,10 @@ fn megakernel(@builtin(local_invocation_index) lid: u32, @builtin(workgroup_id) 
         if lid == 0u {
             wg_edges_seen = atomicLoad(&wg_edges);
         }
-        if workgroupUniformLoad(&wg_edges_seen) + MAX_STEP_EDGES > EDGE_BUDGET {
+        let now = workgroupUniformLoad(&wg_edges_seen);
+        step_max = max(step_max, 2u * (now - min(seen, now)));
+        seen = now;
+        if now + step_max > EDGE_BUDGET {
             break;
         }
     }

@@ -73,6 +73,7 @@ fn rsl_light_matches(ctx: ptr<function, ShadingContext>, k: u32, category: u32) 
     }
     let r = shader_instances[inst];
     for (var i = 0u; i < min(r.category_count, 16u); i++) {
+        (*ctx).iterations += 1u;
         if rsl_params[r.categories + i] == category {
             return true;
         }
@@ -111,6 +112,7 @@ fn rsl_space_matrix(ctx: ptr<function, ShadingContext>, space: u32) -> mat4x4<f3
         }
         default: {
             for (var i = 0u; i < min(frame.named_space_count, 256u); i++) {
+                (*ctx).iterations += 1u;
                 let at = frame.named_spaces + 2u * i;
                 if rsl_params[at] == space {
                     return space_matrices[rsl_params[at + 1u]];
@@ -129,6 +131,22 @@ fn rsl_lookup(ctx: ptr<function, ShadingContext>, what: u32, k: u32, name: u32, 
 
 var<workgroup> wg_next_instance: atomic<u32>;
 var<workgroup> wg_instance: u32;
+var<workgroup> wg_round_cost: atomic<u32>;
+var<workgroup> wg_round_max: u32;
+
+// The largest x of the workgroup; every invocation calls this together.
+fn workgroup_max(lid: u32, x: u32) -> u32 {
+    if lid == 0u {
+        atomicStore(&wg_round_cost, 0u);
+    }
+    workgroupBarrier();
+    atomicMax(&wg_round_cost, x);
+    workgroupBarrier();
+    if lid == 0u {
+        wg_round_max = atomicLoad(&wg_round_cost);
+    }
+    return workgroupUniformLoad(&wg_round_max);
+}
 
 // The smallest instance id among the invocations that still want one; the
 // whole workgroup calls this together.
@@ -151,9 +169,15 @@ fn next_instance(lid: u32, want: u32) -> u32 {
 // distinct instance of the workgroup is called once, by all invocations
 // together, with only its own lanes active. Returns the contexts after the
 // calls (unchanged for lanes with no instance).
+//
+// Every invocation runs every round's loops (uniform loops iterate while
+// any lane does), so the loop count of the call is the sum over rounds of
+// each round's workgroup maximum: that goes into the result's `iterations`
+// for the megakernel's back-edge budget.
 fn run_instances(lid: u32, ctx: ShadingContext, mine: u32) -> ShadingContext {
     var result = ctx;
     var want = mine;
+    var spent = ctx.iterations;
     // at most one round per grid of the batch, plus the final empty round
     for (var round = 0u; round < 17u; round++) {
         let inst = next_instance(lid, want);
@@ -163,13 +187,15 @@ fn run_instances(lid: u32, ctx: ShadingContext, mine: u32) -> ShadingContext {
         var c = ctx;
         c.is_active = ctx.is_active && mine == inst;
         c.instance = inst;
+        c.iterations = 0u;
         rsl_call_grid(&c, inst);
         if mine == inst {
             result = c;
             want = INSTANCE_NONE;
         }
-        result.iterations = max(result.iterations, c.iterations) + 1u;
+        spent += workgroup_max(lid, c.iterations) + 1u;
     }
+    result.iterations = spent;
     return result;
 }
 

@@ -265,9 +265,12 @@ fn rsl_filterstep2(edge: f32, s1: f32, s2: f32) -> f32 {
 
 // The footprint of a texture lookup at (s, t): the corners (s, t),
 // (s, t) + d/du, + d/du + d/dv, + d/dv.
+// The footprint is centred on the point: the sampler interpolates the
+// colours of the micropolygons around each grid point, so the area a point
+// stands for reaches half a step to either side.
 fn rsl_st_quad(ctx: ptr<function, ShadingContext>, s: f32, t: f32) -> RslQuad {
     let d = rsl_diff(ctx, vec4<f32>(s, t, 0.0, 0.0));
-    let a = vec2<f32>(s, t);
+    let a = vec2<f32>(s, t) - 0.5 * (d.du.xy + d.dv.xy);
     let b = a + d.du.xy;
     let c = b + d.dv.xy;
     let e = a + d.dv.xy;
@@ -276,7 +279,8 @@ fn rsl_st_quad(ctx: ptr<function, ShadingContext>, s: f32, t: f32) -> RslQuad {
 
 fn rsl_dir_quad(ctx: ptr<function, ShadingContext>, p: vec3<f32>) -> RslDirQuad {
     let d = rsl_diff(ctx, vec4<f32>(p, 0.0));
-    return RslDirQuad(p, p + d.du.xyz, p + d.du.xyz + d.dv.xyz, p + d.dv.xyz);
+    let a = p - 0.5 * (d.du.xyz + d.dv.xyz);
+    return RslDirQuad(a, a + d.du.xyz, a + d.du.xyz + d.dv.xyz, a + d.dv.xyz);
 }
 
 fn rsl_random_u32(ctx: ptr<function, ShadingContext>) -> u32 {

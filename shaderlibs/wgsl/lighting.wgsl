@@ -28,6 +28,8 @@ fn rsl_ambient(ctx: ptr<function, ShadingContext>) -> vec3<f32> {
     var c = vec3<f32>(0.0);
     let n = rsl_light_count(ctx);
     for (var k = 0u; k < n; k++) {
+        // count the loop for the megakernel's back-edge budget
+        (*ctx).iterations += 1u;
         let s = rsl_light_eval(ctx, k, (*ctx).P);
         if s.state == RSL_LIGHT_AMBIENT {
             c += s.Cl;
@@ -41,6 +43,8 @@ fn rsl_diffuse(ctx: ptr<function, ShadingContext>, nn: vec3<f32>) -> vec3<f32> {
     let n = normalize(nn);
     let count = rsl_light_count(ctx);
     for (var k = 0u; k < count; k++) {
+        // count the loop for the megakernel's back-edge budget
+        (*ctx).iterations += 1u;
         let s = rsl_light_eval(ctx, k, (*ctx).P);
         let l = -s.L;
         if s.state == RSL_LIGHT_LIT && rsl_in_cone(l, n, RSL_PI / 2.0) {
@@ -60,6 +64,8 @@ fn rsl_specular(ctx: ptr<function, ShadingContext>, nn: vec3<f32>, v: vec3<f32>,
     let n = normalize(nn);
     let count = rsl_light_count(ctx);
     for (var k = 0u; k < count; k++) {
+        // count the loop for the megakernel's back-edge budget
+        (*ctx).iterations += 1u;
         let s = rsl_light_eval(ctx, k, (*ctx).P);
         let l = -s.L;
         if s.state == RSL_LIGHT_LIT && rsl_in_cone(l, n, RSL_PI / 2.0) {
@@ -75,6 +81,8 @@ fn rsl_phong(ctx: ptr<function, ShadingContext>, nn: vec3<f32>, v: vec3<f32>, si
     let r = reflect(-normalize(v), n);
     let count = rsl_light_count(ctx);
     for (var k = 0u; k < count; k++) {
+        // count the loop for the megakernel's back-edge budget
+        (*ctx).iterations += 1u;
         let s = rsl_light_eval(ctx, k, (*ctx).P);
         let l = -s.L;
         if s.state == RSL_LIGHT_LIT && rsl_in_cone(l, n, RSL_PI / 2.0) {

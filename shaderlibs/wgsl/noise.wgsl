@@ -45,6 +45,15 @@ fn rsl_gradient(h: u32, dims: u32) -> vec4<f32> {
     return g;
 }
 
+// One lattice corner's contribution to gradient noise.
+fn rsl_gnoise_corner(c: u32, i0: vec4<i32>, f0: vec4<f32>, w: vec4<f32>, per: vec4<i32>, dims: u32, seed: u32) -> f32 {
+    let b = vec4<u32>(c & 1u, (c >> 1u) & 1u, (c >> 2u) & 1u, (c >> 3u) & 1u);
+    let bf = vec4<f32>(b);
+    let g = rsl_gradient(rsl_lattice_hash(i0 + vec4<i32>(b), per, seed), dims);
+    let k = mix(vec4<f32>(1.0) - w, w, bf);
+    return k.x * k.y * k.z * k.w * dot(g, f0 - bf);
+}
+
 // Signed gradient noise, roughly in [-1, 1].
 fn rsl_gnoise(p: vec4<f32>, period: vec4<f32>, dims: u32, seed: u32) -> f32 {
     let fl = floor(p);
@@ -52,14 +61,27 @@ fn rsl_gnoise(p: vec4<f32>, period: vec4<f32>, dims: u32, seed: u32) -> f32 {
     let f0 = p - fl;
     let w = f0 * f0 * f0 * (f0 * (f0 * 6.0 - 15.0) + 10.0);
     let per = vec4<i32>(floor(period));
-    var sum = 0.0;
-    let corners = 1u << dims;
-    for (var c = 0u; c < corners; c++) {
-        let b = vec4<u32>(c & 1u, (c >> 1u) & 1u, (c >> 2u) & 1u, (c >> 3u) & 1u);
-        let bf = vec4<f32>(b);
-        let g = rsl_gradient(rsl_lattice_hash(i0 + vec4<i32>(b), per, seed), dims);
-        let k = mix(vec4<f32>(1.0) - w, w, bf);
-        sum += k.x * k.y * k.z * k.w * dot(g, f0 - bf);
+    // The 2^dims lattice corners, unrolled: no loop back-edges (lavapipe
+    // and the megakernel's slice budget count those).
+    var sum = rsl_gnoise_corner(0u, i0, f0, w, per, dims, seed);
+    sum += rsl_gnoise_corner(1u, i0, f0, w, per, dims, seed);
+    if dims >= 2u {
+        sum += rsl_gnoise_corner(2u, i0, f0, w, per, dims, seed);
+        sum += rsl_gnoise_corner(3u, i0, f0, w, per, dims, seed);
+    }
+    if dims >= 3u {
+        sum += rsl_gnoise_corner(4u, i0, f0, w, per, dims, seed);
+        sum += rsl_gnoise_corner(5u, i0, f0, w, per, dims, seed);
+        sum += rsl_gnoise_corner(6u, i0, f0, w, per, dims, seed);
+        sum += rsl_gnoise_corner(7u, i0, f0, w, per, dims, seed);
+    }
+    if dims >= 4u {
+        for (var c = 8u; c < 16u; c += 4u) {
+            sum += rsl_gnoise_corner(c, i0, f0, w, per, dims, seed);
+            sum += rsl_gnoise_corner(c + 1u, i0, f0, w, per, dims, seed);
+            sum += rsl_gnoise_corner(c + 2u, i0, f0, w, per, dims, seed);
+            sum += rsl_gnoise_corner(c + 3u, i0, f0, w, per, dims, seed);
+        }
     }
     let scale = array<f32, 5>(1.0, 2.0, 1.4, 1.1, 1.0);
     return sum * scale[min(dims, 4u)];

@@ -295,7 +295,7 @@ impl SceneBuilder {
         let base = shading.env.base_dir.clone();
         let loaded = match crate::texture_file::resolve_texture(name, &dirs, &base) {
             None => Err(format!(
-                "texture {name:?} (shader {shader:?}) not found on the texture searchpath {:?}; its lookups return black",
+                "texture {name:?} (shader {shader:?}) not found on the texture searchpath {:?}; its lookups return black (or their \"fill\" value)",
                 dirs.iter()
                     .map(|d| d.display().to_string())
                     .collect::<Vec<_>>()
@@ -303,7 +303,7 @@ impl SceneBuilder {
             )),
             Some(path) => crate::texture_file::load_texture(&path, name).map_err(|e| {
                 format!(
-                    "texture {name:?} (shader {shader:?}, {}) cannot be read: {e}; its lookups return black",
+                    "texture {name:?} (shader {shader:?}, {}) cannot be read: {e}; its lookups return black (or their \"fill\" value)",
                     path.display()
                 )
             }),
