@@ -169,10 +169,13 @@ fn swap(
     let (mut compile, mut rebuild, mut upload, mut pipelines, mut total) =
         (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let env = ShaderEnv::for_file(&path.display().to_string());
+    static EDITS: std::sync::atomic::AtomicU32 = std::sync::atomic::AtomicU32::new(1);
     for k in 0..6 {
-        // a real code change: the WGSL differs, so the pipelines must rebuild
+        // a real code change, new every time: the WGSL differs, so rslc
+        // compiles and the pipelines must rebuild
+        let edit = EDITS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         let edited = match original.rfind('}') {
-            Some(i) => format!("{}    Ci *= 1 + {k}e-7;\n}}\n", &original[..i]),
+            Some(i) => format!("{}    Ci *= 1 + {edit}e-7;\n}}\n", &original[..i]),
             None => fail(format!("{shader}.sl has no body")),
         };
         let file = dir.join(format!("{shader}.sl"));
