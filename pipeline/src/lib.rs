@@ -9,15 +9,15 @@ pub mod image;
 pub mod scene;
 pub mod settings;
 pub mod shading;
-pub mod texture;
 pub mod subdiv_mesh;
+pub mod texture;
 
 pub use image::Image;
 pub use scene::*;
 pub use settings::*;
 pub use shading::*;
-pub use texture::Texture;
 pub use subdiv_mesh::*;
+pub use texture::Texture;
 pub mod gpu;
 pub mod stats;
 pub mod subdiv_bezier;

@@ -142,7 +142,11 @@ impl ShaderLibrary {
                             Some(vec![v.x as f32, v.y as f32, v.z as f32])
                         }
                         ParamSpace::Vector | ParamSpace::Normal => {
-                            let m = if p.space == ParamSpace::Normal { normal } else { relative };
+                            let m = if p.space == ParamSpace::Normal {
+                                normal
+                            } else {
+                                relative
+                            };
                             let v = m.transform_vector3(glam::DVec3::new(f(0), f(1), f(2)));
                             Some(vec![v.x as f32, v.y as f32, v.z as f32])
                         }
@@ -169,7 +173,9 @@ impl ShaderLibrary {
 /// `relative * m` for a column-stored matrix.
 pub fn apply(relative: glam::DMat4, m: [[f32; 4]; 4]) -> [[f32; 4]; 4] {
     let m = glam::DMat4::from_cols_array_2d(&m.map(|c| c.map(f64::from)));
-    (relative * m).to_cols_array_2d().map(|c| c.map(|x| x as f32))
+    (relative * m)
+        .to_cols_array_2d()
+        .map(|c| c.map(|x| x as f32))
 }
 
 /// Coordinate systems a shader may name, each as a matrix to camera space
@@ -240,7 +246,9 @@ mod tests {
             }],
             instances: vec![ShaderInstance {
                 code: 0,
-                params: [1.0f32, 2.0, 3.0, 0.0, 0.0, 1.0, 0.5, 0.5, 0.5].map(f32::to_bits).to_vec(),
+                params: [1.0f32, 2.0, 3.0, 0.0, 0.0, 1.0, 0.5, 0.5, 0.5]
+                    .map(f32::to_bits)
+                    .to_vec(),
                 shader_to_camera: IDENTITY,
                 categories: vec![],
             }],
@@ -250,7 +258,11 @@ mod tests {
         let m = glam::DMat4::from_translation(glam::DVec3::new(10.0, 0.0, 0.0))
             * glam::DMat4::from_rotation_y(std::f64::consts::FRAC_PI_2);
         lib.move_camera(m, &[]);
-        let v: Vec<f32> = lib.instances[0].params.iter().map(|&w| f32::from_bits(w)).collect();
+        let v: Vec<f32> = lib.instances[0]
+            .params
+            .iter()
+            .map(|&w| f32::from_bits(w))
+            .collect();
         let close = |a: &[f32], b: [f32; 3]| a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-5);
         // rotate (1, 2, 3) by 90 degrees about y: (3, 2, -1), then translate
         assert!(close(&v[0..3], [13.0, 2.0, -1.0]), "{v:?}");

@@ -65,7 +65,11 @@ fn uteapot_renders_wood2() {
         .chunks(4)
         .filter(|p| p[3] > 0.999)
         .collect();
-    assert!(covered.len() > 3000, "teapot covers {} pixels", covered.len());
+    assert!(
+        covered.len() > 3000,
+        "teapot covers {} pixels",
+        covered.len()
+    );
     let n = covered.len() as f64;
     let mean = |c: usize| covered.iter().map(|p| p[c] as f64).sum::<f64>() / n;
     let (r, g, b) = (mean(0), mean(1), mean(2));

@@ -90,7 +90,10 @@ fn displaced_silhouette_matches_the_analytic_curve() {
     let flat = coverage(false);
     // the test can fail: the flat square's silhouette is far off
     let flat_error = area_error(&flat, &expected);
-    assert!(flat_error > 0.3, "flat vs displaced differ by only {flat_error}");
+    assert!(
+        flat_error > 0.3,
+        "flat vs displaced differ by only {flat_error}"
+    );
     for shading in [Shading::Link, Shading::Inline] {
         let settings = RenderSettings {
             shading,
@@ -104,8 +107,14 @@ fn displaced_silhouette_matches_the_analytic_curve() {
              over-bound points {}",
             frame.stats.displacement_over_bound
         );
-        assert!(error < 0.02, "{shading:?}: displaced silhouette off by {error}");
-        assert_eq!(frame.stats.displacement_over_bound, 0, "bound 3 holds h <= 3");
+        assert!(
+            error < 0.02,
+            "{shading:?}: displaced silhouette off by {error}"
+        );
+        assert_eq!(
+            frame.stats.displacement_over_bound, 0,
+            "bound 3 holds h <= 3"
+        );
     }
 }
 

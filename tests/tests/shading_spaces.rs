@@ -69,7 +69,8 @@ fn object_to_world() -> DMat4 {
 }
 
 fn grid_to_world() -> DMat4 {
-    DMat4::from_translation(DVec3::new(-1.0, 2.0, 0.0)) * DMat4::from_scale(DVec3::new(3.0, 2.0, 1.0))
+    DMat4::from_translation(DVec3::new(-1.0, 2.0, 0.0))
+        * DMat4::from_scale(DVec3::new(3.0, 2.0, 1.0))
 }
 
 /// Compares decoded coordinates with `expected(pixel index, u, v)` on the
@@ -109,7 +110,11 @@ fn check(
             "{:8} {shading:?}: {checked} pixels, worst error {:.4} at ({}, {})",
             case.space, worst.0, worst.1, worst.2
         );
-        assert!(checked > 1000, "{}: only {checked} pixels covered", case.space);
+        assert!(
+            checked > 1000,
+            "{}: only {checked} pixels covered",
+            case.space
+        );
         assert!(
             worst.0 <= tolerance,
             "{} ({shading:?}): error {:.4} > {tolerance} at pixel ({}, {})",
@@ -235,7 +240,10 @@ fn raster_ndc_screen_and_camera_spaces() {
     let aspect = W as f64 / H as f64;
     let screen = |x: u32, y: u32| {
         let (cx, cy) = centre(x, y);
-        (-aspect + 2.0 * aspect * cx / W as f64, 1.0 - 2.0 * cy / H as f64)
+        (
+            -aspect + 2.0 * aspect * cx / W as f64,
+            1.0 - 2.0 * cy / H as f64,
+        )
     };
     check(
         &Case {
@@ -270,11 +278,16 @@ fn raster_ndc_screen_and_camera_spaces() {
                     continue;
                 };
                 let (sx, sy) = screen(x, y);
-                let e = (p.x * focal / p.z - sx).abs().max((p.y * focal / p.z - sy).abs());
+                let e = (p.x * focal / p.z - sx)
+                    .abs()
+                    .max((p.y * focal / p.z - sy).abs());
                 worst = worst.max(e);
             }
         }
         println!("camera {shading:?}: worst projection error {worst:.4} (screen units)");
-        assert!(worst < 0.02, "camera space projects {worst} away from the pixel centres");
+        assert!(
+            worst < 0.02,
+            "camera space projects {worst} away from the pixel centres"
+        );
     }
 }

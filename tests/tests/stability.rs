@@ -69,7 +69,7 @@ fn patch(points: [[f32; 3]; 16]) -> BezierPatch {
         points,
         attributes: 0,
         uv: [0.0, 1.0, 0.0, 1.0],
-    st: None,
+        st: None,
     }
 }
 

@@ -57,11 +57,17 @@ fn main() {
         scenes.push(("uteapot", bezier.join("uteapot.rib"), "wood2"));
         scenes.push(("dragonhead", bezier.join("dragonhead.rib"), "plastic"));
     } else {
-        eprintln!("SKIP: {} not found (uteapot, dragonhead not benchmarked)", bezier.display());
+        eprintln!(
+            "SKIP: {} not found (uteapot, dragonhead not benchmarked)",
+            bezier.display()
+        );
     }
     let mut renderer = Renderer::new().unwrap_or_else(|e| fail(e.to_string()));
     println!("adapter: {}\n", renderer.adapter());
-    println!("Frame time (GPU ms, median of {frames} after one warm-up), {}x{}, 1 sample per pixel:\n", res[0], res[1]);
+    println!(
+        "Frame time (GPU ms, median of {frames} after one warm-up), {}x{}, 1 sample per pixel:\n",
+        res[0], res[1]
+    );
     println!("| scene | shaders / instances | builtin ms | link ms | inline ms | link/inline | build cold ms (builtin / link / inline) | build with pipeline cache ms (builtin / link / inline) |");
     println!("|---|---|---|---|---|---|---|---|");
     let overrides = Overrides {
@@ -132,7 +138,14 @@ fn main() {
                 format!("{:.0} / {:.0} / {:.0}", cached[0], cached[1], cached[2])
             }
         );
-        swaps.push(swap(&mut renderer, name, path, &src, swap_shader, &overrides));
+        swaps.push(swap(
+            &mut renderer,
+            name,
+            path,
+            &src,
+            swap_shader,
+            &overrides,
+        ));
     }
     println!("\nLink mode: swapping one shader's code (edit the .sl, then rslc, scene rebuild, upload, pipeline rebuild), median of 5 edits:\n");
     println!("| scene | shader | rslc compile ms | scene rebuild ms (incl. compile) | upload ms | pipeline build ms | total ms |");
@@ -158,7 +171,11 @@ fn swap(
     std::fs::create_dir_all(&dir).unwrap_or_else(|e| fail(format!("{}: {e}", dir.display())));
     // The RIB's own directory stays first for everything else; the edited
     // shader shadows the standard library through the searchpath.
-    let rib_dir = path.parent().unwrap_or(Path::new(".")).canonicalize().unwrap_or_default();
+    let rib_dir = path
+        .parent()
+        .unwrap_or(Path::new("."))
+        .canonicalize()
+        .unwrap_or_default();
     let search = format!(
         "Option \"searchpath\" \"shader\" [\"{}:{}:@\"]\n",
         dir.display(),

@@ -70,7 +70,10 @@ impl Shape {
             Wrap::Nonperiodic => patches + 1,
             Wrap::Periodic => patches,
         };
-        (varying(self.upatches, self.uwrap), varying(self.vpatches, self.vwrap))
+        (
+            varying(self.upatches, self.uwrap),
+            varying(self.vpatches, self.vwrap),
+        )
     }
 
     /// How many elements a variable of `class` has, and what they are.
@@ -269,9 +272,8 @@ impl SceneBuilder {
 
     /// Every declared variable must have as many elements as its class says.
     fn check_counts(&mut self, what: &str, shape: &Shape, params: &ParamList) -> RiResult {
-        let supported = |name: &str| {
-            POSITIONS.contains(&name) || ["Cs", "Os", "st", "s", "t"].contains(&name)
-        };
+        let supported =
+            |name: &str| POSITIONS.contains(&name) || ["Cs", "Os", "st", "s", "t"].contains(&name);
         self.check_primvar_counts(what, params, |class| shape.expected(class), supported)
     }
 
@@ -328,7 +330,11 @@ impl SceneBuilder {
     /// "t" (either may be missing: it then follows u or v), one value per
     /// patch corner (varying) or one for the primitive (constant).
     fn prim_st(&mut self, params: &ParamList, shape: &Shape) -> RiResult<Option<PrimSt>> {
-        let get = |name: &str| params.get(name).filter(|p| p.source != DeclSource::Inferred);
+        let get = |name: &str| {
+            params
+                .get(name)
+                .filter(|p| p.source != DeclSource::Inferred)
+        };
         let floats = |p: &Param, per: usize| -> RiResult<Vec<f64>> {
             let ok = p.decl.ty == Type::Float && p.decl.array == per;
             match p.floats().filter(|_| ok) {
@@ -348,17 +354,23 @@ impl SceneBuilder {
         // (values, values per element, component) for s and for t
         let (s, t) = if let Some(p) = get("st") {
             let v = floats(p, 2)?;
-            (Some((v.clone(), 2, 0, p.decl.class)), Some((v, 2, 1, p.decl.class)))
+            (
+                Some((v.clone(), 2, 0, p.decl.class)),
+                Some((v, 2, 1, p.decl.class)),
+            )
         } else {
             let one = |p: Option<&Param>| -> RiResult<_> {
-                p.map(|p| Ok((floats(p, 1)?, 1, 0, p.decl.class))).transpose()
+                p.map(|p| Ok((floats(p, 1)?, 1, 0, p.decl.class)))
+                    .transpose()
             };
             (one(get("s"))?, one(get("t"))?)
         };
         if s.is_none() && t.is_none() {
             return Ok(None);
         }
-        let channel = |c: Option<(Vec<f64>, usize, usize, Class)>, name: &str| -> RiResult<Channel> {
+        let channel = |c: Option<(Vec<f64>, usize, usize, Class)>,
+                       name: &str|
+         -> RiResult<Channel> {
             Ok(match c {
                 None => Channel::Default,
                 Some((v, _, k, Class::Constant)) => Channel::Constant(v[k]),

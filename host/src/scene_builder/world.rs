@@ -153,7 +153,8 @@ impl WorldScene {
             for a in &mut scene.attributes {
                 a.object_to_camera = reyes_pipeline::apply(relative, a.object_to_camera);
             }
-            scene.spaces.world_to_camera = reyes_pipeline::apply(relative, scene.spaces.world_to_camera);
+            scene.spaces.world_to_camera =
+                reyes_pipeline::apply(relative, scene.spaces.world_to_camera);
             for (_, n) in &mut scene.spaces.named {
                 *n = reyes_pipeline::apply(relative, *n);
             }

@@ -257,7 +257,12 @@ mod tests {
                 displacement_bound
             ]
         );
-        check!(m, GpuLight, "Light", [color, position, direction, kind, instance]);
+        check!(
+            m,
+            GpuLight,
+            "Light",
+            [color, position, direction, kind, instance]
+        );
         check!(m, WorkItem, "WorkItem", [patch_index, info, u0, u1, v0, v1]);
         check!(
             m,

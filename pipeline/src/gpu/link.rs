@@ -43,8 +43,14 @@ pub fn builtin_runtime() -> String {
             "context.wgsl",
             include_str!("../../../shaderlibs/wgsl/context.wgsl"),
         ),
-        ("math.wgsl", include_str!("../../../shaderlibs/wgsl/math.wgsl")),
-        ("noise.wgsl", include_str!("../../../shaderlibs/wgsl/noise.wgsl")),
+        (
+            "math.wgsl",
+            include_str!("../../../shaderlibs/wgsl/math.wgsl"),
+        ),
+        (
+            "noise.wgsl",
+            include_str!("../../../shaderlibs/wgsl/noise.wgsl"),
+        ),
         (
             "lighting.wgsl",
             include_str!("../../../shaderlibs/wgsl/lighting.wgsl"),
@@ -83,7 +89,11 @@ pub fn chunk(library: &ShaderLibrary, mode: LinkMode) -> String {
     }
     out.push_str("\n// ---- space names\n");
     for (name, constant) in SPACE_NAMES {
-        let _ = writeln!(out, "const {constant}: u32 = {:#010x}u;", crate::shading::string_hash(name));
+        let _ = writeln!(
+            out,
+            "const {constant}: u32 = {:#010x}u;",
+            crate::shading::string_hash(name)
+        );
     }
     out.push_str("// ---- rsl_glue.wgsl\n");
     out.push_str(super::shaders::RSL_GLUE);
@@ -146,7 +156,13 @@ pub fn generate(library: &ShaderLibrary, mode: LinkMode) -> String {
             for (k, inst) in library.instances.iter().enumerate() {
                 let code = &library.shaders[inst.code as usize];
                 let entry = format!("{}_i{k}", code.entry);
-                out.push_str(&specialise(&code.wgsl, &code.entry, &entry, &code.params, &inst.params));
+                out.push_str(&specialise(
+                    &code.wgsl,
+                    &code.entry,
+                    &entry,
+                    &code.params,
+                    &inst.params,
+                ));
                 out.push('\n');
                 let case = format!("        case {k}u: {{ {entry}(ctx, 0u); }}\n");
                 if is_grid(code.kind) {
@@ -155,7 +171,10 @@ pub fn generate(library: &ShaderLibrary, mode: LinkMode) -> String {
                     light_cases.push_str(&case);
                 }
             }
-            for (name, cases) in [("rsl_call_grid", grid_cases), ("rsl_call_light", light_cases)] {
+            for (name, cases) in [
+                ("rsl_call_grid", grid_cases),
+                ("rsl_call_light", light_cases),
+            ] {
                 let _ = write!(
                     out,
                     "fn {name}(ctx: ptr<function, ShadingContext>, inst: u32) {{\n    \
@@ -170,7 +189,13 @@ pub fn generate(library: &ShaderLibrary, mode: LinkMode) -> String {
 /// One instance's copy of a shader file: functions renamed from `entry` to
 /// `renamed`, and each parameter accessor returning the instance's value.
 /// rslc writes every function from a line `fn ...` to a line `}`.
-fn specialise(wgsl: &str, entry: &str, renamed: &str, params: &[ParamSlot], block: &[u32]) -> String {
+fn specialise(
+    wgsl: &str,
+    entry: &str,
+    renamed: &str,
+    params: &[ParamSlot],
+    block: &[u32],
+) -> String {
     let mut out = String::new();
     let mut skipping = false;
     for line in wgsl.lines() {
@@ -204,7 +229,11 @@ fn rename(line: &str, entry: &str, renamed: &str) -> String {
         let after = &rest[i + entry.len()..];
         let after_ok = after.starts_with('(') || after.starts_with("__p_");
         out.push_str(&rest[..i]);
-        out.push_str(if before_ok && after_ok { renamed } else { entry });
+        out.push_str(if before_ok && after_ok {
+            renamed
+        } else {
+            entry
+        });
         rest = after;
     }
     out.push_str(rest);
@@ -260,7 +289,10 @@ fn constant_accessor(p: &ParamSlot, entry: &str, renamed: &str, block: &[u32]) -
         literal(p.ty, &w)
     };
     match p.array_length {
-        None => format!("fn {name}(params: u32) -> {ty} {{\n    return {};\n}}\n", at(0)),
+        None => format!(
+            "fn {name}(params: u32) -> {ty} {{\n    return {};\n}}\n",
+            at(0)
+        ),
         Some(len) => {
             let items: Vec<String> = (0..len as usize).map(at).collect();
             format!(
@@ -279,7 +311,8 @@ mod tests {
 
     #[test]
     fn rename_touches_only_the_shader_functions() {
-        let line = "    var p_Ks: f32 = sh_plastic__p_Ks(params); sh_plastic2(x); sh_plastic(ctx, 0u);";
+        let line =
+            "    var p_Ks: f32 = sh_plastic__p_Ks(params); sh_plastic2(x); sh_plastic(ctx, 0u);";
         assert_eq!(
             rename(line, "sh_plastic", "sh_plastic_i3"),
             "    var p_Ks: f32 = sh_plastic_i3__p_Ks(params); sh_plastic2(x); sh_plastic_i3(ctx, 0u);"
@@ -289,7 +322,10 @@ mod tests {
     #[test]
     fn literals_are_exact() {
         assert_eq!(literal(ParamType::Float, &[0.1f32.to_bits()]), "0.1f");
-        assert_eq!(literal(ParamType::Float, &[f32::NAN.to_bits()]), "bitcast<f32>(0x7fc00000u)");
+        assert_eq!(
+            literal(ParamType::Float, &[f32::NAN.to_bits()]),
+            "bitcast<f32>(0x7fc00000u)"
+        );
         assert_eq!(literal(ParamType::String, &[0x37a3e893]), "0x37a3e893u");
     }
 }

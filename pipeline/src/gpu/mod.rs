@@ -204,7 +204,10 @@ impl Renderer {
         let text = rsl.map_or("", |r| r.1.as_str());
         self.pipelines
             .push((key, Pipelines::new(&self.ctx, variant, text)));
-        (self.pipelines.len() - 1, start.elapsed().as_secs_f64() * 1e3)
+        (
+            self.pipelines.len() - 1,
+            start.elapsed().as_secs_f64() * 1e3,
+        )
     }
 
     /// Builds (or finds) the pipelines `settings` need for `scene` without
@@ -214,7 +217,11 @@ impl Renderer {
         self.pipelines_index(variant, chunk.as_ref()).1
     }
 
-    fn variant_for(&self, scene: &PreparedScene, settings: &RenderSettings) -> (Variant, Option<(u64, String)>) {
+    fn variant_for(
+        &self,
+        scene: &PreparedScene,
+        settings: &RenderSettings,
+    ) -> (Variant, Option<(u64, String)>) {
         let mut variant = self.ctx.variant;
         if settings.force_depth_fallback {
             variant.int64 = false;

@@ -72,7 +72,9 @@ pub fn scene_data(scene: &Scene) -> Result<SceneData, RenderError> {
         let [u0, u1, v0, v1] = p.uv;
         let st = p.st.unwrap_or([[u0, v0], [u1, v0], [u0, v1], [u1, v1]]);
         if !finite(st.as_flattened()) {
-            return bad(format!("patch {i} has a NaN or infinite texture coordinate"));
+            return bad(format!(
+                "patch {i} has a NaN or infinite texture coordinate"
+            ));
         }
         patches.push(GpuPatch {
             cp,

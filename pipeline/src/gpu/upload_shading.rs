@@ -165,14 +165,26 @@ mod tests {
         let m = raster * ndc * screen;
         // a point on the optical axis lands at the image centre
         let c = m.project_point3(glam::DVec3::new(0.0, 0.0, 10.0));
-        assert!((c.x - 320.0).abs() < 1e-9 && (c.y - 240.0).abs() < 1e-9, "{c}");
+        assert!(
+            (c.x - 320.0).abs() < 1e-9 && (c.y - 240.0).abs() < 1e-9,
+            "{c}"
+        );
         // screen y up is raster y down; near maps to z = 0, far to 1
         let top = m.project_point3(glam::DVec3::new(0.0, 1.0, 1.0));
         assert!(top.y < 240.0);
-        assert!(screen.project_point3(glam::DVec3::new(0.0, 0.0, 0.1f32 as f64)).z.abs() < 1e-12);
+        assert!(
+            screen
+                .project_point3(glam::DVec3::new(0.0, 0.0, 0.1f32 as f64))
+                .z
+                .abs()
+                < 1e-12
+        );
         assert!((screen.project_point3(glam::DVec3::new(0.0, 0.0, 100.0)).z - 1.0).abs() < 1e-12);
         // the inverse takes raster back to camera space
         let back = m.inverse().project_point3(c);
-        assert!((back - glam::DVec3::new(0.0, 0.0, 10.0)).length() < 1e-9, "{back}");
+        assert!(
+            (back - glam::DVec3::new(0.0, 0.0, 10.0)).length() < 1e-9,
+            "{back}"
+        );
     }
 }

@@ -13,7 +13,11 @@ pub fn validate(kind: ModuleKind, variant: Variant) -> Result<naga::Module, Stri
 
 /// Parses and validates one module with the RSL chunk `rsl` (used when
 /// `variant.rsl`).
-pub fn validate_with(kind: ModuleKind, variant: Variant, rsl: &str) -> Result<naga::Module, String> {
+pub fn validate_with(
+    kind: ModuleKind,
+    variant: Variant,
+    rsl: &str,
+) -> Result<naga::Module, String> {
     let text = source(kind, variant, rsl);
     let module = naga::front::wgsl::parse_str(&text)
         .map_err(|e| format!("{kind:?} {variant:?}: {}", e.emit_to_string(&text)))?;
