@@ -80,3 +80,38 @@ fn dragonhead_agrees() {
         [320, 240],
     );
 }
+
+/// Many RSL shaders at once (`scenes/shaders.rib`: eight surfaces, a
+/// displacement, four light shaders) in both build modes: dice batches then
+/// hold grids of several instances, and each step's loop cost varies by
+/// lane. This caught megakernel lanes leaving their loop apart (broken
+/// barriers) and a slice budget too close to lavapipe's loop limit, which
+/// both lost micropolygons only in the megakernel.
+#[test]
+fn shader_gallery_agrees_in_both_build_modes() {
+    let rib = reyes_tests::workspace_root().join("scenes/shaders.rib");
+    let scene = load_scene(&rib, &overrides(Some([240, 135]), Some(1)));
+    let mut failures = Vec::new();
+    for shading in [
+        reyes_pipeline::Shading::Link,
+        reyes_pipeline::Shading::Inline,
+    ] {
+        let with = |exec| RenderSettings {
+            exec,
+            shading,
+            ..Default::default()
+        };
+        let base = render("gallery", &scene, &with(Exec::Megakernel));
+        let other = render("gallery", &scene, &with(Exec::Multipass));
+        assert_eq!(
+            base.stats.micropolygons, other.stats.micropolygons,
+            "{shading:?}: micropolygons lost"
+        );
+        let label = format!("agree_gallery_{shading:?}");
+        match compare_images(&label, &base.image, &other.image, Tolerance::EXACT) {
+            Ok(_) => println!("{label}: megakernel = multipass"),
+            Err(e) => failures.push(e),
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
