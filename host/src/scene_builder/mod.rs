@@ -22,12 +22,13 @@ use crate::rib::{
     self, BasisArg, Decl, LightHandle, Orientation, ParamList, PatchType, RiTarget, SubdivArgs,
     Wrap,
 };
-use crate::shading::ShaderEnv;
+use crate::shading::{ShaderEnv, Strict};
 use glam::DMat4;
 use options::Options;
 use reyes_pipeline::Scene;
 use state::{Block, GraphicsState};
 use std::collections::{HashMap, HashSet};
+use std::path::PathBuf;
 
 pub use options::{DisplaySpec, QuantizeSpec};
 pub use world::{WorldLight, WorldScene};
@@ -61,6 +62,31 @@ pub struct RenderJob {
     pub options: Vec<(String, ParamList)>,
     /// Warnings in source order.
     pub warnings: Vec<Diagnostic>,
+    /// The files the build read, normalized
+    /// ([`crate::shading::normalize_path`]) and sorted: every `.sl` compiled
+    /// from disk and the includes rslc read (the embedded standard library
+    /// `@` has no files), the `manifest.json` of prebuilt bundles, every
+    /// texture file loaded (or found and unreadable). What `reyes view`
+    /// watches besides the RIB.
+    pub dependencies: Vec<PathBuf>,
+    /// The files looked for and missing, whose appearance would change the
+    /// result: `dir/name.sl` of the shader searchpath's directories before
+    /// the one `name` was found in (all of them when it was not found),
+    /// likewise for textures. `reyes view` watches them too.
+    pub candidates: Vec<PathBuf>,
+    /// The textures loaded from files, so that a viewer can reload one.
+    pub texture_files: Vec<TextureSource>,
+}
+
+/// A texture the build loaded from a file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TextureSource {
+    /// The file, normalized as [`RenderJob::dependencies`].
+    pub path: PathBuf,
+    /// The name shaders look it up by.
+    pub name: String,
+    /// Its index in `Scene::textures`.
+    pub index: u32,
 }
 
 /// Building failed: the error, and the warnings that came before it.
@@ -68,6 +94,10 @@ pub struct RenderJob {
 pub struct BuildError {
     pub warnings: Vec<Diagnostic>,
     pub error: Diagnostic,
+    /// The files the build read and looked for until it failed
+    /// ([`RenderJob::dependencies`] then [`RenderJob::candidates`]): a
+    /// viewer watches them so that fixing a broken shader recovers.
+    pub files: Vec<PathBuf>,
 }
 
 impl BuildError {
@@ -119,7 +149,32 @@ pub fn build_with_world(
     file: &str,
     overrides: &Overrides,
 ) -> Result<(RenderJob, WorldScene), BuildError> {
+    build_world(src, file, overrides, None)
+}
+
+/// [`build_with_world`] in the viewer's strict mode ([`Strict`]): a shader
+/// that does not compile, or a shader or texture file of
+/// `strict.required` gone or unreadable, is the build's located error
+/// instead of a warning and a fallback.
+pub fn build_with_world_strict(
+    src: &str,
+    file: &str,
+    overrides: &Overrides,
+    strict: &Strict,
+) -> Result<(RenderJob, WorldScene), BuildError> {
+    build_world(src, file, overrides, Some(strict.clone()))
+}
+
+fn build_world(
+    src: &str,
+    file: &str,
+    overrides: &Overrides,
+    strict: Option<Strict>,
+) -> Result<(RenderJob, WorldScene), BuildError> {
     let mut builder = SceneBuilder::with_shaders(overrides.clone(), ShaderEnv::for_file(file));
+    if let Some(strict) = strict {
+        builder.set_strict(strict);
+    }
     builder.world = Some(WorldScene::default());
     run(&mut builder, src, file)?;
     let mut world = builder.world.take().unwrap_or_default();
@@ -130,9 +185,13 @@ pub fn build_with_world(
 
 fn run(builder: &mut SceneBuilder, src: &str, file: &str) -> Result<(), BuildError> {
     let result = rib::parse(src, file, builder).and_then(|eof| builder.check_end(&eof));
-    result.map_err(|error| BuildError {
-        warnings: std::mem::take(&mut builder.warnings),
-        error,
+    result.map_err(|error| {
+        let files = builder.take_dependencies();
+        BuildError {
+            warnings: std::mem::take(&mut builder.warnings),
+            error,
+            files: [files.read, files.candidates].concat(),
+        }
     })
 }
 
@@ -235,7 +294,8 @@ impl SceneBuilder {
         Ok(())
     }
 
-    pub fn into_job(self) -> RenderJob {
+    pub fn into_job(mut self) -> RenderJob {
+        let files = self.take_dependencies();
         let options = self.frozen.unwrap_or(self.options);
         let display = options.display.clone();
         RenderJob {
@@ -247,6 +307,9 @@ impl SceneBuilder {
             quantize: options.quantize.clone(),
             options: options.user.clone(),
             warnings: self.warnings,
+            dependencies: files.read,
+            candidates: files.candidates,
+            texture_files: files.textures,
         }
     }
 }

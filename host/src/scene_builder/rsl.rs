@@ -2,18 +2,25 @@
 //! the shader is found and compiled (`crate::shading`), its code added to
 //! the scene's library once, its parameter block filled in camera space,
 //! and the textures it names loaded. A shader that cannot be had is a
-//! located warning and a fallback (the caller's), never a failed build.
+//! located warning and a fallback (the caller's), never a failed build —
+//! except in the viewer's strict mode ([`Strict`]), where a shader being
+//! edited that does not compile fails the build like a RIB error.
+//!
+//! Every file read (and every candidate looked for) is recorded, for
+//! [`super::RenderJob::dependencies`].
 
-use super::SceneBuilder;
+use super::{SceneBuilder, TextureSource};
 use crate::diag::{Diagnostic, Location, RiResult};
 use crate::rib::ParamList;
 use crate::shading::params::{fill, Filled, Frames};
-use crate::shading::{convert, load_shader, LoadError, PathEntry, Resolved, ShaderEnv};
+use crate::shading::{
+    convert, load_shader, normalize_path, stdlib, LoadError, PathEntry, Resolved, ShaderEnv, Strict,
+};
 use glam::DMat4;
 use reyes_pipeline::{string_hash, ShaderInstance, ShaderKind};
 use rslc::backend::manifest::{compiler_version, ShaderEntry};
-use std::collections::HashMap;
-use std::path::PathBuf;
+use std::collections::{BTreeSet, HashMap};
+use std::path::{Path, PathBuf};
 
 /// The builder's RSL state for one build (present when shaders are on).
 pub(super) struct Shading {
@@ -29,6 +36,12 @@ pub(super) struct Shading {
     default_surface: Option<Option<u32>>,
     /// Texture names → index into `Scene::textures`, `None` if not loaded.
     textures: HashMap<String, Option<u32>>,
+    /// The viewer's strict mode, if on.
+    strict: Option<Strict>,
+    /// The files read, and those looked for and missing (normalized).
+    dependencies: BTreeSet<PathBuf>,
+    candidates: BTreeSet<PathBuf>,
+    texture_files: Vec<TextureSource>,
 }
 
 impl Shading {
@@ -40,6 +53,127 @@ impl Shading {
             instances: HashMap::new(),
             default_surface: None,
             textures: HashMap::new(),
+            strict: None,
+            dependencies: BTreeSet::new(),
+            candidates: BTreeSet::new(),
+            texture_files: Vec::new(),
+        }
+    }
+
+    /// Records the files looking `name` up on `path` read or tried: the
+    /// `name.sl` of every directory up to where it was found (all of them
+    /// when it was not), then the source and includes rslc read, or the
+    /// prebuilt bundle's manifest.
+    fn record_shader_files(
+        &mut self,
+        name: &str,
+        path: &[PathEntry],
+        r: &Result<Resolved, LoadError>,
+    ) {
+        let origin: Option<&str> = match r {
+            Ok(r) => Some(&r.origin),
+            Err(LoadError::Compile { file, .. }) => Some(file),
+            Err(_) => None,
+        };
+        for entry in path {
+            match entry {
+                PathEntry::Stdlib => {
+                    if origin.is_some_and(|o| o.starts_with(stdlib::PREFIX)) {
+                        break;
+                    }
+                }
+                PathEntry::Dir(d) => {
+                    self.record(&d.join(format!("{name}.sl")));
+                    if origin.is_some_and(|o| Path::new(o).parent() == Some(d.as_path())) {
+                        break;
+                    }
+                }
+            }
+        }
+        let Ok(r) = r else { return };
+        if r.origin.starts_with(stdlib::PREFIX) {
+            return;
+        }
+        if r.origin.ends_with(".sl") {
+            for s in &r.bundle.manifest.sources {
+                if !s.path.starts_with('<') && !s.path.starts_with(stdlib::PREFIX) {
+                    self.dependencies.insert(normalize_path(Path::new(&s.path)));
+                }
+            }
+        } else {
+            self.dependencies
+                .insert(normalize_path(&Path::new(&r.origin).join("manifest.json")));
+        }
+    }
+
+    /// `path` as a dependency if it is a file, else as a candidate (the
+    /// lookups take the first candidate that is a file, so the ones before
+    /// it are missing).
+    fn record(&mut self, path: &Path) {
+        let p = normalize_path(path);
+        if p.is_file() {
+            self.candidates.remove(&p);
+            self.dependencies.insert(p);
+        } else if !self.dependencies.contains(&p) {
+            self.candidates.insert(p);
+        }
+    }
+
+    /// In strict mode, whether this lookup failure fails the build.
+    fn strict_failure(
+        &self,
+        name: &str,
+        path: &[PathEntry],
+        r: &Result<Resolved, LoadError>,
+    ) -> bool {
+        let Some(strict) = &self.strict else {
+            return false;
+        };
+        match r {
+            Ok(_) => false,
+            Err(LoadError::Compile { .. }) => true,
+            // A bad name is the RIB's business (a warning, as in render);
+            // an unusable file is one being edited.
+            Err(LoadError::Unusable { .. }) => !name.contains(['/', '\\']),
+            Err(LoadError::NotFound { .. }) => path.iter().any(|e| match e {
+                PathEntry::Dir(d) => strict
+                    .required
+                    .contains(&normalize_path(&d.join(format!("{name}.sl")))),
+                PathEntry::Stdlib => false,
+            }),
+        }
+    }
+}
+
+/// What [`SceneBuilder::take_dependencies`] gives.
+#[derive(Default)]
+pub(super) struct Dependencies {
+    pub read: Vec<PathBuf>,
+    pub candidates: Vec<PathBuf>,
+    pub textures: Vec<TextureSource>,
+}
+
+/// What the viewer does instead of a fallback in strict mode.
+const STRICT_THEN: &str = "the viewer keeps the last good scene until it is fixed";
+
+impl SceneBuilder {
+    /// Turns the viewer's strict mode on (shaders must be on).
+    pub(super) fn set_strict(&mut self, strict: Strict) {
+        if let Some(shading) = self.shading.as_mut() {
+            shading.strict = Some(strict);
+        }
+    }
+
+    /// The files recorded so far: read, looked for and missing, and the
+    /// textures loaded from files.
+    pub(super) fn take_dependencies(&mut self) -> Dependencies {
+        match self.shading.as_mut() {
+            Some(s) => Dependencies {
+                read: std::mem::take(&mut s.dependencies).into_iter().collect(),
+                candidates: std::mem::take(&mut s.candidates).into_iter().collect(),
+                textures: std::mem::take(&mut s.texture_files),
+            },
+            None => Dependencies::default(),
         }
     }
 }
@@ -91,10 +225,16 @@ impl SceneBuilder {
             Some(r) => r.clone(),
             None => {
                 let r = load_shader(name, &key.1, &shading.env.cache);
-                shading.resolved.insert(key, r.clone());
+                shading.record_shader_files(name, &key.1, &r);
+                shading.resolved.insert(key.clone(), r.clone());
                 r
             }
         };
+        if shading.strict_failure(name, &key.1, &resolved) {
+            if let Err(e) = &resolved {
+                return Err(Diagnostic::error(at, e.describe(name, STRICT_THEN)));
+            }
+        }
         let found = resolved.map_err(|e| e.describe(name, fallback)).and_then(|r| {
             let entry = r.bundle.shader(name).cloned().ok_or_else(|| {
                 format!("shader {name:?} is not in {}; {fallback}", r.origin)
@@ -158,7 +298,7 @@ impl SceneBuilder {
         } else {
             Vec::new()
         };
-        self.shader_textures(at, name, &entry, &filled, &resolved);
+        self.shader_textures(at, name, &entry, &filled, &resolved)?;
         let instance = ShaderInstance {
             code,
             params: filled.words.clone(),
@@ -255,7 +395,7 @@ impl SceneBuilder {
         entry: &ShaderEntry,
         filled: &Filled,
         resolved: &Resolved,
-    ) {
+    ) -> RiResult {
         let uses_shadow = entry.textures.iter().any(|t| t.kind == "shadow")
             || resolved
                 .bundle
@@ -280,20 +420,42 @@ impl SceneBuilder {
             names.extend(filled.strings.get(p).into_iter().flatten().cloned());
         }
         for name in names {
-            self.load_texture_named(at, shader, &name);
+            self.load_texture_named(at, shader, &name)?;
         }
+        Ok(())
     }
 
-    fn load_texture_named(&mut self, at: &Location, shader: &str, name: &str) {
+    fn load_texture_named(&mut self, at: &Location, shader: &str, name: &str) -> RiResult {
         let Some(shading) = self.shading.as_mut() else {
-            return;
+            return Ok(());
         };
         if name.is_empty() || shading.textures.contains_key(name) {
-            return;
+            return Ok(());
         }
         let dirs: Vec<PathBuf> = self.options.texture_path.clone();
         let base = shading.env.base_dir.clone();
-        let loaded = match crate::texture_file::resolve_texture(name, &dirs, &base) {
+        let found = crate::texture_file::resolve_texture(name, &dirs, &base);
+        // The candidates in `resolve_texture`'s order, up to the one found.
+        let candidates: Vec<PathBuf> = if Path::new(name).is_absolute() {
+            vec![PathBuf::from(name)]
+        } else {
+            dirs.iter()
+                .map(|d| d.join(name))
+                .chain(std::iter::once(base.join(name)))
+                .collect()
+        };
+        let mut required = false;
+        for c in &candidates {
+            required |= shading
+                .strict
+                .as_ref()
+                .is_some_and(|s| s.required.contains(&normalize_path(c)));
+            if found.as_ref() == Some(c) {
+                break;
+            }
+            shading.record(c);
+        }
+        let loaded = match &found {
             None => Err(format!(
                 "texture {name:?} (shader {shader:?}) not found on the texture searchpath {:?}; its lookups return black (or their \"fill\" value)",
                 dirs.iter()
@@ -301,7 +463,7 @@ impl SceneBuilder {
                     .collect::<Vec<_>>()
                     .join(":")
             )),
-            Some(path) => crate::texture_file::load_texture(&path, name).map_err(|e| {
+            Some(path) => crate::texture_file::load_texture(path, name).map_err(|e| {
                 format!(
                     "texture {name:?} (shader {shader:?}, {}) cannot be read: {e}; its lookups return black (or their \"fill\" value)",
                     path.display()
@@ -312,9 +474,30 @@ impl SceneBuilder {
             Ok(texture) => {
                 let i = self.scene.textures.len() as u32;
                 self.scene.textures.push(texture);
+                if let (Some(shading), Some(path)) = (self.shading.as_mut(), &found) {
+                    shading.dependencies.insert(normalize_path(path));
+                    shading.texture_files.push(TextureSource {
+                        path: normalize_path(path),
+                        name: name.to_string(),
+                        index: i,
+                    });
+                }
                 Some(i)
             }
+            Err(message) if required => {
+                // Strict: a texture the last good scene had is being
+                // replaced (or has gone); keep that scene.
+                let message = match message.rsplit_once("; its lookups") {
+                    Some((head, _)) => format!("{head}; {STRICT_THEN}"),
+                    None => message,
+                };
+                return Err(Diagnostic::error(at, message));
+            }
             Err(message) => {
+                // Watched, not required: it did not load this time either.
+                if let (Some(shading), Some(path)) = (self.shading.as_mut(), &found) {
+                    shading.candidates.insert(normalize_path(path));
+                }
                 self.warnings.push(Diagnostic::warning(at, message));
                 None
             }
@@ -322,5 +505,6 @@ impl SceneBuilder {
         if let Some(shading) = self.shading.as_mut() {
             shading.textures.insert(name.to_string(), index);
         }
+        Ok(())
     }
 }

@@ -11,7 +11,7 @@ use super::{screenshot, ViewArgs};
 use crate::cli::{pixel_samples_for, ExecArg};
 use crate::scene_builder::Overrides;
 use glam::DVec3;
-use reyes_pipeline::{Exec, RenderError, Renderer};
+use reyes_pipeline::{Exec, RenderError, Renderer, Shading};
 use std::collections::HashSet;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -139,6 +139,7 @@ impl App {
             ExecArg::Mega => Exec::Megakernel,
             ExecArg::Multipass => Exec::Multipass,
         };
+        session.settings.shading = self.args.mode.map_or(Shading::Link, |m| m.shading());
         session.state.set_resolution([config.width, config.height]);
         eprintln!(
             "reyes view: {} on {} ({:?}); press H for help",
@@ -178,6 +179,13 @@ impl App {
                 g.session.state.touch();
             }
             KeyCode::KeyM => g.session.toggle_exec(),
+            KeyCode::KeyL => {
+                g.session.toggle_shading();
+                eprintln!(
+                    "reyes view: {} mode",
+                    shading_name(g.session.settings.shading)
+                );
+            }
             KeyCode::KeyV => g.session.cycle_aov(),
             KeyCode::Digit1 => g.session.state.set_pixel_samples(samples(1)),
             KeyCode::Digit2 => g.session.state.set_pixel_samples(samples(2)),
@@ -285,7 +293,12 @@ impl App {
                     );
                 }
             }
-            Reload::Failed(e) => eprint!("{}", e.text),
+            Reload::Failed(e) => {
+                eprint!("{}", e.text);
+                if let Some(b) = &mut self.bench {
+                    b.on_failed(&e.text);
+                }
+            }
             Reload::Ignored => {}
         }
         let watched = g.session.state.watched();
@@ -301,6 +314,9 @@ impl App {
 
     fn redraw(&mut self, event_loop: &ActiveEventLoop) {
         let Some(g) = &mut self.gpu else { return };
+        if let Some(s) = self.bench.as_ref().and_then(ReloadBench::shading) {
+            g.session.settings.shading = s;
+        }
         let start = Instant::now();
         let info = match g.session.frame(false) {
             Ok(f) => f.map(|(info, _)| info),
@@ -354,6 +370,7 @@ impl App {
                 b.on_presented(
                     info.generation,
                     info.prepare_ms,
+                    info.stats.pipeline_build_ms,
                     info.render_ms,
                     present_ms,
                     now,
@@ -370,6 +387,7 @@ impl App {
             .resolution()
             .unwrap_or([g.config.width, g.config.height]);
         self.title.pixel_samples = g.session.state.pixel_samples().unwrap_or([1, 1]);
+        self.title.shading = shading_name(g.session.settings.shading).into();
         self.title.error = g.session.error().map(|e| e.first_line().to_string());
         if self
             .last_title
@@ -403,7 +421,7 @@ impl App {
                     )
                 );
                 event_loop.exit();
-            } else if let Err(e) = b.tick() {
+            } else if let Err(e) = b.failure().map_or_else(|| b.tick(), Err) {
                 eprintln!("reyes view: bench: {e}");
                 self.exit = ExitCode::from(1);
                 event_loop.exit();
@@ -486,10 +504,25 @@ impl ApplicationHandler<UserEvent> for App {
     }
 }
 
+fn shading_name(s: Shading) -> &'static str {
+    match s {
+        Shading::Link => "link",
+        Shading::Inline => "inline",
+        Shading::Builtin => "builtin",
+    }
+}
+
 pub fn run(args: &ViewArgs) -> ExitCode {
     let mut args = args.clone();
     let bench = match args.bench_reload {
-        Some(n) => match ReloadBench::new(&args.scene, n) {
+        Some(n) => match ReloadBench::new(
+            &args.scene,
+            n,
+            &match args.mode {
+                Some(m) => vec![m.shading()],
+                None => vec![Shading::Link, Shading::Inline],
+            },
+        ) {
             Ok(b) => {
                 args.scene = b.file.clone();
                 Some(b)
@@ -535,13 +568,12 @@ pub fn run(args: &ViewArgs) -> ExitCode {
     let watcher = match Watcher::new(debounce, move |e| {
         let _ = sink.send_event(UserEvent::Files(e));
     }) {
-        Ok(mut w) => match w.set_paths(&watched) {
-            Ok(()) => Some(w),
-            Err(e) => {
-                eprintln!("reyes view: hot reload is off: {e}");
-                None
+        Ok(mut w) => {
+            if let Err(e) = w.set_paths(&watched) {
+                eprintln!("reyes view: hot reload misses some files: {e}");
             }
-        },
+            Some(w)
+        }
         Err(e) => {
             eprintln!("reyes view: hot reload is off: {e}");
             None
@@ -555,6 +587,7 @@ pub fn run(args: &ViewArgs) -> ExitCode {
                 .map(|s| s.to_string_lossy().into_owned())
                 .unwrap_or_default(),
             exec: "megakernel".into(),
+            shading: shading_name(args.mode.map_or(Shading::Link, |m| m.shading())).into(),
             ..TitleInfo::default()
         },
         args,

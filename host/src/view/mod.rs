@@ -1,6 +1,6 @@
 //! `reyes view scene.rib`: a window that renders the scene continuously
 //! with the megakernel, a camera to move with mouse and keys, and hot
-//! reload of the RIB.
+//! reload of the RIB and of the shaders and textures it uses.
 //!
 //! | file | job |
 //! |---|---|
@@ -26,7 +26,7 @@ pub mod reload;
 pub mod screenshot;
 pub mod session;
 
-use crate::cli::ExecArg;
+use crate::cli::{ExecArg, ModeArg};
 use clap::Args;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -34,7 +34,8 @@ use std::process::ExitCode;
 #[derive(Args, Debug, Clone)]
 #[command(after_help = overlay::HELP)]
 pub struct ViewArgs {
-    /// The RIB file (watched: saving it reloads the scene).
+    /// The RIB file (watched, with the shader sources and textures it
+    /// uses: saving one reloads the scene).
     pub scene: PathBuf,
     /// Initial window size in pixels (the render resolution follows the
     /// window); default: the RIB's Format, scaled down to fit 1600x1000.
@@ -46,6 +47,12 @@ pub struct ViewArgs {
     /// How the Reyes stages are scheduled (M toggles it).
     #[arg(long, value_enum, default_value_t = ExecArg::Mega)]
     pub exec: ExecArg,
+    /// How RSL shaders are built into the megakernel: link (generic
+    /// dispatch, a shader edit rebuilds only when its code changed), inline
+    /// (specialised to the scene) or builtin (no RSL); default link. L
+    /// toggles link/inline.
+    #[arg(long, value_enum)]
+    pub mode: Option<ModeArg>,
     /// Quit after presenting N frames.
     #[arg(long, value_name = "N")]
     pub frames: Option<u64>,
@@ -56,7 +63,9 @@ pub struct ViewArgs {
     #[arg(long, value_name = "MS", default_value_t = 30)]
     pub debounce_ms: u64,
     /// Measure reload latency over N edits of a copy of the scene (in a
-    /// temporary folder), print p50/p95 and quit.
+    /// temporary folder) per row: the RIB, then a shader it uses, then a
+    /// texture it reads (if any), in link then inline mode (or only
+    /// --mode, when given); print p50/p95 and quit.
     #[arg(long, value_name = "N")]
     pub bench_reload: Option<u32>,
 }

@@ -1,7 +1,9 @@
 //! What the viewer tells the user: the window title (fps, ms per frame,
-//! micropolygons, executor, samples per pixel, errors) and the key help
-//! printed in the terminal. There is no in-window overlay yet: the title
-//! carries everything and errors are printed located in the terminal.
+//! micropolygons, executor, shading mode, samples per pixel, errors) and
+//! the key help printed in the terminal. There is no in-window overlay yet:
+//! the title carries everything, with the first located line of an error
+//! (rslc's `shader.sl:line:col` for a shader that does not compile), and
+//! errors are printed in full in the terminal.
 
 use std::collections::VecDeque;
 use std::time::{Duration, Instant};
@@ -50,6 +52,8 @@ pub struct TitleInfo {
     pub gpu_ms: f64,
     pub micropolygons: u64,
     pub exec: String,
+    /// `link`, `inline` or `builtin`.
+    pub shading: String,
     pub pixel_samples: [u32; 2],
     /// The first line of the current error, if any.
     pub error: Option<String>,
@@ -72,7 +76,7 @@ pub fn title(t: &TitleInfo) -> String {
         s.push_str(&format!("error: see terminal — {e} | "));
     }
     s.push_str(&format!(
-        "reyes view {} {}x{} | {:.1} fps | {:.1} ms/frame (gpu {:.1} ms) | {} micropolygons | {} | link/inline: n/a | {} spp ({sx}x{sy})",
+        "reyes view {} {}x{} | {:.1} fps | {:.1} ms/frame (gpu {:.1} ms) | {} micropolygons | {} | {} mode | {} spp ({sx}x{sy})",
         t.file,
         t.resolution[0],
         t.resolution[1],
@@ -81,6 +85,7 @@ pub fn title(t: &TitleInfo) -> String {
         t.gpu_ms,
         count(t.micropolygons),
         t.exec,
+        t.shading,
         sx * sy,
     ));
     s
@@ -97,13 +102,15 @@ reyes view — keys and mouse
   Q E                  fly down / up (camera -y / +y); hold shift for 4x speed
   R                    reset to the RIB camera
   M                    toggle the executor: megakernel / multipass
+  L                    toggle the RSL shading mode: link (generic dispatch) / inline (specialised megakernel)
   V                    cycle the view: shaded, dice size, micropolygon size, patch kind
   1 2 4 8              samples per pixel: 1x1, 2x1, 2x2, 4x2 (PixelSamples x y)
   0                    samples per pixel from the RIB (or --samples)
   P                    screenshot to PNG (a read-back render of the current view)
   H                    this help
   Esc                  quit
-  link/inline toggle: not yet (needs RSL shading)
+Saving the RIB, a shader (.sl, its includes) or a texture it uses reloads
+it; an error keeps the last good frame, shown in the title and printed here.
 ";
 
 #[cfg(test)]
@@ -120,6 +127,7 @@ mod tests {
             gpu_ms: 70.0,
             micropolygons: 1_234_567,
             exec: "megakernel".into(),
+            shading: "inline".into(),
             pixel_samples: [4, 2],
             error: Some("a.rib:3:1: error: bad".into()),
         };
@@ -134,7 +142,7 @@ mod tests {
             "gpu 70.0 ms",
             "1.23M micropolygons",
             "megakernel",
-            "link/inline: n/a",
+            "inline mode",
             "8 spp (4x2)",
         ] {
             assert!(s.contains(part), "{part} in {s}");

@@ -1,18 +1,29 @@
 //! Hot reload: the file watcher and the reload state machine.
 //!
-//! [`Watcher`] watches a list of files (today the RIB; later the files that
-//! `ReadArchive` and searchpaths reach, the `.sl` sources and textures) by
-//! watching their folders, so that an editor's save-by-rename is seen, and
-//! reports debounced changes with the time of the first raw event.
+//! [`Watcher`] watches a list of files (the RIB, and the files its build
+//! depended on: the `.sl` sources found on the shader searchpath and their
+//! includes, the texture files, and the candidates that would shadow them,
+//! [`RenderJob::dependencies`]) by watching their folders, so that an
+//! editor's save-by-rename is seen, and reports debounced changes with the
+//! time of the first raw event. (There is no `ReadArchive` yet: archives
+//! join the list when the builder reads them.)
 //!
 //! [`SceneState`] is the state machine, with no window and no GPU: it holds
 //! the last scene that built, the camera controller and the current error.
-//! A change re-reads and rebuilds; a failure keeps the last good scene and
-//! records the located error; the next good build clears it. A camera the
-//! user has moved stays; an unmoved one follows the new RIB camera.
+//! A RIB or shader change re-reads and rebuilds in strict mode
+//! ([`crate::shading::Strict`]: rslc runs in process, unchanged shaders
+//! come from the cache, and a shader that does not compile is an error,
+//! not a fallback); the renderer then rebuilds only the pipelines whose
+//! generated shader code changed (in link mode: only when the shader code
+//! did; in inline mode the megakernel is re-specialised). A texture change
+//! reloads that texture into the last good scene. A failure keeps the last
+//! good scene and records the located error; the next good build clears
+//! it. A camera the user has moved stays; an unmoved one follows the new
+//! RIB camera.
 
 use super::camera::{scene_extent, CameraController};
 use crate::scene_builder::{self, Overrides, RenderJob, WorldScene};
+use crate::shading::{normalize_path, Strict};
 use notify_debouncer_full::notify::{EventKind, RecommendedWatcher, RecursiveMode};
 use notify_debouncer_full::{new_debouncer, DebounceEventResult, Debouncer, RecommendedCache};
 use reyes_pipeline::Scene;
@@ -23,14 +34,13 @@ use std::time::{Duration, Instant};
 /// What changed, by file kind: what a change needs redone.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum ChangeKind {
-    /// A RIB file (the scene or, later, an archive it reads): re-parse and
-    /// rebuild.
+    /// A RIB file (the scene or, later, an archive it reads), or anything
+    /// else (a prebuilt bundle's manifest): re-parse and rebuild.
     Rib,
-    /// An RSL source. Extension point for the shading issue: recompile with
-    /// rslc in process and swap the shader bundle. Until then nothing to do.
+    /// An RSL source or include: rebuild (rslc recompiles what changed,
+    /// the rest comes from the compile cache).
     Shader,
-    /// A texture. Extension point for the shading issue: reload that
-    /// texture. Until then nothing to do.
+    /// A texture: reload that texture.
     Texture,
 }
 
@@ -68,18 +78,7 @@ pub struct Watcher {
 /// A file's absolute path with its folder canonicalized (the file itself
 /// may be missing for a moment while an editor replaces it).
 fn normalize(path: &Path) -> PathBuf {
-    let abs = if path.is_absolute() {
-        path.to_path_buf()
-    } else {
-        std::env::current_dir().unwrap_or_default().join(path)
-    };
-    match (abs.parent(), abs.file_name()) {
-        (Some(dir), Some(name)) => dir
-            .canonicalize()
-            .unwrap_or_else(|_| dir.to_path_buf())
-            .join(name),
-        _ => abs,
-    }
+    normalize_path(path)
 }
 
 impl Watcher {
@@ -128,26 +127,43 @@ impl Watcher {
     }
 
     /// Watches exactly `paths` from now on (folders are added as needed and
-    /// no longer needed ones dropped).
+    /// no longer needed ones dropped). A folder that does not exist (a
+    /// searchpath directory not made yet) is skipped until a later call
+    /// finds it; a folder that cannot be watched is skipped and reported in
+    /// the `Err`, the others are watched all the same.
     pub fn set_paths(&mut self, paths: &[PathBuf]) -> Result<(), String> {
         let files: BTreeSet<PathBuf> = paths.iter().map(|p| normalize(p)).collect();
         let folders: BTreeSet<PathBuf> = files
             .iter()
             .filter_map(|p| p.parent().map(Path::to_path_buf))
+            .filter(|d| d.is_dir())
             .collect();
         for gone in self.folders.difference(&folders) {
             let _ = self.debouncer.unwatch(gone);
         }
-        for new in folders.difference(&self.folders) {
-            self.debouncer
-                .watch(new, RecursiveMode::NonRecursive)
-                .map_err(|e| format!("cannot watch {}: {e}", new.display()))?;
+        let mut watching = BTreeSet::new();
+        let mut errors = Vec::new();
+        for folder in folders {
+            if self.folders.contains(&folder) {
+                watching.insert(folder);
+                continue;
+            }
+            match self.debouncer.watch(&folder, RecursiveMode::NonRecursive) {
+                Ok(()) => {
+                    watching.insert(folder);
+                }
+                Err(e) => errors.push(format!("cannot watch {}: {e}", folder.display())),
+            }
         }
-        self.folders = folders;
+        self.folders = watching;
         if let Ok(mut w) = self.watched.lock() {
             *w = files;
         }
-        Ok(())
+        if errors.is_empty() {
+            Ok(())
+        } else {
+            Err(errors.join("; "))
+        }
     }
 }
 
@@ -158,13 +174,23 @@ pub struct ViewError {
 }
 
 impl ViewError {
-    /// The first line (`file:line:col: error: ...`), for the title.
+    /// The line for the title: the innermost located error — rslc's
+    /// `shader.sl:line:col: error: ...` when a shader does not compile
+    /// (the RIB request naming it comes first in `text`), else the RIB's
+    /// `file:line:col: error: ...`.
     pub fn first_line(&self) -> &str {
-        self.text
-            .lines()
-            .find(|l| l.contains("error"))
-            .or_else(|| self.text.lines().next())
-            .unwrap_or("")
+        let mut lines = self.text.lines();
+        let Some(first) = lines.by_ref().find(|l| l.contains("error")) else {
+            return self.text.lines().next().unwrap_or("");
+        };
+        // A message that goes on with rslc's diagnostics: the first of
+        // those is the cause.
+        if first.trim_end().ends_with(':') {
+            if let Some(inner) = lines.find(|l| l.contains(": error:")) {
+                return inner;
+            }
+        }
+        first
     }
 }
 
@@ -175,7 +201,7 @@ pub enum Reload {
     Rebuilt,
     /// The build failed; the last good scene stays.
     Failed(ViewError),
-    /// Nothing to redo for these files (yet: shaders and textures).
+    /// Nothing to redo for these files.
     Ignored,
 }
 
@@ -193,12 +219,37 @@ pub struct SceneState {
     loaded: Option<Loaded>,
     pub camera: CameraController,
     error: Option<ViewError>,
+    /// The files the last build depended on, good or failed (a failed
+    /// build's are watched too, so that fixing what broke it recovers).
+    attempted: Vec<PathBuf>,
     /// Bumped on every change that needs a new `prepare`.
     generation: u64,
 }
 
-/// Reads and builds `path`; `Err` is the located text.
-pub fn load(path: &Path, overrides: &Overrides) -> Result<(Loaded, String), ViewError> {
+/// A failed [`load`]: the located text, and the files the build read
+/// until it failed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LoadFailure {
+    pub error: ViewError,
+    pub dependencies: Vec<PathBuf>,
+}
+
+impl From<ViewError> for LoadFailure {
+    fn from(error: ViewError) -> LoadFailure {
+        LoadFailure {
+            error,
+            dependencies: Vec::new(),
+        }
+    }
+}
+
+/// Reads and builds `path` in strict mode (`strict.required`: the files the
+/// last good build read); `Err` is the located text.
+pub fn load(
+    path: &Path,
+    overrides: &Overrides,
+    strict: &Strict,
+) -> Result<(Loaded, String), LoadFailure> {
     let name = path.display().to_string();
     let bytes = std::fs::read(path).map_err(|e| ViewError {
         text: format!("{name}: error: cannot read the file: {e}\n"),
@@ -214,18 +265,24 @@ pub fn load(path: &Path, overrides: &Overrides) -> Result<(Loaded, String), View
             ),
         }
     })?;
-    match scene_builder::build_with_world(&src, &name, overrides) {
+    match scene_builder::build_with_world_strict(&src, &name, overrides, strict) {
         Ok((mut job, mut world)) => {
             let warnings = scene_builder::render_all(&job.warnings, Some(&src));
-            world
-                .bake_subdivision(&mut job.scene)
-                .map_err(|e| ViewError {
-                    text: format!("{name}: error: {e}\n"),
-                })?;
+            if let Err(e) = world.bake_subdivision(&mut job.scene) {
+                return Err(LoadFailure {
+                    error: ViewError {
+                        text: format!("{name}: error: {e}\n"),
+                    },
+                    dependencies: [job.dependencies, job.candidates].concat(),
+                });
+            }
             Ok((Loaded { job, world }, warnings))
         }
-        Err(e) => Err(ViewError {
-            text: e.render(Some(&src)),
+        Err(e) => Err(LoadFailure {
+            error: ViewError {
+                text: e.render(Some(&src)),
+            },
+            dependencies: e.files,
         }),
     }
 }
@@ -240,6 +297,7 @@ impl SceneState {
             loaded: None,
             camera: CameraController::new(glam::DMat4::IDENTITY, 5.0, 10.0),
             error: None,
+            attempted: Vec::new(),
             generation: 0,
         };
         state.reload();
@@ -250,10 +308,17 @@ impl SceneState {
         &self.path
     }
 
-    /// The files whose changes matter: the RIB now; archives, shaders and
-    /// textures join this list with their issues.
+    /// The files whose changes matter: the RIB, and what the last good
+    /// build and the last attempt depended on (shader sources, includes,
+    /// textures and the candidates that would shadow them), sorted.
     pub fn watched(&self) -> Vec<PathBuf> {
-        vec![self.path.clone()]
+        let mut files: BTreeSet<PathBuf> = self.attempted.iter().cloned().collect();
+        if let Some(l) = &self.loaded {
+            files.extend(l.job.dependencies.iter().cloned());
+            files.extend(l.job.candidates.iter().cloned());
+        }
+        files.remove(&self.path);
+        std::iter::once(self.path.clone()).chain(files).collect()
     }
 
     pub fn loaded(&self) -> Option<&Loaded> {
@@ -304,20 +369,77 @@ impl SceneState {
 
     /// Handles a batch of changed files.
     pub fn on_files_changed(&mut self, paths: &[PathBuf]) -> Reload {
+        if paths.is_empty() {
+            return Reload::Ignored;
+        }
         let kinds: BTreeSet<ChangeKind> = paths.iter().map(|p| ChangeKind::of(p)).collect();
-        if kinds.contains(&ChangeKind::Rib) {
+        if kinds.contains(&ChangeKind::Rib) || kinds.contains(&ChangeKind::Shader) {
             return self.reload();
         }
-        // ChangeKind::Shader / ChangeKind::Texture: the shading issue
-        // recompiles the shader (rslc, in process) or reloads the texture
-        // here and bumps the generation; its errors go to `self.error` as
-        // RIB errors do.
-        Reload::Ignored
+        self.reload_textures(paths)
     }
 
-    /// Re-reads and rebuilds the RIB.
+    /// Reloads changed texture files into the last good scene. Where that
+    /// is not the whole story (no good scene yet, a failed build to retry,
+    /// a file the scene did not load, such as a missing texture that has
+    /// appeared), rebuilds instead.
+    fn reload_textures(&mut self, paths: &[PathBuf]) -> Reload {
+        let Some(loaded) = self.loaded.as_ref().filter(|_| self.error.is_none()) else {
+            return self.reload();
+        };
+        let mut fresh = Vec::new();
+        for p in paths {
+            let p = normalize(p);
+            let uses: Vec<_> = loaded
+                .job
+                .texture_files
+                .iter()
+                .filter(|t| t.path == p)
+                .collect();
+            if uses.is_empty() {
+                return self.reload();
+            }
+            for t in uses {
+                match crate::texture_file::load_texture(&t.path, &t.name) {
+                    Ok(texture) => fresh.push((t.index as usize, texture)),
+                    Err(e) => {
+                        let file = t.path.display().to_string();
+                        let why = e.strip_prefix(&format!("{file}: ")).unwrap_or(&e);
+                        let e = ViewError {
+                            text: format!(
+                                "{file}: error: texture {:?} cannot be read: {why}; the viewer keeps the last good scene until it is fixed\n",
+                                t.name
+                            ),
+                        };
+                        self.error = Some(e.clone());
+                        return Reload::Failed(e);
+                    }
+                }
+            }
+        }
+        let Some(loaded) = self.loaded.as_mut() else {
+            return Reload::Ignored;
+        };
+        for (i, texture) in fresh {
+            if let Some(slot) = loaded.job.scene.textures.get_mut(i) {
+                *slot = texture;
+            }
+        }
+        self.touch();
+        Reload::Rebuilt
+    }
+
+    /// Re-reads and rebuilds the RIB (and the shaders and textures it
+    /// names), in strict mode.
     pub fn reload(&mut self) -> Reload {
-        match load(&self.path, &self.overrides) {
+        let strict = Strict {
+            required: self
+                .loaded
+                .as_ref()
+                .map(|l| l.job.dependencies.iter().cloned().collect())
+                .unwrap_or_default(),
+        };
+        match load(&self.path, &self.overrides, &strict) {
             Ok((loaded, warnings)) => {
                 if !warnings.is_empty() {
                     eprint!("{warnings}");
@@ -329,14 +451,21 @@ impl SceneState {
                 } else {
                     self.camera.rebase(w, distance, size);
                 }
+                self.attempted = Vec::new();
                 self.loaded = Some(loaded);
                 self.error = None;
                 self.touch();
                 Reload::Rebuilt
             }
-            Err(e) => {
-                self.error = Some(e.clone());
-                Reload::Failed(e)
+            Err(LoadFailure {
+                error,
+                dependencies,
+            }) => {
+                // Keep watching what the good scene read as well as what
+                // this attempt did (a file may have moved out of reach).
+                self.attempted = dependencies;
+                self.error = Some(error.clone());
+                Reload::Failed(error)
             }
         }
     }

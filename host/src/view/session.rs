@@ -73,6 +73,16 @@ impl Session {
         };
     }
 
+    /// Link ↔ inline (builtin goes to link). The pipelines of each mode
+    /// are built on first use and kept, so toggling back is immediate.
+    pub fn toggle_shading(&mut self) {
+        use reyes_pipeline::Shading;
+        self.settings.shading = match self.settings.shading {
+            Shading::Link => Shading::Inline,
+            Shading::Inline | Shading::Builtin => Shading::Link,
+        };
+    }
+
     pub fn toggle_exec(&mut self) {
         self.settings.exec = match self.settings.exec {
             Exec::Megakernel => Exec::Multipass,

@@ -6,14 +6,15 @@
 //!   the shader code, so new parameter values or instances reuse the
 //!   compiled pipeline.
 //! - **inline**: one specialised copy of each instance's shader with its
-//!   parameter accessors replaced by constants, a switch over instances,
-//!   and only the globals the scene's shaders read computed.
+//!   parameter accessors replaced by constants (all but points, vectors,
+//!   normals and matrices, which follow the camera), a switch over
+//!   instances, and only the globals the scene's shaders read computed.
 //!
 //! The text is appended to the megakernel and multipass modules together
 //! with the runtime library (`shaderlibs/wgsl`), `shaders/rsl_glue.wgsl` and
 //! `shaders/texture.wgsl`.
 
-use crate::shading::{ParamSlot, ParamType, ShaderKind, ShaderLibrary};
+use crate::shading::{ParamSlot, ParamSpace, ParamType, ShaderKind, ShaderLibrary};
 use std::fmt::Write;
 
 /// How shader code joins the pipeline.
@@ -164,7 +165,7 @@ pub fn generate(library: &ShaderLibrary, mode: LinkMode) -> String {
                     &inst.params,
                 ));
                 out.push('\n');
-                let case = format!("        case {k}u: {{ {entry}(ctx, 0u); }}\n");
+                let case = format!("        case {k}u: {{ {entry}(ctx, r.params); }}\n");
                 if is_grid(code.kind) {
                     grid_cases.push_str(&case);
                 } else {
@@ -178,7 +179,7 @@ pub fn generate(library: &ShaderLibrary, mode: LinkMode) -> String {
                 let _ = write!(
                     out,
                     "fn {name}(ctx: ptr<function, ShadingContext>, inst: u32) {{\n    \
-                     switch inst {{\n{cases}        default: {{}}\n    }}\n}}\n\n"
+                     let r = shader_instances[inst];\n    switch inst {{\n{cases}        default: {{}}\n    }}\n}}\n\n"
                 );
             }
         }
@@ -205,7 +206,13 @@ fn specialise(
         }
         if let Some(rest) = line.strip_prefix("fn ") {
             let name = rest.split('(').next().unwrap_or("");
-            if let Some(p) = params.iter().find(|p| p.accessor == name) {
+            // Points, vectors, normals and matrices stay in the buffer: they
+            // change with the camera, and folding them would rebuild the
+            // pipelines on every camera move.
+            if let Some(p) = params
+                .iter()
+                .find(|p| p.accessor == name && p.space == ParamSpace::None)
+            {
                 out.push_str(&constant_accessor(p, entry, renamed, block));
                 skipping = true;
                 continue;
