@@ -4,7 +4,7 @@
 
 use super::context::GpuContext;
 use super::layout::*;
-use super::pipelines::Pipelines;
+use super::pipelines::{Pipelines, Stages};
 use super::upload::SceneData;
 use super::RenderError;
 use crate::settings::Exec;
@@ -319,18 +319,18 @@ impl FrameRun<'_> {
         let ctx = self.ctx;
         let fb = self.fb;
         ctx.queue.write_buffer(&fb.uniforms, 0, bytes_of(uniforms));
-        let (layout, init, extra): (_, _, Vec<(u32, &wgpu::Buffer)>) = match exec {
-            Exec::Megakernel => (
-                &self.pipelines.mega_layout,
-                &self.pipelines.mega_init,
-                vec![(10, &fb.wg_state)],
-            ),
-            Exec::Multipass => (
+        let (layout, init, extra): (_, _, Vec<(u32, &wgpu::Buffer)>) = match &self.pipelines.stages
+        {
+            Stages::Megakernel { init, .. } => {
+                (&self.pipelines.mega_layout, init, vec![(10, &fb.wg_state)])
+            }
+            Stages::Multipass { init, .. } => (
                 &self.pipelines.multi_layout,
-                &self.pipelines.multi_init,
+                init,
                 vec![(10, &fb.levels), (11, &fb.indirect)],
             ),
         };
+        let _ = exec;
         let bind = ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("stages"),
             layout,
@@ -379,19 +379,24 @@ impl FrameRun<'_> {
                 });
                 pass.set_bind_group(0, &bind, &[]);
                 for _ in 0..batch {
-                    match exec {
-                        Exec::Megakernel => {
-                            pass.set_pipeline(&self.pipelines.megakernel);
+                    match &self.pipelines.stages {
+                        Stages::Megakernel { megakernel, .. } => {
+                            pass.set_pipeline(megakernel);
                             pass.dispatch_workgroups(fb.num_workgroups, 1, 1);
                         }
-                        Exec::Multipass => {
+                        Stages::Multipass {
+                            prepare,
+                            split_level,
+                            dice_level,
+                            ..
+                        } => {
                             pass.set_bind_group(0, &bind, &[]);
-                            pass.set_pipeline(&self.pipelines.prepare);
+                            pass.set_pipeline(prepare);
                             pass.dispatch_workgroups(1, 1, 1);
                             pass.set_bind_group(0, &level_bind, &[]);
-                            pass.set_pipeline(&self.pipelines.split_level);
+                            pass.set_pipeline(split_level);
                             pass.dispatch_workgroups_indirect(&fb.indirect, 0);
-                            for (k, p) in self.pipelines.dice_level.iter().enumerate() {
+                            for (k, p) in dice_level.iter().enumerate() {
                                 pass.set_pipeline(p);
                                 pass.dispatch_workgroups_indirect(
                                     &fb.indirect,

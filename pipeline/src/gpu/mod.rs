@@ -92,7 +92,7 @@ const MAX_RERUNS: u32 = 12;
 pub struct Renderer {
     ctx: GpuContext,
     /// Built pipelines by variant and RSL chunk key, oldest first.
-    pipelines: Vec<((Variant, u64), Pipelines)>,
+    pipelines: Vec<((Variant, u64, Exec), Pipelines)>,
     frame: Option<FrameBuffers>,
     /// Queue capacity that the last frames needed, reused as the next start.
     capacity_hint: u32,
@@ -192,8 +192,13 @@ impl Renderer {
 
     /// The pipelines for `variant` with the RSL chunk `rsl` (key, text),
     /// built if needed; returns their index and the build time in ms.
-    fn pipelines_index(&mut self, variant: Variant, rsl: Option<&(u64, String)>) -> (usize, f64) {
-        let key = (variant, rsl.map_or(0, |r| r.0));
+    fn pipelines_index(
+        &mut self,
+        variant: Variant,
+        rsl: Option<&(u64, String)>,
+        exec: Exec,
+    ) -> (usize, f64) {
+        let key = (variant, rsl.map_or(0, |r| r.0), exec);
         if let Some(i) = self.pipelines.iter().position(|(k, _)| *k == key) {
             return (i, 0.0);
         }
@@ -203,7 +208,7 @@ impl Renderer {
         let start = std::time::Instant::now();
         let text = rsl.map_or("", |r| r.1.as_str());
         self.pipelines
-            .push((key, Pipelines::new(&self.ctx, variant, text)));
+            .push((key, Pipelines::new(&self.ctx, variant, text, exec)));
         (
             self.pipelines.len() - 1,
             start.elapsed().as_secs_f64() * 1e3,
@@ -214,7 +219,8 @@ impl Renderer {
     /// rendering; returns the build time in ms (0 when already built).
     pub fn build_pipelines(&mut self, scene: &PreparedScene, settings: &RenderSettings) -> f64 {
         let (variant, chunk) = self.variant_for(scene, settings);
-        self.pipelines_index(variant, chunk.as_ref()).1
+        self.pipelines_index(variant, chunk.as_ref(), settings.exec)
+            .1
     }
 
     fn variant_for(
@@ -244,7 +250,7 @@ impl Renderer {
         let mut uniforms = upload::frame_uniforms(&scene.camera, settings, n)?;
         (uniforms.named_spaces, uniforms.named_space_count) = scene.named_spaces;
         let (variant, chunk) = self.variant_for(scene, settings);
-        let (pi, pipeline_build_ms) = self.pipelines_index(variant, chunk.as_ref());
+        let (pi, pipeline_build_ms) = self.pipelines_index(variant, chunk.as_ref(), settings.exec);
         let num_workgroups = settings
             .workgroups
             .unwrap_or(if self.ctx.is_cpu() { 8 } else { 1024 })

@@ -3,6 +3,7 @@
 
 use super::context::GpuContext;
 use super::shaders::{source, ModuleKind, Variant};
+use crate::settings::Exec;
 
 /// How a binding is used, for the layout.
 #[derive(Clone, Copy)]
@@ -65,6 +66,23 @@ fn stage_slots(variant: Variant, extra: &[(u32, Slot)]) -> Vec<(u32, Slot)> {
     s
 }
 
+/// The stage pipelines of one executor (only the executor in use is built:
+/// each holds the whole shading code, and compiling the other would double
+/// the build time of a shader swap).
+pub enum Stages {
+    Megakernel {
+        megakernel: wgpu::ComputePipeline,
+        init: wgpu::ComputePipeline,
+    },
+    Multipass {
+        init: wgpu::ComputePipeline,
+        prepare: wgpu::ComputePipeline,
+        split_level: wgpu::ComputePipeline,
+        /// dice16, dice8, dice4
+        dice_level: [wgpu::ComputePipeline; 3],
+    },
+}
+
 pub struct Pipelines {
     /// Built with the RSL shading chunk (binds the shading buffers).
     pub rsl: bool,
@@ -75,19 +93,13 @@ pub struct Pipelines {
     /// their indirect arguments and so may not bind.
     pub level_layout: wgpu::BindGroupLayout,
     pub composite_layout: wgpu::BindGroupLayout,
-    pub megakernel: wgpu::ComputePipeline,
-    pub mega_init: wgpu::ComputePipeline,
-    pub multi_init: wgpu::ComputePipeline,
-    pub prepare: wgpu::ComputePipeline,
-    pub split_level: wgpu::ComputePipeline,
-    /// dice16, dice8, dice4
-    pub dice_level: [wgpu::ComputePipeline; 3],
+    pub stages: Stages,
     pub composite: wgpu::ComputePipeline,
 }
 
 impl Pipelines {
     /// `rsl` is the shading chunk used when `variant.rsl` is set.
-    pub fn new(ctx: &GpuContext, variant: Variant, rsl: &str) -> Pipelines {
+    pub fn new(ctx: &GpuContext, variant: Variant, rsl: &str, exec: Exec) -> Pipelines {
         let int64 = variant.int64;
         let mega_layout = layout(
             ctx,
@@ -118,9 +130,6 @@ impl Pipelines {
                     source: wgpu::ShaderSource::Wgsl(source(kind, variant, rsl).into()),
                 })
         };
-        let mega = module(ModuleKind::Megakernel);
-        let multi = module(ModuleKind::Multipass);
-        let comp = module(ModuleKind::Composite);
         let pipeline = |m: &wgpu::ShaderModule, bgl: &wgpu::BindGroupLayout, entry: &str| {
             let pl = ctx
                 .device
@@ -139,18 +148,32 @@ impl Pipelines {
                     cache: ctx.pipeline_cache.as_ref(),
                 })
         };
+        let stages = match exec {
+            Exec::Megakernel => {
+                let mega = module(ModuleKind::Megakernel);
+                Stages::Megakernel {
+                    megakernel: pipeline(&mega, &mega_layout, "megakernel"),
+                    init: pipeline(&mega, &mega_layout, "init_frame"),
+                }
+            }
+            Exec::Multipass => {
+                let multi = module(ModuleKind::Multipass);
+                Stages::Multipass {
+                    init: pipeline(&multi, &multi_layout, "init_frame"),
+                    prepare: pipeline(&multi, &multi_layout, "prepare"),
+                    split_level: pipeline(&multi, &level_layout, "split_level"),
+                    dice_level: [
+                        pipeline(&multi, &level_layout, "dice16_level"),
+                        pipeline(&multi, &level_layout, "dice8_level"),
+                        pipeline(&multi, &level_layout, "dice4_level"),
+                    ],
+                }
+            }
+        };
+        let comp = module(ModuleKind::Composite);
         Pipelines {
             rsl: variant.rsl,
-            megakernel: pipeline(&mega, &mega_layout, "megakernel"),
-            mega_init: pipeline(&mega, &mega_layout, "init_frame"),
-            multi_init: pipeline(&multi, &multi_layout, "init_frame"),
-            prepare: pipeline(&multi, &multi_layout, "prepare"),
-            split_level: pipeline(&multi, &level_layout, "split_level"),
-            dice_level: [
-                pipeline(&multi, &level_layout, "dice16_level"),
-                pipeline(&multi, &level_layout, "dice8_level"),
-                pipeline(&multi, &level_layout, "dice4_level"),
-            ],
+            stages,
             composite: pipeline(&comp, &composite_layout, "composite"),
             mega_layout,
             multi_layout,
