@@ -28,26 +28,26 @@
 //!
 //! | lookup | plane RMSE | far RMSE | bound (plane / far) |
 //! |---|---|---|---|
-//! | `texture(name, s, t)` (gaussian, mipmapped) | 0.172 | 0.098 | 0.21 / 0.13 |
-//! | the same, `"filter" "box"` | 0.168 | 0.083 | 0.21 / 0.13 |
-//! | the same, `"width" 0` (point lookups) | 0.206 | 0.196 | far > 1.6x the gaussian's and over its bound |
+//! | `texture(name, s, t)` (gaussian, mipmapped) | 0.112 | 0.104 | 0.21 / 0.13 |
+//! | the same, `"filter" "box"` | 0.108 | 0.084 | 0.21 / 0.13 |
+//! | the same, `"width" 0` (point lookups) | 0.144 | 0.175 | far > 1.6x the gaussian's and over its bound |
 //! | pixel-sized footprint, centred (`showtexpx`) | 0.107 | 0.077 | 0.13 / 0.10 |
 //!
-//! The far rows' mean error (the filter's bias) is 0.004 (bound 0.02).
+//! The far rows' mean error (the filter's bias) is -0.001 (bound 0.02).
 //! Link and inline shading give the same image (measured: identical;
 //! bound RMSE 1e-3). `texture(name, s, t)` is the four-corner lookup of
-//! the grid-neighbour footprint of rslc/ABI.md (`showtexpx` "pixels" 0
-//! "centred" 0; measured: identical; bound 1e-3 a pixel). A blur of one texture tile makes every
+//! the grid-neighbour footprint of rslc/ABI.md, centred on the point
+//! (`showtexpx` "pixels" 0 "centred" 1; measured: identical; bound 1e-3 a
+//! pixel). A blur of one texture tile makes every
 //! pixel the texture's mean, 0.5 (measured deviation 0.002, bound 0.01). A
 //! texture that is not found is one located warning naming it, and its
 //! lookups give black, or the `"fill"` value, in both modes.
 //!
-//! Why the implicit footprint's plane error is higher than the pixel-sized
-//! one's: it starts at the shading point and spans the micropolygon on its
-//! +u +v side (ABI.md), while the vertex colour is interpolated over the
-//! micropolygons around the vertex, so the texture lands half a
-//! micropolygon (up to half a pixel) off; centring that same footprint
-//! gives a plane RMSE of 0.112. And the grids are square (n x n points
+//! The implicit footprint is centred on the shading point because the
+//! vertex colour is interpolated over the micropolygons around the vertex:
+//! when it started at the point and spanned the +u +v micropolygon, the
+//! texture landed half a micropolygon off (plane RMSE 0.172, now 0.112).
+//! Why it is still above the pixel-sized footprint's: the grids are square (n x n points
 //! whatever the sub-patch's raster shape), so the wide, flat sub-patches
 //! of the far rows have micropolygons 0.02 to 0.8 pixels tall (under 0.2
 //! in the first rows) and the footprint covers only that much of a pixel
@@ -416,7 +416,7 @@ fn texture_pixel_footprint_and_the_implicit_one() {
     let implicit = render_plane(&dir.0, &showtex(""), Shading::Link);
     let corners = render_plane(
         &dir.0,
-        &showtexpx("\"pixels\" 0 \"centred\" 0"),
+        &showtexpx("\"pixels\" 0 \"centred\" 1"),
         Shading::Link,
     );
     let worst = implicit

@@ -3,7 +3,8 @@
  * neighbours in u and v (as the implicit footprint of texture(name, s, t)
  * takes them) are scaled to `pixels` pixels each in raster space (0: kept
  * as they are) and, with `centred` 1, centred at the shading point rather
- * than starting there. "pixels" 0 "centred" 0 is the implicit footprint. */
+ * than starting there. "pixels" 0 "centred" 1 is the implicit footprint
+ * (rslc/ABI.md: centred on the point). */
 surface
 showtexpx(string texturename = "";
           float freq = 1, pixels = 1, centred = 1;
