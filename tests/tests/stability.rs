@@ -193,6 +193,25 @@ fn scaled(scene: &Scene, s: f64) -> Scene {
             *intensity = (*intensity as f64 * s * s) as f32;
         }
     }
+    // The RSL light instances likewise: their points scale with the scene
+    // (a change of camera space by the scale) and a point light's
+    // intensity by s^2, so the falloff gives the same light.
+    let m = glam::DMat4::from_scale(glam::DVec3::splat(s));
+    out.shaders.move_camera(m, &[]);
+    for a in &mut out.attributes {
+        a.object_to_camera = reyes_pipeline::apply(m, a.object_to_camera);
+    }
+    let lib = &mut out.shaders;
+    for inst in &mut lib.instances {
+        let code = &lib.shaders[inst.code as usize];
+        if code.name != "pointlight" {
+            continue;
+        }
+        if let Some(p) = code.params.iter().find(|p| p.name == "intensity") {
+            let w = &mut inst.params[p.offset as usize];
+            *w = ((f32::from_bits(*w) as f64 * s * s) as f32).to_bits();
+        }
+    }
     out
 }
 
