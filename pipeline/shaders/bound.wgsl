@@ -122,7 +122,16 @@ fn bound_item(it: WorkItem) -> u32 {
     if frame.perspective != 0u && outside_side_planes(hull) {
         return BOUND_CULL;
     }
-    if frame.perspective != 0u && zmin < max(near, zmax * 1e-5) {
+    // The eye-plane case is the patch's own: the displacement box never
+    // shrinks under splitting, so it would split and drop patches that
+    // merely come within the bound of the near plane.
+    var pzmin = c[0].z;
+    var pzmax = c[0].z;
+    for (var i = 1u; i < 16u; i++) {
+        pzmin = min(pzmin, c[i].z);
+        pzmax = max(pzmax, c[i].z);
+    }
+    if frame.perspective != 0u && pzmin < max(near, pzmax * 1e-5) {
         // The patch reaches the eye plane: it cannot be projected. Split it
         // where its depth changes most, so that the pieces in front of the
         // near plane come apart from those behind, a bounded number of times.
@@ -145,7 +154,7 @@ fn bound_item(it: WorkItem) -> u32 {
     if db > 0.0 {
         // zmin > 0 here: the eye-plane case returned above
         let scale = max(abs(frame.screen_scale.x), abs(frame.screen_scale.y)) * frame.projection_scale;
-        m += db * scale / select(1.0, zmin, frame.perspective != 0u);
+        m += db * scale / select(1.0, max(zmin, near), frame.perspective != 0u);
     }
     if hi.x < -m || hi.y < -m || lo.x > res.x + m || lo.y > res.y + m {
         return BOUND_CULL;

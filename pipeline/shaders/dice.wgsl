@@ -70,13 +70,15 @@ fn dice_batch(lid: u32, q: u32, first: u32, count: u32) -> u32 {
     // Every invocation takes part: shaders exchange grid neighbours.
     let shaded = shade_grid_rsl(lid, live, rsl_context(lid, live, j * points, n, i, k, it, u, v, sp, normal), pi);
     iterations += shaded.iterations;
-    if mat.surface_instance != INSTANCE_NONE {
+    if mat.surface_instance != INSTANCE_NONE || mat.displacement_instance != INSTANCE_NONE {
         position = shaded.P;
         normal = shaded.N;
+    }
+    if mat.surface_instance != INSTANCE_NONE {
         ci = shaded.Ci;
         oi = shaded.Oi;
     } else if live {
-        let b = shade_point(mat, sp.p, normal);
+        let b = shade_point(mat, position, normal);
         ci = b.ci;
         oi = b.oi;
         iterations += mat.light_count;
@@ -96,11 +98,17 @@ fn dice_batch(lid: u32, q: u32, first: u32, count: u32) -> u32 {
                 captured[c] = CapturedPoint(vec4<f32>(position, u), vec4<f32>(normal, v), pi, 0u, 0u, 0u);
             }
         }
-        wg_point[lid] = vec4<f32>(project(position), 0.0);
+        // A non-finite point (a shader dividing by zero) marks its
+        // micropolygons dead (w = 1) rather than walking a NaN raster box.
+        let r = project(position);
+        let finite = all(abs(r) <= vec3<f32>(3.0e38));
+        wg_point[lid] = vec4<f32>(select(vec3<f32>(0.0), r, finite), select(1.0, 0.0, finite));
         // Ci is premultiplied by Oi; samples keep the colour and cover with
-        // probability alpha (see sample.wgsl).
-        let alpha = clamp((oi.r + oi.g + oi.b) / 3.0, 0.0, 1.0);
+        // probability alpha, the mean of Oi (see sample.wgsl).
+        let o = (oi.r + oi.g + oi.b) / 3.0;
+        let alpha = select(1.0, clamp(o, 0.0, 1.0), abs(o) <= 3.0e38);
         var colour = select(vec3<f32>(0.0), ci / alpha, alpha > 0.0);
+        colour = select(vec3<f32>(0.0), colour, abs(colour) <= vec3<f32>(3.0e38));
         if frame.aov == AOV_PATCH_KIND {
             // Bezier input blue, exact subdivision B-spline green, limit-point
             // approximation at extraordinary vertices red
@@ -109,11 +117,15 @@ fn dice_batch(lid: u32, q: u32, first: u32, count: u32) -> u32 {
         wg_colour[lid] = vec4<f32>(colour, alpha);
     }
     workgroupBarrier();
-    if live && i + 1u < n && k + 1u < n {
-        let p0 = wg_point[lid];
-        let p1 = wg_point[lid + 1u];
-        let p2 = wg_point[lid + n + 1u];
-        let p3 = wg_point[lid + n];
+    var alive = live && i + 1u < n && k + 1u < n;
+    if alive {
+        alive = wg_point[lid].w + wg_point[lid + 1u].w + wg_point[lid + n + 1u].w + wg_point[lid + n].w == 0.0;
+    }
+    if alive {
+        let p0 = vec4<f32>(wg_point[lid].xyz, 0.0);
+        let p1 = vec4<f32>(wg_point[lid + 1u].xyz, 0.0);
+        let p2 = vec4<f32>(wg_point[lid + n + 1u].xyz, 0.0);
+        let p3 = vec4<f32>(wg_point[lid + n].xyz, 0.0);
         var c0 = wg_colour[lid];
         var c1 = wg_colour[lid + 1u];
         var c2 = wg_colour[lid + n + 1u];
@@ -125,7 +137,7 @@ fn dice_batch(lid: u32, q: u32, first: u32, count: u32) -> u32 {
             c2 = c;
             c3 = c;
         }
-        let r = rasterize_quad(p0, p1, p2, p3, c0, c1, c2, c3);
+        let r = rasterize_quad(pi, p0, p1, p2, p3, c0, c1, c2, c3);
         iterations += r.iterations;
         count_stat(ST_MICROPOLYS, 1u);
         count_stat(ST_HIST + r.bucket, 1u);

@@ -19,6 +19,13 @@ const ACTION_DONE: u32 = 2u;
 // scenes), so the budget keeps a 2x margin below lavapipe's 65,535.
 const EDGE_BUDGET: u32 = 30000u;
 const MAX_STEP_EDGES: u32 = 1700u;
+// A slice's first guess of a step's cost: RSL dice steps cost far more than
+// built-in ones, and a slice learns their cost only after the first.
+#ifdef RSL
+const FIRST_STEP_EDGES: u32 = 7500u;
+#else
+const FIRST_STEP_EDGES: u32 = MAX_STEP_EDGES;
+#endif
 // Consecutive idle steps after which a workgroup ends its slice early.
 const IDLE_LIMIT: u32 = 256u;
 
@@ -28,6 +35,9 @@ var<workgroup> wg_first_unready: atomic<u32>;
 var<workgroup> wg_ready_count: u32;
 var<workgroup> wg_edges: atomic<u32>;
 var<workgroup> wg_edges_seen: u32;
+// the largest per-lane cost of the current step
+var<workgroup> wg_step_cost: atomic<u32>;
+var<workgroup> wg_step_cost_seen: u32;
 
 fn claim_batch_size(q: u32, available: u32) -> u32 {
     let per_workgroup = (available + frame.num_workgroups - 1u) / frame.num_workgroups;
@@ -73,7 +83,7 @@ fn megakernel(@builtin(local_invocation_index) lid: u32, @builtin(workgroup_id) 
     }
     workgroupBarrier();
     var edges = 0u;
-    var step_max = MAX_STEP_EDGES;
+    var step_max = FIRST_STEP_EDGES;
     var seen = 0u;
     var idle = 0u;
     var steps = 0u;
@@ -114,20 +124,24 @@ fn megakernel(@builtin(local_invocation_index) lid: u32, @builtin(workgroup_id) 
             let n = atomicLoad(&wg_first_unready);
             wg_ready_count = n;
             wg_pending[q] = vec2<u32>(wg_pending[q].x + n, wg_pending[q].y - n);
+            atomicStore(&wg_step_cost, 0u);
         }
         let n = workgroupUniformLoad(&wg_ready_count);
+        let before = edges;
         if q == Q_SPLIT {
             edges += split_batch(lid, start, n);
         } else {
             edges += dice_batch(lid, q, start, n);
         }
         atomicMax(&wg_edges, edges);
+        atomicMax(&wg_step_cost, edges - before);
         workgroupBarrier();
         if lid == 0u {
             wg_edges_seen = atomicLoad(&wg_edges);
+            wg_step_cost_seen = atomicLoad(&wg_step_cost);
         }
         let now = workgroupUniformLoad(&wg_edges_seen);
-        step_max = max(step_max, 2u * (now - min(seen, now)));
+        step_max = max(step_max, 2u * workgroupUniformLoad(&wg_step_cost_seen));
         seen = now;
         if now + step_max > EDGE_BUDGET {
             break;

@@ -43,8 +43,9 @@ fn write_sample(index: u32, depth: f32, colour: vec3<f32>) {
 // Colours are (rgb, alpha) with rgb not premultiplied: a sample is covered
 // with probability alpha (stochastic transparency: one layer per sample,
 // the pixel filter averages them), decided by a hash of the sample and the
-// depth so the choice is the same in every execution order.
-fn sample_triangle(index: u32, p: vec2<f32>, a: vec4<f32>, b: vec4<f32>, c: vec4<f32>, ca: vec4<f32>, cb: vec4<f32>, cc: vec4<f32>) -> bool {
+// surface's patch (`seed`), so the choice is the same in every execution
+// order and overlapping micropolygons of one surface (hole closing) agree.
+fn sample_triangle(index: u32, seed: u32, p: vec2<f32>, a: vec4<f32>, b: vec4<f32>, c: vec4<f32>, ca: vec4<f32>, cb: vec4<f32>, cc: vec4<f32>) -> bool {
     let area = edge(a.xy, b.xy, c.xy);
     if abs(area) < 1e-20 {
         return false;
@@ -61,7 +62,7 @@ fn sample_triangle(index: u32, p: vec2<f32>, a: vec4<f32>, b: vec4<f32>, c: vec4
     }
     let colour = w0 * ca + w1 * cb + w2 * cc;
     if colour.a < 1.0 {
-        let h = f32(pcg(index ^ pcg(bitcast<u32>(z))) >> 8u) * (1.0 / 16777216.0);
+        let h = f32(pcg(index ^ pcg(seed)) >> 8u) * (1.0 / 16777216.0);
         if h >= colour.a {
             return true;
         }
@@ -79,7 +80,7 @@ struct RasterResult {
 }
 
 // Corners in grid order (i, k), (i+1, k), (i+1, k+1), (i, k+1); xy raster, z depth.
-fn rasterize_quad(p0: vec4<f32>, p1: vec4<f32>, p2: vec4<f32>, p3: vec4<f32>, c0: vec4<f32>, c1: vec4<f32>, c2: vec4<f32>, c3: vec4<f32>) -> RasterResult {
+fn rasterize_quad(seed: u32, p0: vec4<f32>, p1: vec4<f32>, p2: vec4<f32>, p3: vec4<f32>, c0: vec4<f32>, c1: vec4<f32>, c2: vec4<f32>, c3: vec4<f32>) -> RasterResult {
     var result = RasterResult(0u, 0u, false);
     // Hole closing (thesis §6.1): enlarge the micropolygon about its centre.
     let centre = 0.25 * (p0.xy + p1.xy + p2.xy + p3.xy);
@@ -128,8 +129,8 @@ fn rasterize_quad(p0: vec4<f32>, p1: vec4<f32>, p2: vec4<f32>, p3: vec4<f32>, c0
         let gy = y0 + s / w;
         let p = sample_position(gx, gy);
         let index = gy * row + gx;
-        if !sample_triangle(index, p, a, b, c, c0, c1, c2) {
-            sample_triangle(index, p, a, c, d, c0, c2, c3);
+        if !sample_triangle(index, seed, p, a, b, c, c0, c1, c2) {
+            sample_triangle(index, seed, p, a, c, d, c0, c2, c3);
         }
     }
     return result;

@@ -124,8 +124,15 @@ pub fn generate(library: &ShaderLibrary, mode: LinkMode) -> String {
     let is_grid = |k: ShaderKind| k != ShaderKind::Light;
     match mode {
         LinkMode::Link => {
-            for code in &library.shaders {
-                out.push_str(&code.wgsl);
+            // Each code under its own name: two sources may define shaders
+            // of one name (a project's `defaultsurface.sl` beside the
+            // standard library's).
+            for (id, code) in library.shaders.iter().enumerate() {
+                let renamed = format!("{}_c{id}", code.entry);
+                for line in code.wgsl.lines() {
+                    out.push_str(&rename(line, &code.entry, &renamed));
+                    out.push('\n');
+                }
                 out.push('\n');
             }
             let cases = |light: bool| {
@@ -134,7 +141,7 @@ pub fn generate(library: &ShaderLibrary, mode: LinkMode) -> String {
                     if is_grid(code.kind) != light {
                         let _ = writeln!(
                             s,
-                            "        case {id}u: {{ {}(ctx, r.params); }}",
+                            "        case {id}u: {{ {}_c{id}(ctx, r.params); }}",
                             code.entry
                         );
                     }

@@ -200,7 +200,10 @@ impl Renderer {
     ) -> (usize, f64) {
         let key = (variant, rsl.map_or(0, |r| r.0), exec);
         if let Some(i) = self.pipelines.iter().position(|(k, _)| *k == key) {
-            return (i, 0.0);
+            // most recently used last: eviction takes the front
+            let entry = self.pipelines.remove(i);
+            self.pipelines.push(entry);
+            return (self.pipelines.len() - 1, 0.0);
         }
         if self.pipelines.len() >= MAX_PIPELINE_SETS {
             self.pipelines.remove(0);
