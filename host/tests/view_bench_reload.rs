@@ -3,72 +3,11 @@
 //! shader and the texture, in link mode; every row must be measured. (The
 //! figures themselves are for BENCHMARKS.md, from a release build.)
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use common::{display, png};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
-
-/// An Xvfb we started, killed on drop.
-struct Xvfb(Child);
-
-impl Drop for Xvfb {
-    fn drop(&mut self) {
-        let _ = self.0.kill();
-        let _ = self.0.wait();
-    }
-}
-
-/// A display to use: `DISPLAY`, else a fresh Xvfb. `Err` says why none.
-fn display() -> Result<(String, Option<Xvfb>), String> {
-    if let Ok(d) = std::env::var("DISPLAY") {
-        if !d.is_empty() {
-            return Ok((d, None));
-        }
-    }
-    let base = 40 + std::process::id() % 200;
-    for n in base..base + 20 {
-        if Path::new(&format!("/tmp/.X11-unix/X{n}")).exists()
-            || Path::new(&format!("/tmp/.X{n}-lock")).exists()
-        {
-            continue;
-        }
-        let child = Command::new("Xvfb")
-            .args([
-                &format!(":{n}"),
-                "-screen",
-                "0",
-                "1024x768x24",
-                "-nolisten",
-                "tcp",
-            ])
-            .stdin(Stdio::null())
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .map_err(|e| format!("cannot start Xvfb: {e}"))?;
-        let mut x = Xvfb(child);
-        let socket = PathBuf::from(format!("/tmp/.X11-unix/X{n}"));
-        let start = Instant::now();
-        while start.elapsed() < Duration::from_secs(10) {
-            if socket.exists() {
-                return Ok((format!(":{n}"), Some(x)));
-            }
-            if let Ok(Some(_)) = x.0.try_wait() {
-                break; // this display number was taken; try the next
-            }
-            std::thread::sleep(Duration::from_millis(50));
-        }
-    }
-    Err("Xvfb did not come up on any display number".into())
-}
-
-/// A 4x4 PNG of one colour.
-fn png(rgb: [u8; 3]) -> Vec<u8> {
-    let img = image::RgbImage::from_pixel(4, 4, image::Rgb(rgb));
-    let mut out = std::io::Cursor::new(Vec::new());
-    img.write_to(&mut out, image::ImageFormat::Png)
-        .expect("encode png");
-    out.into_inner()
-}
 
 #[test]
 fn bench_reload_measures_rib_shader_and_texture_edits() {

@@ -4,6 +4,9 @@
 //! changes; break it and the frame stays the last good one with a located
 //! error; fix it and it recovers.
 
+mod common;
+
+use common::{assert_close, centre, frame, temp_dir};
 use reyes::scene_builder::{self, Overrides};
 use reyes::view::reload::{Reload, SceneState, Watcher};
 use reyes::view::session::Session;
@@ -11,13 +14,6 @@ use reyes_pipeline::{Image, Light, Renderer};
 use std::path::{Path, PathBuf};
 use std::sync::mpsc;
 use std::time::Duration;
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("reyes-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir
-}
 
 /// A constant-coloured square filling the middle of a 32x24 frame; the
 /// colour line is line 8.
@@ -37,33 +33,6 @@ fn rib(color: &str) -> String {
     )
 }
 
-fn centre(image: &Image) -> [f32; 4] {
-    let (w, h) = (image.width as usize, image.height as usize);
-    let i = ((h / 2) * w + w / 2) * 4;
-    [
-        image.rgba[i],
-        image.rgba[i + 1],
-        image.rgba[i + 2],
-        image.rgba[i + 3],
-    ]
-}
-
-fn frame(session: &mut Session) -> Image {
-    session
-        .frame(true)
-        .expect("render")
-        .expect("a scene has built")
-        .1
-        .image
-}
-
-fn assert_close(got: [f32; 4], want: [f32; 4]) {
-    for (g, w) in got.iter().zip(want) {
-        assert!((g - w).abs() < 0.02, "{got:?} != {want:?}");
-    }
-}
-
-/// Writes `text` and waits for the watcher to report the file.
 fn edit(path: &Path, text: &str, events: &mpsc::Receiver<Vec<PathBuf>>) -> Vec<PathBuf> {
     while events.try_recv().is_ok() {}
     std::fs::write(path, text).expect("write rib");

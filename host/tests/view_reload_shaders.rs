@@ -11,21 +11,17 @@
 //! write it back and it recovers. And a texture: rewrite the PNG a shader
 //! reads with another colour and the next frame shows it.
 
+mod common;
+
+use common::{assert_close, centre, frame, png, temp_dir};
 use reyes::scene_builder::{self, Overrides};
 use reyes::shading::normalize_path;
 use reyes::view::reload::{Reload, SceneState, Watcher};
 use reyes::view::session::Session;
-use reyes_pipeline::{Image, Renderer, Shading};
+use reyes_pipeline::{Renderer, Shading};
 use std::path::{Path, PathBuf};
 use std::sync::mpsc;
 use std::time::Duration;
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("reyes-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir.canonicalize().expect("canonical temp dir")
-}
 
 /// A square filling the middle of a 32x24 frame, shaded by `surface`.
 fn rib(surface: &str) -> String {
@@ -44,32 +40,6 @@ fn rib(surface: &str) -> String {
 /// A constant-colour surface shader; its `Ci` line is line 3.
 fn flat(color: &str) -> String {
     format!("surface flat()\n{{\n  Ci = color({color});\n  Oi = 1;\n}}\n")
-}
-
-fn centre(image: &Image) -> [f32; 4] {
-    let (w, h) = (image.width as usize, image.height as usize);
-    let i = ((h / 2) * w + w / 2) * 4;
-    [
-        image.rgba[i],
-        image.rgba[i + 1],
-        image.rgba[i + 2],
-        image.rgba[i + 3],
-    ]
-}
-
-fn frame(session: &mut Session) -> Image {
-    session
-        .frame(true)
-        .expect("render")
-        .expect("a scene has built")
-        .1
-        .image
-}
-
-fn assert_close(got: [f32; 4], want: [f32; 4]) {
-    for (g, w) in got.iter().zip(want) {
-        assert!((g - w).abs() < 0.02, "{got:?} != {want:?}");
-    }
 }
 
 /// A watcher on the state's files; events come out of the receiver.
@@ -296,13 +266,6 @@ fn a_shader_found_later_on_the_searchpath_is_watched_where_it_could_shadow() {
 }
 
 /// A 4x4 PNG of one colour.
-fn png(rgb: [u8; 3]) -> Vec<u8> {
-    let img = image::RgbImage::from_pixel(4, 4, image::Rgb(rgb));
-    let mut out = std::io::Cursor::new(Vec::new());
-    img.write_to(&mut out, image::ImageFormat::Png)
-        .expect("encode png");
-    out.into_inner()
-}
 
 fn rewrite_a_texture(shading: Shading) {
     let dir = temp_dir(&format!("view-texture-{shading:?}"));

@@ -66,6 +66,7 @@ fn dice_batch(lid: u32, q: u32, first: u32, count: u32) -> u32 {
     var position = sp.p;
     var ci = vec3<f32>(0.0);
     var oi = mat.opacity.rgb;
+    var builtin = true;
 #ifdef RSL
     // Every invocation takes part: shaders exchange grid neighbours.
     let shaded = shade_grid_rsl(lid, live, rsl_context(lid, live, j * points, n, i, k, it, u, v, sp, normal), pi);
@@ -77,20 +78,15 @@ fn dice_batch(lid: u32, q: u32, first: u32, count: u32) -> u32 {
     if mat.surface_instance != INSTANCE_NONE {
         ci = shaded.Ci;
         oi = shaded.Oi;
-    } else if live {
+        builtin = false;
+    }
+#endif
+    if live && builtin {
         let b = shade_point(mat, position, normal);
         ci = b.ci;
         oi = b.oi;
         iterations += mat.light_count;
     }
-#else
-    if live {
-        let b = shade_point(mat, sp.p, normal);
-        ci = b.ci;
-        oi = b.oi;
-        iterations += mat.light_count;
-    }
-#endif
     if live {
         if frame.capture_capacity != 0u {
             let c = atomicAdd(&control.stats[ST_CAPTURED], 1u);

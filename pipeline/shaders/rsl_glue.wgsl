@@ -131,23 +131,6 @@ fn rsl_lookup(ctx: ptr<function, ShadingContext>, what: u32, k: u32, name: u32, 
 
 var<workgroup> wg_next_instance: atomic<u32>;
 var<workgroup> wg_instance: u32;
-var<workgroup> wg_round_cost: atomic<u32>;
-var<workgroup> wg_round_max: u32;
-
-// The largest x of the workgroup; every invocation calls this together.
-fn workgroup_max(lid: u32, x: u32) -> u32 {
-    if lid == 0u {
-        atomicStore(&wg_round_cost, 0u);
-    }
-    workgroupBarrier();
-    atomicMax(&wg_round_cost, x);
-    workgroupBarrier();
-    if lid == 0u {
-        wg_round_max = atomicLoad(&wg_round_cost);
-    }
-    return workgroupUniformLoad(&wg_round_max);
-}
-
 // The smallest instance id among the invocations that still want one; the
 // whole workgroup calls this together.
 fn next_instance(lid: u32, want: u32) -> u32 {
@@ -193,7 +176,7 @@ fn run_instances(lid: u32, ctx: ShadingContext, mine: u32) -> ShadingContext {
             result = c;
             want = INSTANCE_NONE;
         }
-        spent += workgroup_max(lid, c.iterations) + 1u;
+        spent += rsl_wg_max(&c, c.iterations) + 1u;
     }
     result.iterations = spent;
     return result;

@@ -120,7 +120,7 @@ pub fn mip_pyramid(tex: &Texture) -> Vec<MipLevel> {
     }];
     // At most 17 levels for MAX_SIZE; the bound keeps a bad size finite.
     for _ in 0..40 {
-        let last = levels.last().unwrap();
+        let last = &levels[levels.len() - 1];
         if last.width <= 1 && last.height <= 1 {
             break;
         }

@@ -7,7 +7,6 @@ use super::layout::*;
 use super::pipelines::{Pipelines, Stages};
 use super::upload::SceneData;
 use super::RenderError;
-use crate::settings::Exec;
 use bytemuck::{bytes_of, cast_slice};
 use wgpu::util::DeviceExt;
 
@@ -312,7 +311,6 @@ impl FrameRun<'_> {
 
     pub fn run_stages(
         &self,
-        exec: Exec,
         uniforms: &FrameUniforms,
         timer_base: &mut u32,
     ) -> Result<(RunResult, f64), RenderError> {
@@ -330,7 +328,6 @@ impl FrameRun<'_> {
                 vec![(10, &fb.levels), (11, &fb.indirect)],
             ),
         };
-        let _ = exec;
         let bind = ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("stages"),
             layout,

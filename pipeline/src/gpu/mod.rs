@@ -222,22 +222,21 @@ impl Renderer {
     /// rendering; returns the build time in ms (0 when already built).
     pub fn build_pipelines(&mut self, scene: &PreparedScene, settings: &RenderSettings) -> f64 {
         let (variant, chunk) = self.variant_for(scene, settings);
-        self.pipelines_index(variant, chunk.as_ref(), settings.exec)
-            .1
+        self.pipelines_index(variant, chunk, settings.exec).1
     }
 
-    fn variant_for(
+    fn variant_for<'s>(
         &self,
-        scene: &PreparedScene,
+        scene: &'s PreparedScene,
         settings: &RenderSettings,
-    ) -> (Variant, Option<(u64, String)>) {
+    ) -> (Variant, Option<&'s (u64, String)>) {
         let mut variant = self.ctx.variant;
         if settings.force_depth_fallback {
             variant.int64 = false;
         }
         let chunk = match settings.shading {
-            Shading::Link => scene.link_chunk.clone(),
-            Shading::Inline => scene.inline_chunk.clone(),
+            Shading::Link => scene.link_chunk.as_ref(),
+            Shading::Inline => scene.inline_chunk.as_ref(),
             Shading::Builtin => None,
         };
         variant.rsl = chunk.is_some();
@@ -253,7 +252,7 @@ impl Renderer {
         let mut uniforms = upload::frame_uniforms(&scene.camera, settings, n)?;
         (uniforms.named_spaces, uniforms.named_space_count) = scene.named_spaces;
         let (variant, chunk) = self.variant_for(scene, settings);
-        let (pi, pipeline_build_ms) = self.pipelines_index(variant, chunk.as_ref(), settings.exec);
+        let (pi, pipeline_build_ms) = self.pipelines_index(variant, chunk, settings.exec);
         let num_workgroups = settings
             .workgroups
             .unwrap_or(if self.ctx.is_cpu() { 8 } else { 1024 })
@@ -309,7 +308,7 @@ impl Renderer {
             let mut result = None;
             for &raster_pass in raster_passes {
                 uniforms.raster_pass = raster_pass;
-                let (r, ms) = run.run_stages(settings.exec, &uniforms, &mut passes)?;
+                let (r, ms) = run.run_stages(&uniforms, &mut passes)?;
                 stage_wall_ms += ms;
                 let overflowed = r.overflowed;
                 result = Some(r);
