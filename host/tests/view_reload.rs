@@ -33,6 +33,7 @@ fn rib(color: &str) -> String {
     )
 }
 
+/// Writes `text` and waits for the watcher to report the file.
 fn edit(path: &Path, text: &str, events: &mpsc::Receiver<Vec<PathBuf>>) -> Vec<PathBuf> {
     while events.try_recv().is_ok() {}
     std::fs::write(path, text).expect("write rib");

@@ -43,8 +43,6 @@ pub fn assert_close(got: [f32; 4], want: [f32; 4]) {
     }
 }
 
-/// Writes `text` and waits for the watcher to report the file.
-
 /// A 4x4 PNG of one colour.
 pub fn png(rgb: [u8; 3]) -> Vec<u8> {
     let img = image::RgbImage::from_pixel(4, 4, image::Rgb(rgb));
