@@ -265,8 +265,6 @@ fn a_shader_found_later_on_the_searchpath_is_watched_where_it_could_shadow() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// A 4x4 PNG of one colour.
-
 fn rewrite_a_texture(shading: Shading) {
     let dir = temp_dir(&format!("view-texture-{shading:?}"));
     let rib_path = dir.join("scene.rib");
