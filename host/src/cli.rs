@@ -88,6 +88,30 @@ pub struct RenderArgs {
     /// What the image shows: the shaded image or a debug view.
     #[arg(long, value_enum, default_value_t = AovArg::Shaded)]
     pub aov: AovArg,
+    /// Subdivision patch kinds: all (regular faces and the regular
+    /// children of every split as Bezier patches), init-all (regular faces
+    /// as Bezier, split children keep their parent's kind), only-border
+    /// (every face split and diced through the tables) — the thesis's
+    /// Table 7.3.
+    #[arg(long, value_enum, default_value_t = SubdivKindsArg::All)]
+    pub subdiv_kinds: SubdivKindsArg,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SubdivKindsArg {
+    All,
+    InitAll,
+    OnlyBorder,
+}
+
+impl SubdivKindsArg {
+    pub fn kinds(self) -> reyes_pipeline::SubdivKinds {
+        match self {
+            SubdivKindsArg::All => reyes_pipeline::SubdivKinds::All,
+            SubdivKindsArg::InitAll => reyes_pipeline::SubdivKinds::InitAll,
+            SubdivKindsArg::OnlyBorder => reyes_pipeline::SubdivKinds::OnlyBorder,
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -99,7 +123,8 @@ pub enum AovArg {
     /// Micropolygons by raster area: blue < 1/4 px, green 1 px, red >= 4 px.
     MpSize,
     /// Grids by the kind of patch they came from: Bezier input blue,
-    /// exact subdivision B-spline green, limit-point approximation red.
+    /// regular subdivision faces as Bezier green; table patches: regular
+    /// teal, extraordinary vertex red, boundary/crease/corner orange.
     PatchKind,
 }
 
@@ -241,6 +266,7 @@ impl RenderArgs {
         RenderSettings {
             shading: self.mode.shading(),
             aov: self.aov.aov(),
+            subdiv_kinds: self.subdiv_kinds.kinds(),
             exec: match self.exec {
                 ExecArg::Mega => Exec::Megakernel,
                 ExecArg::Multipass => Exec::Multipass,

@@ -8,12 +8,18 @@ const BOUND_DICE16: u32 = 3u;
 const BOUND_DICE8: u32 = 4u;
 const BOUND_DICE4: u32 = 5u;
 const BOUND_EYE_DROP: u32 = 6u;
+// table patches: split into the 4 children of a Catmull-Clark step
+const BOUND_SPLIT4: u32 = 7u;
 // Eye splits set this flag so the split is counted apart.
 const BOUND_EYE_SPLIT: u32 = 8u;
 
 // Split depth after which a patch is diced whatever its size (its
 // micropolygons are then clamped by the sampler and counted).
 const MAX_SPLIT_DEPTH: u32 = 40u;
+
+// WorkItem.info bit: the item lost its patch record to a full pool (the
+// frame is re-run); it is retired unseen.
+const ITEM_DEAD: u32 = 0x80000000u;
 
 const BOUND_FORMULA_BBOX: u32 = 0u;
 
@@ -99,13 +105,25 @@ fn widened_box(c: array<vec3<f32>, 16>, d: f32) -> array<vec3<f32>, 16> {
 }
 
 fn bound_item(it: WorkItem) -> u32 {
-    let c = sub_patch(it);
+    if (it.info & ITEM_DEAD) != 0u {
+        return BOUND_CULL;
+    }
+    let pa = patches[it.patch_index];
+    let table = is_table(pa.kind);
     // Attribute "displacementbound": cull and clip against where displaced
     // points may be, not where the patch is.
-    let db = materials[patches[it.patch_index].attributes].displacement_bound;
-    var hull = c;
-    if db > 0.0 {
-        hull = widened_box(c, db);
+    let db = materials[pa.attributes].displacement_bound;
+    var c: array<vec3<f32>, 16>;
+    var hull: array<vec3<f32>, 16>;
+    if table {
+        c = table_hull(pa, 0.0);
+        hull = table_hull(pa, db);
+    } else {
+        c = sub_patch(it);
+        hull = c;
+        if db > 0.0 {
+            hull = widened_box(c, db);
+        }
     }
     var zmin = hull[0].z;
     var zmax = hull[0].z;
@@ -139,6 +157,9 @@ fn bound_item(it: WorkItem) -> u32 {
         if eye >= frame.eye_splits || depth >= MAX_SPLIT_DEPTH {
             return BOUND_EYE_DROP;
         }
+        if table {
+            return BOUND_SPLIT4 | BOUND_EYE_SPLIT;
+        }
         return split_direction(depth_ranges(c)) | BOUND_EYE_SPLIT;
     }
     var r: array<vec3<f32>, 16>;
@@ -159,14 +180,29 @@ fn bound_item(it: WorkItem) -> u32 {
     if hi.x < -m || hi.y < -m || lo.x > res.x + m || lo.y > res.y + m {
         return BOUND_CULL;
     }
-    let mp = sqrt(max(materials[patches[it.patch_index].attributes].color.w, 1e-4));
-    let l = polygon_lengths(r, true);
+    let mp = sqrt(max(materials[pa.attributes].color.w, 1e-4));
+    var l: vec2<f32>;
+    if table {
+        l = table_lengths(pa);
+    } else {
+        l = polygon_lengths(r, true);
+    }
     var size: f32;
-    if frame.bound_formula == BOUND_FORMULA_BBOX {
+    if frame.bound_formula == BOUND_FORMULA_BBOX && !table {
         let e = hi - lo;
         size = max(e.x, e.y) / mp;
     } else {
         size = max(l.x, l.y) / mp;
+    }
+    if table {
+        // Table grids have at most 8x8 points.
+        if size > 7.0 && depth < MAX_SPLIT_DEPTH {
+            return BOUND_SPLIT4;
+        }
+        if size > 3.0 {
+            return BOUND_DICE8;
+        }
+        return BOUND_DICE4;
     }
     if size > 15.0 && depth < MAX_SPLIT_DEPTH {
         return split_direction(l);
@@ -181,16 +217,21 @@ fn bound_item(it: WorkItem) -> u32 {
 }
 
 // The two halves of a split item.
-fn split_children(it: WorkItem, decision: u32) -> array<WorkItem, 2> {
-    var a = it;
-    var b = it;
+// A split child's info: one level deeper, one more eye split if it was one.
+fn split_info(it: WorkItem, decision: u32) -> u32 {
     let eye = (decision & BOUND_EYE_SPLIT) != 0u;
     let depth = ((it.info >> 8u) & 0xffu) + 1u;
     var eyes = it.info & 0xffu;
     if eye {
         eyes += 1u;
     }
-    let info = (depth << 8u) | eyes;
+    return (depth << 8u) | eyes;
+}
+
+fn split_children(it: WorkItem, decision: u32) -> array<WorkItem, 2> {
+    var a = it;
+    var b = it;
+    let info = split_info(it, decision);
     a.info = info;
     b.info = info;
     if (decision & 7u) == BOUND_SPLIT_U {

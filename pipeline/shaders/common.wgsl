@@ -9,7 +9,8 @@ const Q_DICE4: u32 = 3u;
 const NUM_QUEUES: u32 = 4u;
 const WG_SIZE: u32 = 256u;
 
-// Failure bits in Control.failure.
+// Failure bits in Control.failure: a queue or a patch/point pool ran out of
+// capacity (the frame is re-run with larger ones).
 const FAIL_QUEUE_OVERFLOW: u32 = 1u;
 
 // Counters in Control.stats.
@@ -25,6 +26,9 @@ const ST_ITERATIONS: u32 = 13u;
 const ST_IDLE: u32 = 14u;
 const ST_CAPTURED: u32 = 15u;
 const ST_DISPLACEMENT_OVER_BOUND: u32 = 16u;
+const ST_TABLE_SPLITS: u32 = 17u;
+const ST_TABLE_TO_BEZIER: u32 = 18u;
+const ST_TABLE_GRIDS: u32 = 19u;
 const NUM_STATS: u32 = 20u;
 
 struct FrameUniforms {
@@ -61,6 +65,19 @@ struct FrameUniforms {
     // index) pairs, and their count
     named_spaces: u32,
     named_space_count: u32,
+    // the patch records: the scene's come first (`patch_base` of them),
+    // splits of table patches allocate the rest up to `patch_capacity`;
+    // the same for the ring points of table patches
+    patch_base: u32,
+    patch_capacity: u32,
+    point_base: u32,
+    point_capacity: u32,
+    // 1: a split's regular children become Bezier patches ("All"); 0: they
+    // keep their parent's kind ("Init All", "Only Border")
+    subdiv_convert: u32,
+    pad0: u32,
+    pad1: u32,
+    pad2: u32,
 }
 
 // Debug views (`--aov`): the shaded image, or false colours per grid.
@@ -73,10 +90,12 @@ const AOV_PATCH_KIND: u32 = 3u;
 struct CapturedPoint {
     // xyz: camera-space position, w: the patch's u
     position: vec4<f32>,
-    // xyz: unnormalized normal, w: the patch's v
+    // xyz: unnormalized normal, w: the patch's v (subdivision patches: u
+    // and v of their base face)
     normal: vec4<f32>,
     patch_index: u32,
-    pad0: u32,
+    // subdivision patches: the base face; else NO_SOURCE
+    source: u32,
     pad1: u32,
     pad2: u32,
 }
@@ -90,15 +109,40 @@ struct Patch {
     // st[1] = (u0 v1, u1 v1) of the patch's own (u, v)
     st: array<vec4<f32>, 2>,
     attributes: u32,
-    // PATCH_* below: where the patch came from (the patch-kind view)
+    // PATCH_* below: what the patch is (and the patch-kind view's colour)
     kind: u32,
+    // subdivision patches: the base face they come from; else NO_SOURCE
+    source: u32,
+    // table patches (subdiv.wgsl): quarter turns from the patch's own
+    // (s, t) to its uv box, the first point of its ring in subdiv_points,
+    // its configuration's header in subdiv_tables; `cp` is unused
+    rotation: u32,
+    ring: u32,
+    config: u32,
+    pad0: u32,
     pad1: u32,
-    pad2: u32,
 }
 
 const PATCH_BEZIER: u32 = 0u;
-const PATCH_SUBDIV_REGULAR: u32 = 1u;
-const PATCH_SUBDIV_LIMIT: u32 = 2u;
+// a regular subdivision face as its exact Bezier patch
+const PATCH_SUBDIV_BEZIER: u32 = 1u;
+// table patches: regular, extraordinary interior vertex, boundary/crease
+const PATCH_TABLE_REGULAR: u32 = 2u;
+const PATCH_TABLE_IRREGULAR: u32 = 3u;
+const PATCH_TABLE_BORDER: u32 = 4u;
+const NO_SOURCE: u32 = 0xffffffffu;
+
+fn is_table(kind: u32) -> bool {
+    return kind >= PATCH_TABLE_REGULAR;
+}
+
+// A surface's seed for stochastic choices: the same for every piece of one
+// subdivision base face whatever record its pieces got, so images do not
+// depend on execution order.
+fn patch_seed(pi: u32) -> u32 {
+    let source = patches[pi].source;
+    return select(pi, 0x80000000u | source, source != NO_SOURCE);
+}
 
 struct Material {
     // rgb: Cs, w: shading rate
@@ -162,12 +206,20 @@ struct Control {
     outstanding: atomic<u32>,
     failure: atomic<u32>,
     dropped: atomic<u32>,
+    patch_alloc: atomic<u32>,
+    point_alloc: atomic<u32>,
     pad0: u32,
+    pad1: u32,
+    pad2: u32,
     stats: array<atomic<u32>, 20>,
 }
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
-@group(0) @binding(1) var<storage, read> patches: array<Patch>;
+#ifdef COHERENT
+@group(0) @binding(1) @coherent var<storage, read_write> patches: array<Patch>;
+#else
+@group(0) @binding(1) var<storage, read_write> patches: array<Patch>;
+#endif
 @group(0) @binding(2) var<storage, read> materials: array<Material>;
 @group(0) @binding(3) var<storage, read> lights: array<Light>;
 @group(0) @binding(4) var<storage, read> light_indices: array<u32>;

@@ -58,8 +58,15 @@ fn dice_batch(lid: u32, q: u32, first: u32, count: u32) -> u32 {
         let fk = f32(k) / f32(n - 1u);
         u = mix(it.u0, it.u1, fi);
         v = mix(it.v0, it.v1, fk);
-        sp = evaluate_patch(it.patch_index, u, v);
-        normal = grid_normal(it.patch_index, u, v, sp);
+        if is_table(patches[it.patch_index].kind) {
+            let t = evaluate_table(it.patch_index, n, i, k);
+            sp = t.sp;
+            iterations += t.cost;
+            normal = cross(sp.dpdu, sp.dpdv);
+        } else {
+            sp = evaluate_patch(it.patch_index, u, v);
+            normal = grid_normal(it.patch_index, u, v, sp);
+        }
     }
     let pi = it.patch_index;
     let mat = materials[patches[pi].attributes];
@@ -91,7 +98,15 @@ fn dice_batch(lid: u32, q: u32, first: u32, count: u32) -> u32 {
         if frame.capture_capacity != 0u {
             let c = atomicAdd(&control.stats[ST_CAPTURED], 1u);
             if c < frame.capture_capacity {
-                captured[c] = CapturedPoint(vec4<f32>(position, u), vec4<f32>(normal, v), pi, 0u, 0u, 0u);
+                // subdivision patches report their base face's (u, v)
+                let pa = patches[pi];
+                var cu = u;
+                var cv = v;
+                if pa.source != NO_SOURCE {
+                    cu = mix(pa.uv.x, pa.uv.y, u);
+                    cv = mix(pa.uv.z, pa.uv.w, v);
+                }
+                captured[c] = CapturedPoint(vec4<f32>(position, cu), vec4<f32>(normal, cv), pi, pa.source, 0u, 0u);
             }
         }
         // A non-finite point (a shader dividing by zero) marks its
@@ -106,9 +121,10 @@ fn dice_batch(lid: u32, q: u32, first: u32, count: u32) -> u32 {
         var colour = select(vec3<f32>(0.0), ci / alpha, alpha > 0.0);
         colour = select(vec3<f32>(0.0), colour, abs(colour) <= vec3<f32>(3.0e38));
         if frame.aov == AOV_PATCH_KIND {
-            // Bezier input blue, exact subdivision B-spline green, limit-point
-            // approximation at extraordinary vertices red
-            colour = array<vec3<f32>, 3>(vec3<f32>(0.3, 0.5, 0.9), vec3<f32>(0.2, 0.8, 0.3), vec3<f32>(0.9, 0.25, 0.2))[min(patches[pi].kind, 2u)];
+            // Bezier input blue, regular subdivision faces as Bezier green,
+            // table patches: regular teal, extraordinary interior vertex
+            // red, boundary / crease / corner orange
+            colour = array<vec3<f32>, 5>(vec3<f32>(0.3, 0.5, 0.9), vec3<f32>(0.2, 0.8, 0.3), vec3<f32>(0.1, 0.7, 0.7), vec3<f32>(0.9, 0.2, 0.2), vec3<f32>(0.95, 0.6, 0.1))[min(patches[pi].kind, 4u)];
         }
         wg_colour[lid] = vec4<f32>(colour, alpha);
     }
@@ -133,13 +149,16 @@ fn dice_batch(lid: u32, q: u32, first: u32, count: u32) -> u32 {
             c2 = c;
             c3 = c;
         }
-        let r = rasterize_quad(pi, p0, p1, p2, p3, c0, c1, c2, c3);
+        let r = rasterize_quad(patch_seed(pi), p0, p1, p2, p3, c0, c1, c2, c3);
         iterations += r.iterations;
         count_stat(ST_MICROPOLYS, 1u);
         count_stat(ST_HIST + r.bucket, 1u);
         if r.clamped {
             count_stat(ST_CLAMPED, 1u);
         }
+    }
+    if live && (i | k) == 0u && is_table(patches[pi].kind) {
+        count_stat(ST_TABLE_GRIDS, 1u);
     }
     if lid == 0u {
         count_stat(ST_GRIDS + q - Q_DICE16, count);

@@ -232,7 +232,7 @@ fn rsl_context(lid: u32, live: bool, grid_base: u32, n: u32, i: u32, k: u32, it:
     let st = mix(mix(pa.st[0].xy, pa.st[0].zw, u), mix(pa.st[1].xy, pa.st[1].zw, u), v);
     c.s = st.x;
     c.t = st.y;
-    c.rng = pcg(it.patch_index ^ pcg(bitcast<u32>(c.u) ^ pcg(bitcast<u32>(c.v))));
+    c.rng = pcg(patch_seed(it.patch_index) ^ pcg(bitcast<u32>(c.u) ^ pcg(bitcast<u32>(c.v))));
     return c;
 }
 

@@ -1,6 +1,33 @@
 // Bound-and-split step over a batch of split-queue items: each invocation
-// bounds one item and emits its two halves (split) or itself (dice).
-// Returns the loop iterations spent, for the back-edge budget.
+// bounds one item and emits its two halves (a Bezier split), its four
+// children (a table patch's Catmull-Clark step, with records and rings
+// from the pools), or itself (dice). Returns the loop iterations spent,
+// for the back-edge budget.
+
+var<workgroup> wg_pool_count: array<atomic<u32>, 2>;
+var<workgroup> wg_pool_base: array<u32, 2>;
+
+// Called by every invocation together: reserves `records` patch records
+// and `points` ring points for this invocation (one atomicAdd per pool and
+// workgroup); returns the first of each, as absolute indices.
+fn pool_reserve(lid: u32, records: u32, points: u32) -> vec2<u32> {
+    var local = vec2<u32>(0u);
+    if records > 0u {
+        local.x = atomicAdd(&wg_pool_count[0], records);
+        local.y = atomicAdd(&wg_pool_count[1], points);
+    }
+    workgroupBarrier();
+    if lid == 0u {
+        let r = atomicExchange(&wg_pool_count[0], 0u);
+        let p = atomicExchange(&wg_pool_count[1], 0u);
+        if r > 0u {
+            wg_pool_base[0] = frame.patch_base + atomicAdd(&control.patch_alloc, r);
+            wg_pool_base[1] = frame.point_base + atomicAdd(&control.point_alloc, p);
+        }
+    }
+    workgroupBarrier();
+    return vec2<u32>(wg_pool_base[0], wg_pool_base[1]) + local;
+}
 
 fn split_batch(lid: u32, first: u32, count: u32) -> u32 {
     let live = lid < count;
@@ -19,6 +46,11 @@ fn split_batch(lid: u32, first: u32, count: u32) -> u32 {
             q_out = Q_SPLIT;
             n_out = 2u;
             count_stat(ST_SPLITS, 1u);
+        } else if kind == BOUND_SPLIT4 {
+            q_out = Q_SPLIT;
+            n_out = 4u;
+            count_stat(ST_SPLITS, 1u);
+            count_stat(ST_TABLE_SPLITS, 1u);
         } else if kind == BOUND_DICE16 {
             q_out = Q_DICE16;
             n_out = 1u;
@@ -34,8 +66,39 @@ fn split_batch(lid: u32, first: u32, count: u32) -> u32 {
             count_stat(ST_CULLED, 1u);
         }
     }
+    let convert = frame.subdiv_convert != 0u;
+    var points = 0u;
+    if n_out == 4u {
+        points = table_child_points(it.patch_index, convert);
+    }
+    let pool = pool_reserve(lid, select(0u, 4u, n_out == 4u), points);
     let first_out = emit_reserve(lid, q_out, n_out);
-    if n_out == 2u {
+    var cost = 56u;
+    if n_out == 4u {
+        let info = split_info(it, decision);
+        // A full pool drops the children (dead items keep the queue
+        // protocol) and asks for a re-run with larger pools.
+        let fits = pool.x + 4u <= frame.patch_capacity && pool.y + points <= frame.point_capacity;
+        var ring = pool.y;
+        for (var c = 0u; c < 4u; c++) {
+            var child = WorkItem(pool.x + c, info, 0.0, 1.0, 0.0, 1.0);
+            if fits {
+                cost += write_table_child(it.patch_index, c, pool.x + c, ring, convert);
+                let cfg = patches[it.patch_index].config;
+                if convert && subdiv_tables[cfg + CFG_BEZIER + c] != NO_TABLE {
+                    count_stat(ST_TABLE_TO_BEZIER, 1u);
+                } else {
+                    ring += subdiv_tables[subdiv_tables[cfg + CFG_CHILD + c] + CFG_N];
+                }
+            } else {
+                child = WorkItem(it.patch_index, ITEM_DEAD, 0.0, 1.0, 0.0, 1.0);
+            }
+            emit_store(q_out, first_out + c, child);
+        }
+        if !fits {
+            atomicOr(&control.failure, FAIL_QUEUE_OVERFLOW);
+        }
+    } else if n_out == 2u {
         let children = split_children(it, decision);
         emit_store(q_out, first_out, children[0]);
         emit_store(q_out, first_out + 1u, children[1]);
@@ -43,6 +106,10 @@ fn split_batch(lid: u32, first: u32, count: u32) -> u32 {
         emit_store(q_out, first_out, it);
     }
     emit_publish(lid, q_out, first_out, n_out, count);
-    // sub_patch, bound and split loops: 4 + 4 + 16 + 16 + 12 + 4
-    return 56u;
+    // sub_patch, bound and split loops: 4 + 4 + 16 + 16 + 12 + 4; a table
+    // patch's ring loops and child rows on top
+    if live && is_table(patches[it.patch_index].kind) {
+        cost += 2u * subdiv_tables[patches[it.patch_index].config + CFG_N];
+    }
+    return cost;
 }

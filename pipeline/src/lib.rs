@@ -1,7 +1,7 @@
 //! The GPU Reyes pipeline: bound → split → dice → shade → sample → composite.
 //!
-//! Input is a [`Scene`] already in camera space with every primitive a
-//! bicubic Bezier patch; output is an [`Image`] and [`RenderStats`]. This crate
+//! Input is a [`Scene`] already in camera space (bicubic Bezier patches and
+//! Catmull-Clark subdivision meshes); output is an [`Image`] and [`RenderStats`]. This crate
 //! knows nothing of RIB, RSL syntax or files (see ARCHITECTURE.md).
 
 pub mod cpu;
@@ -21,6 +21,7 @@ pub use texture::Texture;
 pub mod gpu;
 pub mod stats;
 pub mod subdiv_bezier;
+pub mod subdiv_gpu;
 
 pub use gpu::{Frame, GridPoint, PreparedScene, RenderError, Renderer};
 pub use stats::RenderStats;

@@ -25,6 +25,21 @@ pub enum BoundFormula {
     EdgeLength,
 }
 
+/// Which subdivision patch kinds a frame uses (the thesis's Table 7.3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum SubdivKinds {
+    /// Regular faces start as Bezier patches, and after every split the
+    /// children that are regular become Bezier patches too ("All").
+    #[default]
+    All,
+    /// Regular faces start as Bezier patches; a table patch's children stay
+    /// table patches ("Init All").
+    InitAll,
+    /// Every face is a table patch, split and diced by the tables only
+    /// ("Only Border").
+    OnlyBorder,
+}
+
 /// What the image shows: the shaded image or a debug view.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 #[repr(u32)]
@@ -37,8 +52,9 @@ pub enum Aov {
     /// 1 pixel, red from 4 pixels.
     MicropolygonSize = 2,
     /// Each grid by the kind of patch it came from (the thesis's Figure
-    /// 7.4): Bezier input blue, exact subdivision B-spline patches green,
-    /// limit-point approximations at extraordinary vertices red.
+    /// 7.4): Bezier input blue, regular subdivision faces as Bezier green;
+    /// table patches: regular teal, at an extraordinary interior vertex
+    /// red, at boundaries, creases and corners orange.
     PatchKind = 3,
 }
 
@@ -65,6 +81,8 @@ pub struct RenderSettings {
     pub aov: Aov,
     pub exec: Exec,
     pub bound: BoundFormula,
+    /// Subdivision patch kinds (All / Init All / Only Border).
+    pub subdiv_kinds: SubdivKinds,
     /// Micropolygon enlargement factor that closes cracks (thesis §6.1).
     pub hole_factor: f32,
     /// How often a patch crossing the eye plane may be split before it is
@@ -96,6 +114,7 @@ impl Default for RenderSettings {
             aov: Aov::Shaded,
             exec: Exec::Megakernel,
             bound: BoundFormula::EdgeLength,
+            subdiv_kinds: SubdivKinds::All,
             hole_factor: 0.1,
             eye_splits: 10,
             single_dice_size: false,

@@ -9,9 +9,19 @@ pub const HISTOGRAM_BUCKETS: [&str; 4] = ["0", "1", "2-3", "4+"];
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct RenderStats {
     pub input_patches: u64,
-    /// Of the input patches, those made from subdivision meshes: exact
-    /// B-spline patches and limit-point bilinear approximations.
+    /// Of the input patches, those made from subdivision meshes: regular
+    /// faces as exact Bezier patches, and table patches.
     pub subdivision_patches: [u64; 2],
+    /// Distinct subdivision ring configurations (tables) of the scene.
+    pub subdivision_configs: u64,
+    /// Table-patch Catmull-Clark splits, their children that became
+    /// Bezier patches, and grids diced from tables.
+    pub table_splits: u64,
+    pub table_to_bezier: u64,
+    pub table_grids: u64,
+    /// Patch records and ring points the splits allocated.
+    pub pool_records: u64,
+    pub pool_points: u64,
     /// Bound-stage visits (each input patch and each split child once).
     pub bounds: u64,
     pub splits: u64,
@@ -100,8 +110,13 @@ impl fmt::Display for RenderStats {
         writeln!(f, "input patches        {}", self.input_patches)?;
         writeln!(
             f,
-            "  from subdivision   {} exact, {} approximated",
-            self.subdivision_patches[0], self.subdivision_patches[1]
+            "  from subdivision   {} regular faces as Bezier, {} table patches ({} configurations)",
+            self.subdivision_patches[0], self.subdivision_patches[1], self.subdivision_configs
+        )?;
+        writeln!(
+            f,
+            "table patches        {} splits, {} children to Bezier, {} grids, pools {} records {} points",
+            self.table_splits, self.table_to_bezier, self.table_grids, self.pool_records, self.pool_points
         )?;
         writeln!(f, "bounds               {}", self.bounds)?;
         writeln!(f, "splits               {}", self.splits)?;

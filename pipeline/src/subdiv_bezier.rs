@@ -98,8 +98,9 @@ fn to_f32(p: DVec3) -> [f32; 3] {
     [p.x as f32, p.y as f32, p.z as f32]
 }
 
-/// `grid[j][i]` (i along u) of a uniform B-spline patch as Bezier points.
-fn bezier_from_bspline(grid: &[[DVec3; 4]; 4], attributes: u32) -> BezierPatch {
+/// The 16 Bezier control points (u fastest) of the uniform B-spline patch
+/// `grid[j][i]` (i along u): the exact conversion `M G Mᵀ`.
+pub fn bezier_points(grid: &[[DVec3; 4]; 4]) -> [DVec3; 16] {
     let m = &BSPLINE_TO_BEZIER;
     let mut rows = [[DVec3::ZERO; 4]; 4];
     for j in 0..4 {
@@ -107,15 +108,16 @@ fn bezier_from_bspline(grid: &[[DVec3; 4]; 4], attributes: u32) -> BezierPatch {
             rows[j][a] = (0..4).map(|i| m[a][i] * grid[j][i]).sum();
         }
     }
-    let mut points = [[0.0f32; 3]; 16];
-    for b in 0..4 {
-        for a in 0..4 {
-            let p: DVec3 = (0..4).map(|j| m[b][j] * rows[j][a]).sum();
-            points[b * 4 + a] = to_f32(p);
-        }
-    }
+    std::array::from_fn(|k| {
+        let (a, b) = (k % 4, k / 4);
+        (0..4).map(|j| m[b][j] * rows[j][a]).sum()
+    })
+}
+
+/// `grid[j][i]` (i along u) of a uniform B-spline patch as a Bezier patch.
+fn bezier_from_bspline(grid: &[[DVec3; 4]; 4], attributes: u32) -> BezierPatch {
     BezierPatch {
-        points,
+        points: bezier_points(grid).map(to_f32),
         attributes,
         uv: [0.0, 1.0, 0.0, 1.0],
         st: None,

@@ -1,6 +1,5 @@
-//! Every `../shared/scenes/subdiv/*.rib` renders on the GPU (its meshes
-//! converted to Bezier patches by CPU feature-adaptive refinement, see
-//! `pipeline/src/subdiv_bezier.rs`) and its silhouette matches the f64
+//! Every `../shared/scenes/subdiv/*.rib` renders on the GPU (the patch
+//! kinds of `pipeline/src/subdiv_gpu/`) and its silhouette matches the f64
 //! limit-surface reference: IoU >= 0.98. Also counts crack pixels: pixels
 //! well inside the reference silhouette (all 8 neighbours covered too) that
 //! the GPU image leaves uncovered.
@@ -40,7 +39,7 @@ fn every_subdiv_scene_renders_and_matches_the_reference() {
         }
         let s = &frame.stats;
         println!(
-            "{name}: IoU {overlap:.5}, {cracks} crack pixels, patches {} exact + {} approximated, {} micropolygons",
+            "{name}: IoU {overlap:.5}, {cracks} crack pixels, {} regular faces as Bezier + {} table patches, {} micropolygons",
             s.subdivision_patches[0], s.subdivision_patches[1], s.micropolygons
         );
         assert!(
@@ -58,26 +57,42 @@ fn every_subdiv_scene_renders_and_matches_the_reference() {
 }
 
 #[test]
-fn patch_kind_view_shows_exact_and_approximated_subdivision_patches() {
+fn patch_kind_view_shows_the_gpu_patch_kinds() {
     let shared = reyes_tests::shared_or_skip!("patch-kind view of the pawn");
     let scene = load_scene(
         &shared.join("scenes/subdiv/pawn.rib"),
         &overrides(None, None),
     );
-    let settings = RenderSettings {
-        aov: reyes_pipeline::Aov::PatchKind,
-        ..Default::default()
+    // Bezier green; table patches at extraordinary vertices red or at
+    // creases and boundaries orange (both counted as "red": the pawn has
+    // both), regular table patches teal (Only Border)
+    let count = |kinds| {
+        let settings = RenderSettings {
+            aov: reyes_pipeline::Aov::PatchKind,
+            subdiv_kinds: kinds,
+            ..Default::default()
+        };
+        let frame = render("pawn patch kinds", &scene, &settings);
+        let (mut green, mut red, mut teal) = (0, 0, 0);
+        for p in frame.image.rgba.chunks(4).filter(|p| p[3] > 0.99) {
+            // thin strips blend with their neighbours under the filter:
+            // classify by the dominant channel
+            green += (p[1] > p[0] && p[1] > p[2] + 0.2) as u32;
+            red += (p[0] > p[1] + 0.2 && p[0] > p[2]) as u32;
+            teal += (p[2] > p[0] + 0.3 && p[1] > p[0] + 0.3) as u32;
+        }
+        (green, red, teal)
     };
-    let frame = render("pawn patch kinds", &scene, &settings);
-    let (mut green, mut red, mut blue) = (0, 0, 0);
-    for p in frame.image.rgba.chunks(4).filter(|p| p[3] > 0.99) {
-        // thin approximated strips blend with their neighbours under the
-        // filter: classify by the dominant channel
-        green += (p[1] > p[0] && p[1] > p[2]) as u32;
-        red += (p[0] > p[1] && p[0] > p[2]) as u32;
-        blue += (p[2] > p[0] && p[2] > p[1]) as u32;
-    }
-    println!("pawn patch kinds: {green} exact, {red} approximated, {blue} Bezier pixels");
-    assert!(green > 10 * red && red > 0, "{green} green, {red} red");
-    assert_eq!(blue, 0);
+    let (green, red, teal) = count(reyes_pipeline::SubdivKinds::All);
+    println!("pawn, All: {green} Bezier, {red} extraordinary, {teal} regular table pixels");
+    // the pawn's extraordinary faces are small: many are diced unsplit
+    assert!(green > 2 * red && red > 0, "{green} green, {red} red");
+    assert_eq!(teal, 0);
+    let (green, red, teal) = count(reyes_pipeline::SubdivKinds::OnlyBorder);
+    println!("pawn, Only Border: {green} Bezier, {red} extraordinary, {teal} regular table pixels");
+    // (green here: filtered blends of teal and orange at grid edges)
+    assert!(
+        teal > 2 * red && red > 0 && green * 10 < teal,
+        "{green} green, {red} red, {teal} teal"
+    );
 }

@@ -24,6 +24,15 @@ pub struct SceneBuffers {
     pub light_indices: wgpu::Buffer,
     pub initial_items: Option<wgpu::Buffer>,
     pub num_patches: u32,
+    /// The Only Border start (every subdivision face a table patch).
+    pub initial_items_border: Option<wgpu::Buffer>,
+    pub num_patches_border: u32,
+    /// Scene patch records and base ring points (copied to the front of
+    /// the frame's pools), and the subdivision tables.
+    pub num_records: u32,
+    pub num_points: u32,
+    pub subdiv_points: wgpu::Buffer,
+    pub subdiv_tables: wgpu::Buffer,
     /// RSL shading: parameter words, instances, textures, space matrices.
     pub rsl_params: wgpu::Buffer,
     pub shader_instances: wgpu::Buffer,
@@ -50,6 +59,17 @@ impl SceneBuffers {
             initial_items: (!data.initial_items.is_empty())
                 .then(|| storage("initial items", cast_slice(&data.initial_items))),
             num_patches: data.initial_items.len() as u32,
+            initial_items_border: (!data.initial_items_border.is_empty()).then(|| {
+                storage(
+                    "initial items (only border)",
+                    cast_slice(&data.initial_items_border),
+                )
+            }),
+            num_patches_border: data.initial_items_border.len() as u32,
+            num_records: data.patches.len() as u32,
+            num_points: data.subdiv_points.len() as u32,
+            subdiv_points: storage("subdivision points", cast_slice(&data.subdiv_points)),
+            subdiv_tables: storage("subdivision tables", cast_slice(&data.subdiv_tables)),
             rsl_params: storage("rsl params", cast_slice(&data.shading.params)),
             shader_instances: storage("shader instances", cast_slice(&data.shading.instances)),
             texture_table: storage("texture table", cast_slice(&data.textures.table)),
@@ -62,6 +82,12 @@ impl SceneBuffers {
 /// Buffers whose size depends on the queue capacity and the image.
 pub struct FrameBuffers {
     pub capacity: u32,
+    /// Patch records and ring points the pools hold beyond the scene's.
+    pub pool_capacity: [u32; 2],
+    /// The scene records and points the pools were made for.
+    pub pool_base: [u32; 2],
+    patch_pool: wgpu::Buffer,
+    point_pool: wgpu::Buffer,
     pub resolution: [u32; 2],
     pub pixel_samples: [u32; 2],
     pub int64: bool,
@@ -108,9 +134,12 @@ fn check_size(ctx: &GpuContext, what: &str, bytes: u64) -> Result<u64, RenderErr
 }
 
 impl FrameBuffers {
+    #[allow(clippy::too_many_arguments)]
     pub fn new(
         ctx: &GpuContext,
         capacity: u32,
+        pool_base: [u32; 2],
+        pool_capacity: [u32; 2],
         resolution: [u32; 2],
         pixel_samples: [u32; 2],
         num_workgroups: u32,
@@ -126,6 +155,15 @@ impl FrameBuffers {
                 slots * std::mem::size_of::<WorkItem>() as u64,
             ),
             ("the queue flags", slots * 4),
+            (
+                "the patch pool",
+                (pool_base[0] as u64 + pool_capacity[0] as u64)
+                    * std::mem::size_of::<GpuPatch>() as u64,
+            ),
+            (
+                "the point pool",
+                (pool_base[1] as u64 + pool_capacity[1] as u64) * 16,
+            ),
             ("the sample buffer", num_samples * if int64 { 8 } else { 4 }),
             ("the image", pixels * 16),
             (
@@ -161,6 +199,19 @@ impl FrameBuffers {
         });
         Ok(FrameBuffers {
             capacity,
+            pool_capacity,
+            pool_base,
+            patch_pool: buffer(
+                "patch pool",
+                (pool_base[0] as u64 + pool_capacity[0] as u64)
+                    * std::mem::size_of::<GpuPatch>() as u64,
+                rw,
+            ),
+            point_pool: buffer(
+                "point pool",
+                (pool_base[1] as u64 + pool_capacity[1] as u64) * 16,
+                rw,
+            ),
             resolution,
             pixel_samples,
             int64,
@@ -220,7 +271,7 @@ impl FrameBuffers {
     ) -> Vec<wgpu::BindGroupEntry<'a>> {
         let mut list: Vec<(u32, &wgpu::Buffer)> = vec![
             (0, &self.uniforms),
-            (1, &scene.patches),
+            (1, &self.patch_pool),
             (2, &scene.materials),
             (3, &scene.lights),
             (4, &scene.light_indices),
@@ -229,6 +280,8 @@ impl FrameBuffers {
             (7, &self.control),
             (8, &self.samples),
             (13, &self.captured),
+            (19, &scene.subdiv_tables),
+            (20, &self.point_pool),
         ];
         if let Some(c) = &self.sample_colour {
             list.push((9, c));
@@ -309,9 +362,11 @@ impl FrameRun<'_> {
         self.ctx.queue.submit([enc.finish()]);
     }
 
+    /// `border`: start from the Only Border items.
     pub fn run_stages(
         &self,
         uniforms: &FrameUniforms,
+        border: bool,
         timer_base: &mut u32,
     ) -> Result<(RunResult, f64), RenderError> {
         let ctx = self.ctx;
@@ -343,14 +398,34 @@ impl FrameRun<'_> {
             next: *timer_base,
         };
 
-        // Frame start: empty queues, the input patches in the split queue.
+        // Frame start: empty queues, the input patches in the split queue,
+        // the scene's records and ring points at the front of the pools.
         let mut enc = ctx.device.create_command_encoder(&Default::default());
         enc.clear_buffer(&fb.ready, 0, None);
         enc.clear_buffer(&fb.control, 0, None);
         enc.clear_buffer(&fb.wg_state, 0, None);
-        if let Some(items) = &self.scene.initial_items {
-            let n = (self.scene.num_patches.min(fb.capacity) as u64)
-                * std::mem::size_of::<WorkItem>() as u64;
+        let scene = self.scene;
+        enc.copy_buffer_to_buffer(
+            &scene.patches,
+            0,
+            &fb.patch_pool,
+            0,
+            scene.num_records as u64 * std::mem::size_of::<GpuPatch>() as u64,
+        );
+        enc.copy_buffer_to_buffer(
+            &scene.subdiv_points,
+            0,
+            &fb.point_pool,
+            0,
+            scene.num_points as u64 * 16,
+        );
+        let (initial, count) = if border {
+            (&scene.initial_items_border, scene.num_patches_border)
+        } else {
+            (&scene.initial_items, scene.num_patches)
+        };
+        if let Some(items) = initial {
+            let n = (count.min(fb.capacity) as u64) * std::mem::size_of::<WorkItem>() as u64;
             enc.copy_buffer_to_buffer(items, 0, &fb.items, 0, n);
         }
         {

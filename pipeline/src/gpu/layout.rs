@@ -28,6 +28,12 @@ pub struct FrameUniforms {
     pub aov: u32,
     pub named_spaces: u32,
     pub named_space_count: u32,
+    pub patch_base: u32,
+    pub patch_capacity: u32,
+    pub point_base: u32,
+    pub point_capacity: u32,
+    pub subdiv_convert: u32,
+    pub pad: [u32; 3],
 }
 
 #[repr(C)]
@@ -36,7 +42,9 @@ pub struct CapturedPoint {
     pub position: [f32; 4],
     pub normal: [f32; 4],
     pub patch_index: u32,
-    pub pad: [u32; 3],
+    /// Subdivision patches: the base face (`Patch.source`); else `u32::MAX`.
+    pub source: u32,
+    pub pad: [u32; 2],
 }
 
 #[repr(C)]
@@ -47,13 +55,27 @@ pub struct GpuPatch {
     pub st: [[f32; 4]; 2],
     pub attributes: u32,
     pub kind: u32,
+    /// Subdivision patches: the base (level-1) face they come from; else
+    /// [`NO_SOURCE`].
+    pub source: u32,
+    /// Table patches: quarter turns from the patch's own (s, t) to its
+    /// (u, v) box, its ring's first point and its configuration.
+    pub rotation: u32,
+    pub ring: u32,
+    pub config: u32,
     pub pad: [u32; 2],
 }
 
 /// `Patch.kind` ids (common.wgsl's `PATCH_*`).
 pub const PATCH_BEZIER: u32 = 0;
-pub const PATCH_SUBDIV_REGULAR: u32 = 1;
-pub const PATCH_SUBDIV_LIMIT: u32 = 2;
+/// A regular subdivision face as its exact Bezier patch.
+pub const PATCH_SUBDIV_BEZIER: u32 = 1;
+/// Table patches (split and diced through `subdiv.wgsl`'s tables).
+pub const PATCH_TABLE_REGULAR: u32 = 2;
+pub const PATCH_TABLE_IRREGULAR: u32 = 3;
+pub const PATCH_TABLE_BORDER: u32 = 4;
+/// `Patch.source` of a patch not made from a subdivision mesh.
+pub const NO_SOURCE: u32 = u32::MAX;
 
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
@@ -129,7 +151,11 @@ pub struct Control {
     pub outstanding: u32,
     pub failure: u32,
     pub dropped: u32,
-    pub pad0: u32,
+    /// Patch records and ring points the frame's splits allocated (they
+    /// count on past the pools' capacity, which tells the re-run its size).
+    pub patch_alloc: u32,
+    pub point_alloc: u32,
+    pub pad: [u32; 3],
     pub stats: [u32; NUM_STATS],
 }
 
@@ -150,6 +176,9 @@ pub mod stat {
     pub const IDLE: usize = 14;
     pub const CAPTURED: usize = 15;
     pub const DISPLACEMENT_OVER_BOUND: usize = 16;
+    pub const TABLE_SPLITS: usize = 17;
+    pub const TABLE_TO_BEZIER: usize = 18;
+    pub const TABLE_GRIDS: usize = 19;
 }
 
 /// `Material.surface` ids (common.wgsl's `SURFACE_*`).
@@ -230,14 +259,24 @@ mod tests {
                 aov,
                 named_spaces,
                 named_space_count,
+                patch_base,
+                patch_capacity,
+                point_base,
+                point_capacity,
+                subdiv_convert,
             ]
         );
-        check!(m, GpuPatch, "Patch", [cp, uv, st, attributes, kind]);
+        check!(
+            m,
+            GpuPatch,
+            "Patch",
+            [cp, uv, st, attributes, kind, source, rotation, ring, config]
+        );
         check!(
             m,
             CapturedPoint,
             "CapturedPoint",
-            [position, normal, patch_index]
+            [position, normal, patch_index, source]
         );
         check!(
             m,
@@ -268,7 +307,16 @@ mod tests {
             m,
             Control,
             "Control",
-            [reserve, claim, outstanding, failure, dropped, stats]
+            [
+                reserve,
+                claim,
+                outstanding,
+                failure,
+                dropped,
+                patch_alloc,
+                point_alloc,
+                stats
+            ]
         );
     }
 }

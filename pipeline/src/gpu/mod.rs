@@ -11,7 +11,7 @@ pub mod upload_shading;
 pub mod validate;
 
 use crate::scene::{Camera, Scene};
-use crate::{Exec, Image, RenderSettings, RenderStats, Shading};
+use crate::{Exec, Image, RenderSettings, RenderStats, Shading, SubdivKinds};
 use context::GpuContext;
 use frame::{FrameBuffers, FrameRun, SceneBuffers};
 use layout::{stat, Control};
@@ -31,8 +31,13 @@ pub struct Frame {
 /// A diced grid point, as the dice stage computed it (for accuracy tests).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GridPoint {
-    /// Index into `Scene::patches`.
+    /// Index into `Scene::patches` (for subdivision surfaces, the patch
+    /// record on the GPU).
     pub patch: u32,
+    /// Subdivision surfaces: (index into `Scene::subdivision_meshes`, face
+    /// of the once-refined mesh), `u` and `v` on that face
+    /// (`cpu::subdiv::Surface::eval`'s parameters).
+    pub subdiv_face: Option<[u32; 2]>,
     /// The point's parameters on that patch.
     pub u: f32,
     pub v: f32,
@@ -68,6 +73,8 @@ pub struct PreparedScene {
     buffers: SceneBuffers,
     camera: Camera,
     subdivision_patches: [u64; 2],
+    subdiv_configs: u64,
+    subdiv_faces: Vec<[u32; 2]>,
     named_spaces: (u32, u32),
     /// The RSL chunk per build mode, with its pipeline cache key; `None`
     /// when the scene has no RSL shaders.
@@ -96,6 +103,8 @@ pub struct Renderer {
     frame: Option<FrameBuffers>,
     /// Queue capacity that the last frames needed, reused as the next start.
     capacity_hint: u32,
+    /// Patch records and ring points the last frames' splits needed.
+    pool_hint: [u32; 2],
 }
 
 impl Renderer {
@@ -121,6 +130,7 @@ impl Renderer {
             pipelines: Vec::new(),
             frame: None,
             capacity_hint: 0,
+            pool_hint: [0; 2],
         })
     }
 
@@ -175,6 +185,8 @@ impl Renderer {
             buffers: SceneBuffers::new(&self.ctx, &data),
             camera: scene.camera.clone(),
             subdivision_patches: data.subdivision_patches,
+            subdiv_configs: data.subdiv_configs as u64,
+            subdiv_faces: data.subdiv_faces,
             named_spaces: data.shading.named_spaces,
             link_chunk: chunk(link::LinkMode::Link),
             inline_chunk: chunk(link::LinkMode::Inline),
@@ -248,7 +260,12 @@ impl Renderer {
         scene: &PreparedScene,
         settings: &RenderSettings,
     ) -> Result<Frame, RenderError> {
-        let n = scene.buffers.num_patches;
+        let border = settings.subdiv_kinds == SubdivKinds::OnlyBorder;
+        let n = if border {
+            scene.buffers.num_patches_border
+        } else {
+            scene.buffers.num_patches
+        };
         let mut uniforms = upload::frame_uniforms(&scene.camera, settings, n)?;
         (uniforms.named_spaces, uniforms.named_space_count) = scene.named_spaces;
         let (variant, chunk) = self.variant_for(scene, settings);
@@ -266,10 +283,26 @@ impl Renderer {
             })
             .max(2 * n)
             .max(64);
+        // Table splits allocate records and points; a frame starts with
+        // room for what the last ones needed.
+        let pool_base = [scene.buffers.num_records, scene.buffers.num_points];
+        let has_tables = scene.subdivision_patches.iter().any(|&c| c > 0) || border;
+        let mut pools = if has_tables {
+            [
+                self.pool_hint[0]
+                    .max(4 * scene.subdiv_faces.len() as u32)
+                    .max(1 << 12),
+                self.pool_hint[1].max(4 * pool_base[1]).max(1 << 14),
+            ]
+        } else {
+            [16, 16]
+        };
         let mut reruns = 0;
         loop {
             let fits = self.frame.as_ref().is_some_and(|f| {
                 f.capacity == capacity
+                    && f.pool_capacity == pools
+                    && f.pool_base == pool_base
                     && f.resolution == scene.camera.resolution
                     && f.pixel_samples == scene.camera.pixel_samples
                     && f.num_workgroups == num_workgroups
@@ -281,6 +314,8 @@ impl Renderer {
                 self.frame = Some(FrameBuffers::new(
                     &self.ctx,
                     capacity,
+                    pool_base,
+                    pools,
                     scene.camera.resolution,
                     scene.camera.pixel_samples,
                     num_workgroups,
@@ -301,6 +336,11 @@ impl Renderer {
             uniforms.queue_capacity = capacity;
             uniforms.num_workgroups = num_workgroups;
             uniforms.capture_capacity = settings.capture_grid_points;
+            uniforms.patch_base = pool_base[0];
+            uniforms.patch_capacity = pool_base[0] + pools[0];
+            uniforms.point_base = pool_base[1];
+            uniforms.point_capacity = pool_base[1] + pools[1];
+            uniforms.subdiv_convert = (settings.subdiv_kinds == SubdivKinds::All) as u32;
             run.clear_samples();
             let raster_passes: &[u32] = if variant.int64 { &[0] } else { &[1, 2] };
             let mut passes = 0;
@@ -308,7 +348,7 @@ impl Renderer {
             let mut result = None;
             for &raster_pass in raster_passes {
                 uniforms.raster_pass = raster_pass;
-                let (r, ms) = run.run_stages(&uniforms, &mut passes)?;
+                let (r, ms) = run.run_stages(&uniforms, border, &mut passes)?;
                 stage_wall_ms += ms;
                 let overflowed = r.overflowed;
                 result = Some(r);
@@ -324,9 +364,21 @@ impl Renderer {
                         "work queues still overflow at {capacity} items each after {MAX_RERUNS} re-runs"
                     )));
                 }
-                let needed = result.control.reserve.iter().copied().max().unwrap_or(0);
-                capacity = (capacity.saturating_mul(2))
-                    .max(needed.saturating_add(needed / 4).next_power_of_two());
+                let grow = |have: u32, needed: u32| {
+                    have.saturating_mul(2)
+                        .max(needed.saturating_add(needed / 4).next_power_of_two())
+                };
+                let c = &result.control;
+                let needed = c.reserve.iter().copied().max().unwrap_or(0);
+                if needed > capacity {
+                    capacity = grow(capacity, needed);
+                }
+                if c.patch_alloc > pools[0] {
+                    pools[0] = grow(pools[0], c.patch_alloc);
+                }
+                if c.point_alloc > pools[1] {
+                    pools[1] = grow(pools[1], c.point_alloc);
+                }
                 continue;
             }
             let (rgba, composite_wall_ms) = run.composite(&mut passes, settings.read_back_image)?;
@@ -336,6 +388,7 @@ impl Renderer {
                 .into_iter()
                 .map(|c| GridPoint {
                     patch: c.patch_index,
+                    subdiv_face: scene.subdiv_faces.get(c.source as usize).copied(),
                     u: c.position[3],
                     v: c.normal[3],
                     position: [c.position[0], c.position[1], c.position[2]],
@@ -343,10 +396,16 @@ impl Renderer {
                 })
                 .collect();
             self.capacity_hint = self.capacity_hint.max(capacity);
+            if has_tables {
+                self.pool_hint = pools;
+            }
             let [w, h] = scene.camera.resolution;
             let mut stats = stats_from(&result.control, n, capacity);
             stats.slices = result.slices;
             stats.subdivision_patches = scene.subdivision_patches;
+            stats.subdivision_configs = scene.subdiv_configs;
+            stats.pool_records = result.control.patch_alloc as u64;
+            stats.pool_points = result.control.point_alloc as u64;
             stats.overflow_reruns = reruns;
             stats.stage_wall_ms = stage_wall_ms;
             stats.composite_wall_ms = composite_wall_ms;
@@ -413,6 +472,9 @@ fn stats_from(c: &Control, input: u32, capacity: u32) -> RenderStats {
         queue_capacity: [capacity as u64; 4],
         steps: s(stat::ITERATIONS),
         displacement_over_bound: s(stat::DISPLACEMENT_OVER_BOUND),
+        table_splits: s(stat::TABLE_SPLITS),
+        table_to_bezier: s(stat::TABLE_TO_BEZIER),
+        table_grids: s(stat::TABLE_GRIDS),
         idle_steps: s(stat::IDLE),
         ..Default::default()
     }

@@ -38,14 +38,15 @@ fn layout(ctx: &GpuContext, label: &str, slots: &[(u32, Slot)]) -> wgpu::BindGro
         })
 }
 
-/// Bindings of the stage modules: uniforms, scene, queues, samples, and
-/// grid capture (13), and binding 10 (+11) that differ between megakernel
-/// and multipass.
+/// Bindings of the stage modules: uniforms, scene, queues, samples, grid
+/// capture (13), subdivision tables and points (19, 20), and binding 10
+/// (+11) that differ between megakernel and multipass.
 fn stage_slots(variant: Variant, extra: &[(u32, Slot)]) -> Vec<(u32, Slot)> {
     let int64 = variant.int64;
     let mut s = vec![
         (0, Slot::Uniform),
-        (1, Slot::Read),
+        // patch records: the scene's, then those table splits write
+        (1, Slot::ReadWrite),
         (2, Slot::Read),
         (3, Slot::Read),
         (4, Slot::Read),
@@ -54,6 +55,9 @@ fn stage_slots(variant: Variant, extra: &[(u32, Slot)]) -> Vec<(u32, Slot)> {
         (7, Slot::ReadWrite),
         (8, Slot::ReadWrite),
         (13, Slot::ReadWrite),
+        // subdivision tables and ring points
+        (19, Slot::Read),
+        (20, Slot::ReadWrite),
     ];
     if !int64 {
         s.push((9, Slot::ReadWrite));

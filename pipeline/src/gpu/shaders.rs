@@ -8,6 +8,7 @@ use std::collections::BTreeSet;
 const COMMON: &str = include_str!("../../shaders/common.wgsl");
 const COLOUR: &str = include_str!("../../shaders/colour.wgsl");
 const BEZIER: &str = include_str!("../../shaders/bezier.wgsl");
+const SUBDIV: &str = include_str!("../../shaders/subdiv.wgsl");
 const BOUND: &str = include_str!("../../shaders/bound.wgsl");
 const SHADE: &str = include_str!("../../shaders/shade.wgsl");
 const SAMPLE: &str = include_str!("../../shaders/sample.wgsl");
@@ -41,10 +42,11 @@ impl ModuleKind {
     ];
 
     fn parts(self) -> &'static [(&'static str, &'static str)] {
-        const STAGES: [(&str, &str); 10] = [
+        const STAGES: [(&str, &str); 11] = [
             ("common.wgsl", COMMON),
             ("colour.wgsl", COLOUR),
             ("bezier.wgsl", BEZIER),
+            ("subdiv.wgsl", SUBDIV),
             ("bound.wgsl", BOUND),
             ("shade.wgsl", SHADE),
             ("sample.wgsl", SAMPLE),
@@ -53,8 +55,8 @@ impl ModuleKind {
             ("dice.wgsl", DICE),
             ("init.wgsl", INIT),
         ];
-        const MEGA: [(&str, &str); 11] = concat_parts(STAGES, ("megakernel.wgsl", MEGAKERNEL));
-        const MULTI: [(&str, &str); 11] = concat_parts(STAGES, ("multipass.wgsl", MULTIPASS));
+        const MEGA: [(&str, &str); 12] = concat_parts(STAGES, ("megakernel.wgsl", MEGAKERNEL));
+        const MULTI: [(&str, &str); 12] = concat_parts(STAGES, ("multipass.wgsl", MULTIPASS));
         match self {
             ModuleKind::Megakernel => &MEGA,
             ModuleKind::Multipass => &MULTI,
@@ -68,12 +70,12 @@ impl ModuleKind {
 }
 
 const fn concat_parts(
-    stages: [(&'static str, &'static str); 10],
+    stages: [(&'static str, &'static str); 11],
     last: (&'static str, &'static str),
-) -> [(&'static str, &'static str); 11] {
-    let mut out = [last; 11];
+) -> [(&'static str, &'static str); 12] {
+    let mut out = [last; 12];
     let mut i = 0;
-    while i < 10 {
+    while i < 11 {
         out[i] = stages[i];
         i += 1;
     }

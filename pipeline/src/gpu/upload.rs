@@ -14,15 +14,27 @@ pub const MAX_LIGHTS_PER_PRIMITIVE: usize = 256;
 const MAX_FILTER_SAMPLES: f32 = 200.0;
 
 pub struct SceneData {
-    /// Of the patches, how many came from subdivision meshes exactly
-    /// (regular B-spline faces) and approximately (limit-point bilinear).
+    /// Of the patches (All / Init All), how many are regular subdivision
+    /// faces as Bezier patches and how many table patches.
     pub subdivision_patches: [u64; 2],
+    /// The scene's patch records: its Bezier patches, the regular
+    /// subdivision faces as Bezier patches, every subdivision face as a
+    /// table patch.
     pub patches: Vec<GpuPatch>,
+    /// Subdivision tables and the base faces' ring points.
+    pub subdiv_tables: Vec<u32>,
+    pub subdiv_points: Vec<[f32; 4]>,
+    /// Per subdivision base face (`Patch.source`): (mesh, level-1 face).
+    pub subdiv_faces: Vec<[u32; 2]>,
+    pub subdiv_configs: usize,
     pub materials: Vec<GpuMaterial>,
     pub lights: Vec<GpuLight>,
     pub light_indices: Vec<u32>,
-    /// The split queue's initial content: each patch over its whole range.
+    /// The split queue's initial content, each patch over its whole range:
+    /// with regular subdivision faces as Bezier patches (All, Init All),
+    /// and with every subdivision face a table patch (Only Border).
     pub initial_items: Vec<WorkItem>,
+    pub initial_items_border: Vec<WorkItem>,
     pub shading: super::upload_shading::ShadingData,
     /// Texture table and texels (`texture.wgsl`'s bindings).
     pub textures: crate::texture::TextureBuffers,
@@ -34,24 +46,12 @@ fn finite(values: &[f32]) -> bool {
 
 pub fn scene_data(scene: &Scene) -> Result<SceneData, RenderError> {
     let bad = |m: String| Err(RenderError::Scene(m));
-    // Subdivision meshes join as Bezier patches (CPU refinement for now).
-    let mut all_patches = scene.patches.clone();
-    let mut kinds = vec![PATCH_BEZIER; scene.patches.len()];
-    let mut subdivision_patches = [0u64; 2];
-    for (i, m) in scene.subdivision_meshes.iter().enumerate() {
-        let converted = subdivision_patches_of(m, crate::subdiv_bezier::DEFAULT_FACE_BUDGET)
-            .map_err(|e| RenderError::Scene(format!("subdivision mesh {i}: {e}")))?;
-        subdivision_patches[0] += converted.regular as u64;
-        subdivision_patches[1] += converted.approximated as u64;
-        all_patches.extend(converted.patches);
-        kinds.extend(converted.exact.iter().map(|&e| {
-            if e {
-                PATCH_SUBDIV_REGULAR
-            } else {
-                PATCH_SUBDIV_LIMIT
-            }
-        }));
+    let subdiv =
+        crate::subdiv_gpu::subdiv_data(&scene.subdivision_meshes).map_err(RenderError::Scene)?;
+    if !subdiv.points.iter().all(|p| finite(p)) {
+        return bad("a subdivision mesh has a NaN or infinite point".into());
     }
+    let all_patches = &scene.patches;
     let mut patches = Vec::with_capacity(all_patches.len());
     for (i, p) in all_patches.iter().enumerate() {
         if p.attributes as usize >= scene.attributes.len() {
@@ -84,10 +84,31 @@ pub fn scene_data(scene: &Scene) -> Result<SceneData, RenderError> {
                 [st[2][0], st[2][1], st[3][0], st[3][1]],
             ],
             attributes: p.attributes,
-            kind: kinds[i],
+            kind: PATCH_BEZIER,
+            source: NO_SOURCE,
+            rotation: 0,
+            ring: u32::MAX,
+            config: u32::MAX,
             pad: [0; 2],
         });
     }
+    for a in subdiv
+        .bezier
+        .iter()
+        .chain(&subdiv.table_patches)
+        .map(|p| p.attributes)
+    {
+        if a as usize >= scene.attributes.len() {
+            return bad(format!(
+                "a subdivision mesh names attributes {a} of {}",
+                scene.attributes.len()
+            ));
+        }
+    }
+    let bezier_start = patches.len() as u32;
+    patches.extend_from_slice(&subdiv.bezier);
+    let table_start = patches.len() as u32;
+    patches.extend_from_slice(&subdiv.table_patches);
     let shading = super::upload_shading::shading_data(scene)?;
     let instance = |what: &str, i: usize, inst: Option<u32>| match inst {
         Some(k) if k as usize >= scene.shaders.instances.len() => Err(RenderError::Scene(format!(
@@ -183,16 +204,30 @@ pub fn scene_data(scene: &Scene) -> Result<SceneData, RenderError> {
     for (i, l) in lights.iter_mut().enumerate() {
         l.instance = instance("light", i, scene.light_shaders.get(i).copied().flatten())?;
     }
-    let initial_items = (0..all_patches.len() as u32)
-        .map(|i| WorkItem {
-            patch_index: i,
-            info: 0,
-            u0: 0.0,
-            u1: 1.0,
-            v0: 0.0,
-            v1: 1.0,
-        })
+    let item = |i: u32| WorkItem {
+        patch_index: i,
+        info: 0,
+        u0: 0.0,
+        u1: 1.0,
+        v0: 0.0,
+        v1: 1.0,
+    };
+    let scene_items = (0..all_patches.len() as u32).map(item);
+    let irregular = (0..subdiv.regular.len() as u32)
+        .filter(|&i| !subdiv.regular[i as usize])
+        .map(|i| item(table_start + i));
+    let initial_items: Vec<WorkItem> = scene_items
+        .clone()
+        .chain((bezier_start..table_start).map(item))
+        .chain(irregular)
         .collect();
+    let initial_items_border = scene_items
+        .chain((table_start..patches.len() as u32).map(item))
+        .collect();
+    let subdivision_patches = [
+        subdiv.bezier.len() as u64,
+        (subdiv.table_patches.len() - subdiv.bezier.len()) as u64,
+    ];
     // Storage bindings may not be empty.
     if materials.is_empty() {
         materials.push(GpuMaterial::zeroed());
@@ -203,6 +238,19 @@ pub fn scene_data(scene: &Scene) -> Result<SceneData, RenderError> {
     let mut data = SceneData {
         subdivision_patches,
         patches,
+        subdiv_configs: subdiv.configs,
+        subdiv_tables: if subdiv.tables.is_empty() {
+            vec![0]
+        } else {
+            subdiv.tables
+        },
+        subdiv_points: if subdiv.points.is_empty() {
+            vec![[0.0; 4]]
+        } else {
+            subdiv.points
+        },
+        subdiv_faces: subdiv.faces,
+        initial_items_border,
         materials,
         lights,
         light_indices,
@@ -219,7 +267,6 @@ pub fn scene_data(scene: &Scene) -> Result<SceneData, RenderError> {
     Ok(data)
 }
 
-use crate::subdiv_bezier::subdivision_patches as subdivision_patches_of;
 use bytemuck::Zeroable;
 
 fn gpu_light(l: &Light) -> GpuLight {
@@ -346,6 +393,12 @@ pub fn frame_uniforms(
         aov: settings.aov as u32,
         named_spaces: 0,
         named_space_count: 0,
+        patch_base: 0,
+        patch_capacity: 0,
+        point_base: 0,
+        point_capacity: 0,
+        subdiv_convert: 1,
+        pad: [0; 3],
     })
 }
 

@@ -16,7 +16,8 @@
 //! - Corner vertices: `V`; tangents along the sharp edges that bound the
 //!   side holding the face (or the face's own edges).
 //! - Vertices with semi-sharp features or non-quad faces around them are
-//!   first refined (locally) until their rule no longer changes.
+//!   first refined (locally) until their rule no longer changes; darts
+//!   (whose smooth mask is not their limit) are refined 48 times first.
 //!
 //! Only at regular smooth vertices are `du` and `dv` parametric
 //! derivatives; elsewhere they span the tangent plane with `du × dv` along
@@ -45,7 +46,7 @@ impl LimitPoint {
 
 /// Whether the rule at `v` will not change in later steps: all sharpness
 /// at it 0 or infinite, and all faces around it quads.
-fn stable(mesh: &Mesh, v: u32, ring: &Ring) -> bool {
+pub(crate) fn stable(mesh: &Mesh, v: u32, ring: &Ring) -> bool {
     let ok = |s: f64| s <= 0.0 || s.is_infinite();
     ok(mesh.vertex_sharpness[v as usize])
         && ring.out.iter().all(|&h| ok(mesh.half_edge_sharpness(h)))
@@ -57,6 +58,22 @@ fn stable(mesh: &Mesh, v: u32, ring: &Ring) -> bool {
 
 /// Refinement steps after which any sharpness below 10 has decayed.
 const MAX_LOCAL_STEPS: u32 = 12;
+
+/// Refinement steps a dart takes before its limit mask: a dart uses the
+/// smooth vertex rule but its sharp edge does not, so the smooth limit mask
+/// is not its limit; refined, its ring closes in on the limit point (by the
+/// subdominant eigenvalue, < 0.7, per step) and the mask's error with it.
+const DART_STEPS: u32 = 48;
+
+/// Whether `v`'s rule is the dart's (one sharp edge, smooth vertex rule).
+fn is_dart(mesh: &Mesh, v: u32, ring: &Ring) -> bool {
+    let sharp: Vec<f64> = ring
+        .out
+        .iter()
+        .map(|&h| mesh.half_edge_sharpness(h))
+        .collect();
+    classify(mesh.vertex_sharpness[v as usize], &sharp) == Rule::Dart
+}
 
 /// The limit of vertex `v`, with tangents for the side of any crease that
 /// holds `face` (a face around `v`; `None`: the first face of its ring).
@@ -70,7 +87,7 @@ pub fn vertex_limit(mesh: &Mesh, v: u32, face: Option<u32>) -> LimitPoint {
             dv: DVec3::ZERO,
         };
     }
-    if stable(mesh, v, &ring) {
+    if stable(mesh, v, &ring) && !is_dart(mesh, v, &ring) {
         return stable_limit(mesh, v, &ring, face);
     }
     // Refine v's faces until the rule settles; v keeps its index in each
@@ -80,7 +97,7 @@ pub fn vertex_limit(mesh: &Mesh, v: u32, face: Option<u32>) -> LimitPoint {
     let (mut sub, old_of) = mesh.extract(&faces);
     let mut vh = old_of.iter().position(|&o| o == v).expect("v is extracted") as u32;
     face_here = faces.iter().position(|&f| f == face_here).unwrap_or(0) as u32;
-    for _ in 0..MAX_LOCAL_STEPS {
+    for step in 0..MAX_LOCAL_STEPS + DART_STEPS {
         let fine = refine(&sub);
         // The child of face_here at corner vh.
         let t = &sub.topology;
@@ -96,7 +113,7 @@ pub fn vertex_limit(mesh: &Mesh, v: u32, face: Option<u32>) -> LimitPoint {
         face_here = faces.iter().position(|&f| f == corner).unwrap_or(0) as u32;
         sub = next;
         let ring = sub.topology.ring(vh);
-        if stable(&sub, vh, &ring) {
+        if stable(&sub, vh, &ring) && (step >= DART_STEPS || !is_dart(&sub, vh, &ring)) {
             break;
         }
     }

@@ -57,7 +57,7 @@ pub mod topology;
 pub use eval::Surface;
 pub use limit::{limit_positions, vertex_limit, LimitPoint};
 pub use mesh::{Mesh, MeshError, Options, Primvar};
-pub use refine::{refine, refine_levels};
+pub use refine::{refine, refine_levels, refine_stencils};
 pub use tessellate::{tessellate, Tessellation};
 pub use topology::{Topology, TopologyError};
 

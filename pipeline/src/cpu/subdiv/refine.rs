@@ -540,6 +540,18 @@ pub fn refine(mesh: &Mesh) -> Mesh {
     }
 }
 
+/// The points of `refine(mesh)` as weights over `mesh`'s points: row `r`
+/// (`mesh.points.len()` numbers from `r * n`) gives refined point `r`.
+/// The rules are linear in the points, so these are exact.
+pub fn refine_stencils(mesh: &Mesh) -> Vec<f64> {
+    let n = mesh.points.len();
+    let mut identity = vec![0.0; n * n];
+    for i in 0..n {
+        identity[i * n + i] = 1.0;
+    }
+    Plan::new(mesh).vertex_data(&mesh.topology, &identity, n)
+}
+
 /// `levels` refinement steps.
 pub fn refine_levels(mesh: &Mesh, levels: u32) -> Mesh {
     let mut m = mesh.clone();

@@ -1,0 +1,127 @@
+//! Subdivision meshes for the GPU patch kinds: one Catmull-Clark step on
+//! the CPU (f64; it makes every face a quad, as in the thesis), then one
+//! patch per renderable quad of that level-1 mesh:
+//! - a regular face (its limit surface a uniform bicubic B-spline patch)
+//!   becomes its exact Bezier patch (`PATCH_SUBDIV_BEZIER`),
+//! - every face also becomes a *table patch*: its 1-ring's points in a
+//!   point pool and the configuration of that ring ([`tables`]), which the
+//!   GPU splits (children go to the fastest kind they qualify for, with
+//!   `subdiv_convert`) and dices at 4x4 or 8x8 limit points.
+//!
+//! Which of a regular face's two forms a frame starts from is the
+//! [`crate::SubdivKinds`] switch (the thesis's All / Init All / Only
+//! Border). Facevarying, varying and vertex `st` are taken at the level-1
+//! face's corners and interpolated bilinearly inside it.
+
+pub mod local;
+pub mod tables;
+
+use crate::cpu::subdiv::{refine, Mesh};
+use crate::gpu::layout::{GpuPatch, PATCH_SUBDIV_BEZIER, PATCH_TABLE_REGULAR};
+use crate::subdiv_mesh::{Interpolation, SubdivisionMesh};
+use bytemuck::Zeroable;
+use glam::DVec3;
+use tables::TableSet;
+
+/// What the GPU needs of a scene's subdivision meshes.
+#[derive(Default)]
+pub struct SubdivData {
+    /// The packed tables (`subdiv.wgsl`'s `subdiv_tables`).
+    pub tables: Vec<u32>,
+    /// The base faces' rings (`subdiv_points`' first part).
+    pub points: Vec<[f32; 4]>,
+    /// Regular base faces as exact Bezier patches.
+    pub bezier: Vec<GpuPatch>,
+    /// Every base face as a table patch; `regular[i]` says whether table
+    /// patch `i` has a Bezier twin in `bezier`.
+    pub table_patches: Vec<GpuPatch>,
+    pub regular: Vec<bool>,
+    /// Per base face (the patches' `source`): (mesh, level-1 face).
+    pub faces: Vec<[u32; 2]>,
+    /// Distinct ring configurations the meshes reach.
+    pub configs: usize,
+}
+
+fn to_f32(p: DVec3) -> [f32; 4] {
+    [p.x as f32, p.y as f32, p.z as f32, 1.0]
+}
+
+/// `st` at the four corners of level-1 face `f` (defaults: the face's u, v).
+fn corner_st(level1: &Mesh, f: usize) -> [[f32; 2]; 4] {
+    let default = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+    let Some(p) = level1.primvar("st") else {
+        return default;
+    };
+    let t = &level1.topology;
+    let start = t.face_start[f] as usize;
+    std::array::from_fn(|k| {
+        let i = match p.interpolation {
+            Interpolation::Constant => 0,
+            Interpolation::Uniform => f,
+            Interpolation::Varying | Interpolation::Vertex => {
+                t.he(start as u32 + k as u32).origin as usize
+            }
+            Interpolation::FaceVarying => start + k,
+        };
+        match p.values.get(i * 2..i * 2 + 2) {
+            Some(v) => [v[0] as f32, v[1] as f32],
+            None => default[k],
+        }
+    })
+}
+
+/// The patches, rings and tables of `meshes` (camera-space points).
+pub fn subdiv_data(meshes: &[SubdivisionMesh]) -> Result<SubdivData, String> {
+    let mut set = TableSet::default();
+    let mut out = SubdivData::default();
+    let mut pending = Vec::new();
+    for (m, mesh) in meshes.iter().enumerate() {
+        let control = Mesh::from_scene(mesh).map_err(|e| format!("subdivision mesh {m}: {e}"))?;
+        let level1 = refine(&control);
+        for f in 0..level1.topology.face_count() {
+            if !level1.renderable(f) {
+                continue;
+            }
+            let (cfg, ring) = set
+                .add_face(&level1, f as u32)
+                .map_err(|e| format!("subdivision mesh {m}: {e}"))?;
+            let source = out.faces.len() as u32;
+            out.faces.push([m as u32, f as u32]);
+            let st = corner_st(&level1, f);
+            let mut patch = GpuPatch::zeroed();
+            patch.uv = [0.0, 1.0, 0.0, 1.0];
+            patch.st = [
+                [st[0][0], st[0][1], st[1][0], st[1][1]],
+                [st[3][0], st[3][1], st[2][0], st[2][1]],
+            ];
+            patch.attributes = mesh.attributes;
+            patch.source = source;
+            let points: Vec<DVec3> = ring.iter().map(|&v| level1.points[v as usize]).collect();
+            pending.push((patch, cfg, points));
+        }
+    }
+    let (words, offsets) = set.words();
+    for (mut patch, cfg, points) in pending {
+        let config = &set.configs[cfg];
+        let regular = config.kind == PATCH_TABLE_REGULAR;
+        if let Some(rows) = config.bezier_rows().filter(|_| regular) {
+            let mut bezier = patch;
+            bezier.kind = PATCH_SUBDIV_BEZIER;
+            bezier.ring = u32::MAX;
+            bezier.config = u32::MAX;
+            for (cp, row) in bezier.cp.iter_mut().zip(&rows) {
+                *cp = to_f32(row.iter().zip(&points).map(|(w, p)| *w * *p).sum());
+            }
+            out.bezier.push(bezier);
+        }
+        patch.kind = config.kind;
+        patch.config = offsets[cfg];
+        patch.ring = out.points.len() as u32;
+        out.points.extend(points.iter().map(|&p| to_f32(p)));
+        out.table_patches.push(patch);
+        out.regular.push(regular);
+    }
+    out.tables = words;
+    out.configs = set.configs.len();
+    Ok(out)
+}

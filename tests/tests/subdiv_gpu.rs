@@ -1,0 +1,213 @@
+//! The GPU subdivision patch kinds against the f64 reference.
+//!
+//! - Every grid point the GPU dices on a subdivision surface lies within
+//!   1e-5 (relative to the mesh's bounding-box diagonal) of the reference
+//!   limit surface (`cpu::subdiv::Surface::eval`) at the same (face, u,
+//!   v), and its normal within 1e-3 rad (away from the level-1 mesh's
+//!   vertices, where the reference itself is not exact: reported), with
+//!   every patch kind in play
+//!   (All: Bezier children of splits) and with the tables alone (Only
+//!   Border). Scenes: `scenes/subdiv_features.rib` (ours: valence 5 and
+//!   64, both boundary modes, semi-sharp and infinite creases, a corner, a
+//!   hole, triangles) and, when present, every `../shared/scenes/subdiv`.
+//! - The three kind switches render the same surface (All / Init All /
+//!   Only Border agree to a few edge pixels).
+
+use reyes_pipeline::cpu::subdiv::{Mesh, Surface};
+use reyes_pipeline::{Frame, RenderSettings, Scene, Shading, SubdivKinds};
+use reyes_tests::{load_scene, overrides, render, workspace_root};
+use std::path::PathBuf;
+
+const MAX_POSITION_ERROR: f64 = 1e-5;
+const MAX_NORMAL_ERROR: f64 = 1e-3;
+/// Points checked per scene and kind switch (evenly spread over the
+/// captured ones): the reference evaluates each from scratch.
+const POINTS_CHECKED: usize = 4000;
+/// How far (as a fraction of the way to the face centre) the reference
+/// normal is taken inside the face where its masks are not exact (f64
+/// keeps tangents well at this distance in camera space).
+const NUDGE: f64 = 1.0 / (1u64 << 24) as f64;
+
+fn scenes() -> Vec<PathBuf> {
+    let mut out = vec![workspace_root().join("scenes/subdiv_features.rib")];
+    match reyes_tests::shared_dir() {
+        Some(shared) => {
+            let mut files: Vec<_> = std::fs::read_dir(shared.join("scenes/subdiv"))
+                .expect("scenes/subdiv")
+                .map(|e| e.expect("entry").path())
+                .filter(|p| p.extension().is_some_and(|e| e == "rib"))
+                .collect();
+            files.sort();
+            out.extend(files);
+        }
+        None => {
+            reyes_tests::print_skip("../shared/scenes/subdiv in the GPU subdivision accuracy test")
+        }
+    }
+    out
+}
+
+fn settings(kinds: SubdivKinds, capture: u32) -> RenderSettings {
+    RenderSettings {
+        // no displacement: the diced points are the surface's
+        shading: Shading::Builtin,
+        subdiv_kinds: kinds,
+        capture_grid_points: capture,
+        ..Default::default()
+    }
+}
+
+fn angle(a: glam::DVec3, b: glam::DVec3) -> f64 {
+    a.cross(b).length().atan2(a.dot(b))
+}
+
+/// What the captured subdivision points of a frame measured against the
+/// reference.
+#[derive(Default)]
+struct Errors {
+    /// Worst position error relative to the mesh's bbox diagonal.
+    position: f64,
+    /// Worst normal error (rad) away from level-1 vertices, and at them.
+    normal: f64,
+    vertex_normal: f64,
+    checked: usize,
+}
+
+fn errors(scene: &Scene, frame: &Frame) -> Errors {
+    let surfaces: Vec<(Surface, f64)> = scene
+        .subdivision_meshes
+        .iter()
+        .map(|m| {
+            let control = Mesh::from_scene(m).expect("the mesh is valid");
+            let (lo, hi) = control.points.iter().fold(
+                (glam::DVec3::splat(f64::MAX), glam::DVec3::splat(f64::MIN)),
+                |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+            );
+            (Surface::new(&control), (hi - lo).length())
+        })
+        .collect();
+    let points: Vec<_> = frame
+        .grid_points
+        .iter()
+        .filter(|g| g.subdiv_face.is_some())
+        .collect();
+    // An even spread, and the points on the edges of base faces (where
+    // vertices with their own limit rules sit) up to as many again.
+    let step = points.len().div_ceil(POINTS_CHECKED).max(1);
+    let on_edge = |x: f32| x == 0.0 || x == 1.0;
+    let edges: Vec<_> = points
+        .iter()
+        .filter(|g| on_edge(g.u) || on_edge(g.v))
+        .collect();
+    let edge_step = edges.len().div_ceil(POINTS_CHECKED).max(1);
+    let mut e = Errors::default();
+    for g in points
+        .iter()
+        .step_by(step)
+        .chain(edges.into_iter().step_by(edge_step))
+    {
+        let [m, face] = g.subdiv_face.expect("filtered");
+        let (surface, diagonal) = &surfaces[m as usize];
+        let (u, v) = (g.u as f64, g.v as f64);
+        let want = surface.eval(face, u, v);
+        let got = glam::DVec3::from(g.position.map(f64::from));
+        e.position = e.position.max((got - want.position).length() / diagonal);
+        e.checked += 1;
+        let ng = glam::DVec3::from(g.normal.map(f64::from));
+        if ng.length() == 0.0 {
+            continue;
+        }
+        let mut error = angle(want.normal(), ng);
+        let at_vertex = [u, v].iter().all(|&x| x == 0.0 || x == 1.0);
+        if at_vertex {
+            // A level-1 vertex: the reference's limit masks are exact only
+            // at smooth vertices, and the limit normal at crease, corner and
+            // valence-2 vertices is not settled by a nearby evaluation
+            // either (it converges too slowly for f64); reported, not held
+            // to the bound.
+            e.vertex_normal = e.vertex_normal.max(error);
+            continue;
+        }
+        if error > MAX_NORMAL_ERROR {
+            // At other vertices of the refined meshes (corners of deeper
+            // patches) the same holds for the masks; just inside the face
+            // the evaluation is exact.
+            let inside = surface.eval(face, u + (0.5 - u) * NUDGE, v + (0.5 - v) * NUDGE);
+            error = error.min(angle(inside.normal(), ng));
+        }
+        e.normal = e.normal.max(error);
+    }
+    e
+}
+
+#[test]
+fn gpu_diced_subdivision_points_lie_on_the_limit_surface() {
+    let mut failures = Vec::new();
+    for rib in scenes() {
+        let name = rib.file_stem().expect("stem").to_string_lossy().to_string();
+        let scene = load_scene(&rib, &overrides(None, Some(1)));
+        for kinds in [SubdivKinds::All, SubdivKinds::OnlyBorder] {
+            let frame = render(&name, &scene, &settings(kinds, 1 << 19));
+            let s = &frame.stats;
+            let e = errors(&scene, &frame);
+            println!(
+                "{name} {kinds:?}: {} points, worst position {:.2e} of the bbox, normal {:.2e} rad \
+                 (at level-1 vertices {:.2e}; {} table splits, {} to Bezier, {} table grids, {} configurations)",
+                e.checked,
+                e.position,
+                e.normal,
+                e.vertex_normal,
+                s.table_splits,
+                s.table_to_bezier,
+                s.table_grids,
+                s.subdivision_configs
+            );
+            assert!(e.checked > 0, "{name}: no subdivision points captured");
+            if e.position > MAX_POSITION_ERROR || e.normal > MAX_NORMAL_ERROR {
+                failures.push(format!(
+                    "{name} {kinds:?}: position {:.2e}, normal {:.2e} rad",
+                    e.position, e.normal
+                ));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn the_kind_switches_render_the_same_surface() {
+    let scene = load_scene(
+        &workspace_root().join("scenes/subdiv_features.rib"),
+        &overrides(None, None),
+    );
+    let coverage = |kinds| {
+        let f = render("kinds", &scene, &settings(kinds, 0));
+        let s = f.stats.clone();
+        (reyes_pipeline::cpu::metrics::alpha_mask(&f.image, 0.5), s)
+    };
+    let (all, s_all) = coverage(SubdivKinds::All);
+    let (init, s_init) = coverage(SubdivKinds::InitAll);
+    let (border, s_border) = coverage(SubdivKinds::OnlyBorder);
+    let differ = |a: &[bool], b: &[bool]| a.iter().zip(b).filter(|(x, y)| x != y).count();
+    let covered = all.iter().filter(|&&c| c).count();
+    println!(
+        "covered {covered}; Init All differs in {} pixels, Only Border in {}; \
+         table splits {} / {} / {}, children to Bezier {} / {} / {}",
+        differ(&all, &init),
+        differ(&all, &border),
+        s_all.table_splits,
+        s_init.table_splits,
+        s_border.table_splits,
+        s_all.table_to_bezier,
+        s_init.table_to_bezier,
+        s_border.table_to_bezier
+    );
+    assert!(covered > 1000);
+    assert!(differ(&all, &init) * 100 < covered && differ(&all, &border) * 100 < covered);
+    // All converts split children; the others never do, and Only Border
+    // starts every face as a table patch.
+    assert!(s_all.table_to_bezier > 0);
+    assert_eq!(s_init.table_to_bezier + s_border.table_to_bezier, 0);
+    assert!(s_border.table_splits > s_init.table_splits);
+    assert!(s_init.table_splits >= s_all.table_splits);
+}
