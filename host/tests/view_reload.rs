@@ -234,9 +234,9 @@ fn orbiting_renders_the_other_side_and_a_full_turn_comes_back() {
 }
 
 #[test]
-fn baked_subdivision_moves_with_the_camera_like_a_fresh_conversion() {
-    // A cube subdivision mesh: baking converts it once; placing the baked
-    // patches for a moved camera equals converting the mesh moved there.
+fn a_subdivision_mesh_moves_with_the_camera() {
+    // Placing the scene for a moved camera moves the mesh's points like
+    // building it with that camera (the GPU refines it from them).
     let src = r#"
 Format 64 48 1
 Projection "perspective" "fov" 40
@@ -250,30 +250,19 @@ SubdivisionMesh "catmull-clark" [4 4 4 4 4 4]
 WorldEnd
 "#;
     let overrides = Overrides::default();
-    let (job, mut world) = scene_builder::build_with_world(src, "cube.rib", &overrides).unwrap();
-    let mut baked = job.scene.clone();
-    world.bake_subdivision(&mut baked).unwrap();
-    assert!(baked.subdivision_meshes.is_empty());
-    assert!(!baked.patches.is_empty());
-    assert_eq!(world.patches.len(), baked.patches.len());
-    let moved =
-        glam::DMat4::from_translation(glam::DVec3::new(0.3, -0.2, 1.0)) * world.world_to_camera;
-    let mut placed = baked.clone();
-    world.place(moved, &mut placed).unwrap();
-    // The reference: move the mesh, then convert.
-    let mut fresh = job.scene.clone();
-    world.place(moved, &mut fresh).unwrap();
-    let converted = reyes_pipeline::subdiv_bezier::subdivision_patches(
-        &fresh.subdivision_meshes[0],
-        reyes_pipeline::subdiv_bezier::DEFAULT_FACE_BUDGET,
-    )
-    .unwrap();
-    assert_eq!(converted.patches.len(), placed.patches.len());
-    for (a, b) in placed.patches.iter().zip(&converted.patches) {
-        for (p, q) in a.points.iter().zip(&b.points) {
-            for k in 0..3 {
-                assert!((p[k] - q[k]).abs() <= 1e-4, "{p:?} {q:?}");
-            }
+    let (job, world) = scene_builder::build_with_world(src, "cube.rib", &overrides).unwrap();
+    let shift = glam::DMat4::from_translation(glam::DVec3::new(0.3, -0.2, 1.0));
+    let mut placed = job.scene.clone();
+    world.place(shift * world.world_to_camera, &mut placed).unwrap();
+    let (before, after) = (
+        &job.scene.subdivision_meshes[0].positions,
+        &placed.subdivision_meshes[0].positions,
+    );
+    assert_eq!(before.len(), after.len());
+    for (p, q) in before.iter().zip(after) {
+        let want = shift.transform_point3(glam::DVec3::from(p.map(f64::from)));
+        for k in 0..3 {
+            assert!((q[k] as f64 - want[k]).abs() <= 1e-5, "{p:?} -> {q:?}, want {want:?}");
         }
     }
 }

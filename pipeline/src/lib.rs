@@ -20,7 +20,6 @@ pub use subdiv_mesh::*;
 pub use texture::Texture;
 pub mod gpu;
 pub mod stats;
-pub mod subdiv_bezier;
 pub mod subdiv_gpu;
 
 pub use gpu::{Frame, GridPoint, PreparedScene, RenderError, Renderer};

@@ -8,7 +8,6 @@
 use super::options::Options;
 use super::Overrides;
 use glam::{DMat4, DVec3, DVec4};
-use reyes_pipeline::subdiv_bezier::{subdivision_patches, DEFAULT_FACE_BUDGET};
 use reyes_pipeline::{Camera, Light, Scene};
 
 /// A light's positions: in world space, or in camera space for a light
@@ -68,31 +67,6 @@ impl WorldScene {
             to: t(to),
             camera_fixed,
         });
-    }
-
-    /// Turns `scene`'s subdivision meshes into Bezier patches now, once,
-    /// with world-space copies, so that camera moves re-transform patches
-    /// instead of refining the meshes again (the refinement is affine
-    /// invariant, so converting in camera space and moving the result is
-    /// exact).
-    pub fn bake_subdivision(&mut self, scene: &mut Scene) -> Result<(), String> {
-        let to_world = affine(&self.world_to_camera).inverse();
-        for (i, mesh) in std::mem::take(&mut scene.subdivision_meshes)
-            .iter()
-            .enumerate()
-        {
-            let converted = subdivision_patches(mesh, DEFAULT_FACE_BUDGET)
-                .map_err(|e| format!("subdivision mesh {i}: {e}"))?;
-            for patch in converted.patches {
-                self.patches.push(patch.points.map(|c| {
-                    to_world
-                        .transform_point3(DVec3::from(c.map(f64::from)))
-                        .to_array()
-                }));
-                scene.patches.push(patch);
-            }
-        }
-        Ok(())
     }
 
     /// The RIB's camera at the resolution and samples of `overrides`

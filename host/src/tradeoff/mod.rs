@@ -18,7 +18,6 @@ pub mod report;
 pub mod study;
 
 use crate::scene_builder::{build, Overrides};
-use reyes_pipeline::subdiv_bezier::{subdivision_patches, DEFAULT_FACE_BUDGET};
 use reyes_pipeline::{Renderer, Scene};
 use std::path::{Path, PathBuf};
 use study::{Point, SceneStudy, Timing};
@@ -90,20 +89,11 @@ pub fn load_scene(rib: &Path, width: u32) -> Result<Scene, String> {
     let built = |o: &Overrides| build(&src, &name, o).map_err(|e| e.render(Some(&src)));
     let own = built(&Overrides::default())?.scene.camera.resolution;
     let height = ((width as f64 * own[1] as f64 / own[0].max(1) as f64).round() as u32).max(1);
-    let mut scene = built(&Overrides {
+    let scene = built(&Overrides {
         resolution: Some([width, height]),
         pixel_samples: None,
     })?
     .scene;
-    // Subdivision meshes become Bezier patches once, not at every point.
-    for (i, mesh) in std::mem::take(&mut scene.subdivision_meshes)
-        .iter()
-        .enumerate()
-    {
-        let converted = subdivision_patches(mesh, DEFAULT_FACE_BUDGET)
-            .map_err(|e| format!("{name}: subdivision mesh {i}: {e}"))?;
-        scene.patches.extend(converted.patches);
-    }
     Ok(scene)
 }
 

@@ -3,7 +3,9 @@
 
 use super::metrics::{compare, ImageError};
 use crate::cli::{pixel_samples_for, Quality};
-use reyes_pipeline::{BoundFormula, Exec, Image, RenderSettings, Renderer, Scene};
+use reyes_pipeline::{
+    BoundFormula, Exec, Image, RenderSettings, Renderer, Scene, Shading, SubdivKinds,
+};
 use std::fmt::Write as _;
 
 /// The knobs the study turns. Everything else is `RenderSettings::default()`.
@@ -17,6 +19,10 @@ pub struct Knobs {
     pub hole_factor: f32,
     pub bound: BoundFormula,
     pub exec: Exec,
+    /// RSL shaders linked (generic dispatch) or inlined (specialised).
+    pub shading: Shading,
+    /// Subdivision patch kinds (All / Init All / Only Border).
+    pub subdiv_kinds: SubdivKinds,
 }
 
 impl Knobs {
@@ -29,6 +35,8 @@ impl Knobs {
         hole_factor: 0.1,
         bound: BoundFormula::EdgeLength,
         exec: Exec::Megakernel,
+        shading: Shading::Link,
+        subdiv_kinds: SubdivKinds::All,
     };
 
     /// Converged settings: ShadingRate 0.25, 16x16 samples, three dice sizes.
@@ -41,6 +49,8 @@ impl Knobs {
     pub fn settings(&self) -> RenderSettings {
         RenderSettings {
             exec: self.exec,
+            shading: self.shading,
+            subdiv_kinds: self.subdiv_kinds,
             bound: self.bound,
             hole_factor: self.hole_factor,
             single_dice_size: self.single_dice_size,
@@ -58,10 +68,11 @@ impl Knobs {
         s
     }
 
-    /// A short description for tables: `SR 1, 4 spp, 3 dice, hole 0.1, edge, mega`.
+    /// A short description for tables: `SR 1, 4 spp, 3 dice, hole 0.1,
+    /// edge, mega, link, all`.
     pub fn describe(&self) -> String {
         format!(
-            "SR {}, {} spp, {} dice, hole {}, {}, {}",
+            "SR {}, {} spp, {} dice, hole {}, {}, {}, {}, {}",
             self.shading_rate,
             self.samples,
             if self.single_dice_size { 1 } else { 3 },
@@ -73,9 +84,30 @@ impl Knobs {
             match self.exec {
                 Exec::Megakernel => "mega",
                 Exec::Multipass => "multipass",
-            }
+            },
+            shading_name(self.shading),
+            kinds_name(self.subdiv_kinds),
         )
     }
+}
+
+pub fn shading_name(s: Shading) -> &'static str {
+    match s {
+        Shading::Link => "link",
+        Shading::Inline => "inline",
+        Shading::Builtin => "builtin",
+    }
+}
+
+pub fn kinds_name(k: SubdivKinds) -> &'static str {
+    match k {
+        SubdivKinds::All => "all",
+        SubdivKinds::InitAll => "init-all",
+        SubdivKinds::OnlyBorder => "only-border",
+    }
+}
+
+impl Knobs {
 }
 
 /// One setting to measure: its series (the knob it varies, or
@@ -88,13 +120,15 @@ pub struct Point {
 }
 
 /// The series, in plot-legend order.
-pub const SERIES: [&str; 8] = [
+pub const SERIES: [&str; 10] = [
     "shading rate",
     "samples",
     "dice sizes",
     "hole factor",
     "bound",
     "exec",
+    "shading",
+    "subdiv kinds",
     "combination",
     "preset",
 ];
@@ -161,6 +195,16 @@ pub fn sweep() -> Vec<Point> {
         ("multipass", Exec::Multipass),
     ] {
         add("exec", label.into(), Knobs { exec, ..b });
+    }
+    for shading in [Shading::Link, Shading::Inline] {
+        add("shading", shading_name(shading).into(), Knobs { shading, ..b });
+    }
+    for subdiv_kinds in [SubdivKinds::All, SubdivKinds::InitAll, SubdivKinds::OnlyBorder] {
+        add(
+            "subdiv kinds",
+            kinds_name(subdiv_kinds).into(),
+            Knobs { subdiv_kinds, ..b },
+        );
     }
     for (sr, spp, hf) in [
         (8.0, 1, 0.2),
@@ -434,13 +478,13 @@ pub fn pareto_front(points: &[(f64, f64)]) -> Vec<bool> {
 pub fn csv(study: &SceneStudy) -> String {
     let mut out = String::from(
         "scene,width,height,series,label,shading_rate,samples,dice_sizes,hole_factor,bound,exec,\
-         gpu_ms,rmse,ssim,one_minus_ssim,cracks,micropolygons,pareto_ssim,pareto_rmse\n",
+         shading,subdiv_kinds,gpu_ms,rmse,ssim,one_minus_ssim,cracks,micropolygons,pareto_ssim,pareto_rmse\n",
     );
     for m in &study.measurements {
         let k = &m.point.knobs;
         let _ = writeln!(
             out,
-            "{},{},{},{},\"{}\",{},{},{},{},{},{},{:.4},{:.6},{:.6},{:.6},{},{},{},{}",
+            "{},{},{},{},\"{}\",{},{},{},{},{},{},{},{},{:.4},{:.6},{:.6},{:.6},{},{},{},{}",
             study.name,
             study.resolution[0],
             study.resolution[1],
@@ -458,6 +502,8 @@ pub fn csv(study: &SceneStudy) -> String {
                 Exec::Megakernel => "megakernel",
                 Exec::Multipass => "multipass",
             },
+            shading_name(k.shading),
+            kinds_name(k.subdiv_kinds),
             m.gpu_ms,
             m.error.rmse,
             m.error.ssim,
@@ -509,6 +555,8 @@ mod tests {
                 k.hole_factor != b.hole_factor,
                 k.bound != b.bound,
                 k.exec != b.exec,
+                k.shading != b.shading,
+                k.subdiv_kinds != b.subdiv_kinds,
             ]
             .iter()
             .filter(|&&c| c)
@@ -536,6 +584,8 @@ mod tests {
         assert!(has("dice sizes", &|k| k.single_dice_size));
         assert!(has("bound", &|k| k.bound == BoundFormula::BoundingBox));
         assert!(has("exec", &|k| k.exec == Exec::Multipass));
+        assert!(has("shading", &|k| k.shading == Shading::Inline));
+        assert!(has("subdiv kinds", &|k| k.subdiv_kinds == SubdivKinds::OnlyBorder));
         assert_eq!(points.iter().filter(|p| p.series == "preset").count(), 3);
     }
 

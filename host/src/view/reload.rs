@@ -266,16 +266,8 @@ pub fn load(
         }
     })?;
     match scene_builder::build_with_world_strict(&src, &name, overrides, strict) {
-        Ok((mut job, mut world)) => {
+        Ok((job, world)) => {
             let warnings = scene_builder::render_all(&job.warnings, Some(&src));
-            if let Err(e) = world.bake_subdivision(&mut job.scene) {
-                return Err(LoadFailure {
-                    error: ViewError {
-                        text: format!("{name}: error: {e}\n"),
-                    },
-                    dependencies: [job.dependencies, job.candidates].concat(),
-                });
-            }
             Ok((Loaded { job, world }, warnings))
         }
         Err(e) => Err(LoadFailure {

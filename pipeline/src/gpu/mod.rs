@@ -105,6 +105,9 @@ pub struct Renderer {
     capacity_hint: u32,
     /// Patch records and ring points the last frames' splits needed.
     pool_hint: [u32; 2],
+    /// The last prepared scene's subdivision tables (a camera move keeps
+    /// the topology).
+    subdiv_cache: std::sync::Mutex<Option<crate::subdiv_gpu::SubdivTopology>>,
 }
 
 impl Renderer {
@@ -131,6 +134,7 @@ impl Renderer {
             frame: None,
             capacity_hint: 0,
             pool_hint: [0; 2],
+            subdiv_cache: Default::default(),
         })
     }
 
@@ -178,7 +182,13 @@ impl Renderer {
     }
 
     pub fn prepare(&self, scene: &Scene) -> Result<PreparedScene, RenderError> {
-        let data = upload::scene_data(scene)?;
+        let data = {
+            let mut cache = self
+                .subdiv_cache
+                .lock()
+                .unwrap_or_else(|poisoned| poisoned.into_inner());
+            upload::scene_data_cached(scene, &mut cache)?
+        };
         let has_rsl = !scene.shaders.instances.is_empty();
         let chunk = |mode| has_rsl.then(|| keyed(link::chunk(&scene.shaders, mode)));
         Ok(PreparedScene {

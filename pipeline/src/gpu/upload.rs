@@ -45,9 +45,20 @@ fn finite(values: &[f32]) -> bool {
 }
 
 pub fn scene_data(scene: &Scene) -> Result<SceneData, RenderError> {
+    scene_data_cached(scene, &mut None)
+}
+
+/// [`scene_data`] with the subdivision tables kept in `cache` (rebuilt only
+/// when the meshes' topology or tags change).
+pub fn scene_data_cached(
+    scene: &Scene,
+    cache: &mut Option<crate::subdiv_gpu::SubdivTopology>,
+) -> Result<SceneData, RenderError> {
     let bad = |m: String| Err(RenderError::Scene(m));
-    let subdiv =
-        crate::subdiv_gpu::subdiv_data(&scene.subdivision_meshes).map_err(RenderError::Scene)?;
+    let meshes = &scene.subdivision_meshes;
+    let subdiv = crate::subdiv_gpu::cached_topology(meshes, cache)
+        .and_then(|t| crate::subdiv_gpu::subdiv_data_with(meshes, t))
+        .map_err(RenderError::Scene)?;
     if !subdiv.points.iter().all(|p| finite(p)) {
         return bad("a subdivision mesh has a NaN or infinite point".into());
     }

@@ -13,6 +13,7 @@
 //! Border). Facevarying, varying and vertex `st` are taken at the level-1
 //! face's corners and interpolated bilinearly inside it.
 
+pub mod bezier;
 pub mod local;
 pub mod tables;
 
@@ -21,7 +22,7 @@ use crate::gpu::layout::{GpuPatch, PATCH_SUBDIV_BEZIER, PATCH_TABLE_REGULAR};
 use crate::subdiv_mesh::{Interpolation, SubdivisionMesh};
 use bytemuck::Zeroable;
 use glam::DVec3;
-use tables::TableSet;
+use tables::{Config, TableSet};
 
 /// What the GPU needs of a scene's subdivision meshes.
 #[derive(Default)]
@@ -70,58 +71,128 @@ fn corner_st(level1: &Mesh, f: usize) -> [[f32; 2]; 4] {
     })
 }
 
-/// The patches, rings and tables of `meshes` (camera-space points).
-pub fn subdiv_data(meshes: &[SubdivisionMesh]) -> Result<SubdivData, String> {
+/// What the meshes' topology and tags decide: the tables and, per base
+/// face, its configuration and ring (kept by the renderer so that a camera
+/// move, which changes only the points, does not rebuild them).
+pub struct SubdivTopology {
+    key: u64,
+    words: Vec<u32>,
+    offsets: Vec<u32>,
+    configs: Vec<Config>,
+    /// Per base face: (mesh, level-1 face, configuration, ring vertices).
+    faces: Vec<(u32, u32, usize, Vec<u32>)>,
+}
+
+/// A hash of what [`SubdivTopology`] depends on.
+fn topology_key(meshes: &[SubdivisionMesh]) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    for m in meshes {
+        m.face_vertex_counts.hash(&mut h);
+        m.vertex_indices.hash(&mut h);
+        m.positions.len().hash(&mut h);
+        format!("{:?}", m.tags).hash(&mut h);
+    }
+    h.finish()
+}
+
+fn level1(m: usize, mesh: &SubdivisionMesh) -> Result<Mesh, String> {
+    let control = Mesh::from_scene(mesh).map_err(|e| format!("subdivision mesh {m}: {e}"))?;
+    Ok(refine(&control))
+}
+
+/// The tables of `meshes` (their configurations closed under splitting).
+pub fn subdiv_topology(meshes: &[SubdivisionMesh]) -> Result<SubdivTopology, String> {
     let mut set = TableSet::default();
-    let mut out = SubdivData::default();
-    let mut pending = Vec::new();
+    let mut faces = Vec::new();
     for (m, mesh) in meshes.iter().enumerate() {
-        let control = Mesh::from_scene(mesh).map_err(|e| format!("subdivision mesh {m}: {e}"))?;
-        let level1 = refine(&control);
+        let level1 = level1(m, mesh)?;
         for f in 0..level1.topology.face_count() {
-            if !level1.renderable(f) {
-                continue;
+            if level1.renderable(f) {
+                let (cfg, ring) = set
+                    .add_face(&level1, f as u32)
+                    .map_err(|e| format!("subdivision mesh {m}: {e}"))?;
+                faces.push((m as u32, f as u32, cfg, ring));
             }
-            let (cfg, ring) = set
-                .add_face(&level1, f as u32)
-                .map_err(|e| format!("subdivision mesh {m}: {e}"))?;
-            let source = out.faces.len() as u32;
-            out.faces.push([m as u32, f as u32]);
-            let st = corner_st(&level1, f);
-            let mut patch = GpuPatch::zeroed();
-            patch.uv = [0.0, 1.0, 0.0, 1.0];
-            patch.st = [
-                [st[0][0], st[0][1], st[1][0], st[1][1]],
-                [st[3][0], st[3][1], st[2][0], st[2][1]],
-            ];
-            patch.attributes = mesh.attributes;
-            patch.source = source;
-            let points: Vec<DVec3> = ring.iter().map(|&v| level1.points[v as usize]).collect();
-            pending.push((patch, cfg, points));
         }
     }
     let (words, offsets) = set.words();
-    for (mut patch, cfg, points) in pending {
-        let config = &set.configs[cfg];
-        let regular = config.kind == PATCH_TABLE_REGULAR;
-        if let Some(rows) = config.bezier_rows().filter(|_| regular) {
+    Ok(SubdivTopology {
+        key: topology_key(meshes),
+        words,
+        offsets,
+        configs: set.configs,
+        faces,
+    })
+}
+
+/// Reuses `cache` when it was made for the same topology, else rebuilds it.
+pub fn cached_topology<'c>(
+    meshes: &[SubdivisionMesh],
+    cache: &'c mut Option<SubdivTopology>,
+) -> Result<&'c SubdivTopology, String> {
+    if cache.as_ref().is_none_or(|t| t.key != topology_key(meshes)) {
+        *cache = Some(subdiv_topology(meshes)?);
+    }
+    Ok(cache.as_ref().expect("just filled"))
+}
+
+/// The patches, rings and tables of `meshes` (camera-space points).
+pub fn subdiv_data(meshes: &[SubdivisionMesh]) -> Result<SubdivData, String> {
+    subdiv_data_with(meshes, &subdiv_topology(meshes)?)
+}
+
+/// [`subdiv_data`] with the tables of `topology` (made for `meshes`).
+pub fn subdiv_data_with(
+    meshes: &[SubdivisionMesh],
+    topology: &SubdivTopology,
+) -> Result<SubdivData, String> {
+    let mut out = SubdivData {
+        tables: topology.words.clone(),
+        configs: topology.configs.len(),
+        ..Default::default()
+    };
+    let levels: Vec<Mesh> = meshes
+        .iter()
+        .enumerate()
+        .map(|(m, mesh)| level1(m, mesh))
+        .collect::<Result<_, _>>()?;
+    let bezier_rows: Vec<Option<Vec<tables::Row>>> = topology
+        .configs
+        .iter()
+        .map(|c| c.bezier_rows().filter(|_| c.kind == PATCH_TABLE_REGULAR))
+        .collect();
+    for (m, f, cfg, ring) in &topology.faces {
+        let (mesh, level1) = (&meshes[*m as usize], &levels[*m as usize]);
+        let source = out.faces.len() as u32;
+        out.faces.push([*m, *f]);
+        let st = corner_st(level1, *f as usize);
+        let mut patch = GpuPatch::zeroed();
+        patch.uv = [0.0, 1.0, 0.0, 1.0];
+        patch.st = [
+            [st[0][0], st[0][1], st[1][0], st[1][1]],
+            [st[3][0], st[3][1], st[2][0], st[2][1]],
+        ];
+        patch.attributes = mesh.attributes;
+        patch.source = source;
+        let points: Vec<DVec3> = ring.iter().map(|&v| level1.points[v as usize]).collect();
+        let config = &topology.configs[*cfg];
+        if let Some(rows) = &bezier_rows[*cfg] {
             let mut bezier = patch;
             bezier.kind = PATCH_SUBDIV_BEZIER;
             bezier.ring = u32::MAX;
             bezier.config = u32::MAX;
-            for (cp, row) in bezier.cp.iter_mut().zip(&rows) {
+            for (cp, row) in bezier.cp.iter_mut().zip(rows) {
                 *cp = to_f32(row.iter().zip(&points).map(|(w, p)| *w * *p).sum());
             }
             out.bezier.push(bezier);
         }
         patch.kind = config.kind;
-        patch.config = offsets[cfg];
+        patch.config = topology.offsets[*cfg];
         patch.ring = out.points.len() as u32;
         out.points.extend(points.iter().map(|&p| to_f32(p)));
         out.table_patches.push(patch);
-        out.regular.push(regular);
+        out.regular.push(bezier_rows[*cfg].is_some());
     }
-    out.tables = words;
-    out.configs = set.configs.len();
     Ok(out)
 }

@@ -1,0 +1,172 @@
+//! The subdivision benchmark: the thesis's Table 7.3 (GPU ms/frame with
+//! the patch kinds All / Init All / Only Border, in one run) for every
+//! subdivision scene we have, and Table 7.6 (ms/frame, micropolygons, the
+//! raster-box histogram) for pawn, helmet and cube at 1280x720 with 1 and
+//! 16 samples per pixel. Also the CPU time of `prepare` (the CPU step and
+//! the tables) and the number of ring configurations.
+//!
+//! `cargo run --release -p reyes --bin subdiv-bench -- [--frames N]
+//! [--quick] [--shared DIR]` from the workspace root.
+
+use reyes::scene_builder::{build, Overrides};
+use reyes_pipeline::{RenderSettings, RenderStats, Renderer, SubdivKinds};
+use std::path::{Path, PathBuf};
+
+fn arg<T: std::str::FromStr>(args: &[String], name: &str) -> Option<T> {
+    args.iter()
+        .position(|a| a == name)
+        .and_then(|i| args.get(i + 1))
+        .and_then(|s| s.parse().ok())
+}
+
+fn fail(what: &str) -> ! {
+    eprintln!("subdiv-bench: {what}");
+    std::process::exit(1);
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(|a, b| a.total_cmp(b));
+    v.get(v.len() / 2).copied().unwrap_or(0.0)
+}
+
+struct Run {
+    gpu_ms: f64,
+    prepare_ms: f64,
+    stats: RenderStats,
+}
+
+fn run(
+    renderer: &mut Renderer,
+    path: &Path,
+    res: [u32; 2],
+    spp: u32,
+    kinds: SubdivKinds,
+    frames: usize,
+) -> Run {
+    let src = std::fs::read_to_string(path).unwrap_or_else(|e| fail(&format!("{}: {e}", path.display())));
+    let overrides = Overrides {
+        resolution: Some(res),
+        pixel_samples: Some([spp, spp]),
+    };
+    let job = build(&src, &path.display().to_string(), &overrides)
+        .unwrap_or_else(|e| fail(&e.render(Some(&src))));
+    let start = std::time::Instant::now();
+    let prepared = renderer
+        .prepare(&job.scene)
+        .unwrap_or_else(|e| fail(&format!("{}: {e}", path.display())));
+    let prepare_ms = start.elapsed().as_secs_f64() * 1e3;
+    let settings = RenderSettings {
+        subdiv_kinds: kinds,
+        ..Default::default()
+    };
+    let mut gpu = Vec::new();
+    let mut last = None;
+    // one warm-up frame (pipeline JIT, buffer and pool sizing)
+    for i in 0..frames + 1 {
+        let f = renderer
+            .render_prepared(&prepared, &settings)
+            .unwrap_or_else(|e| fail(&format!("{}: {e}", path.display())));
+        if i > 0 {
+            gpu.push(f.stats.gpu_ms);
+        }
+        last = Some(f.stats);
+    }
+    Run {
+        gpu_ms: median(&mut gpu),
+        prepare_ms,
+        stats: last.expect("a frame ran"),
+    }
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let quick = args.iter().any(|a| a == "--quick");
+    let frames: usize = arg(&args, "--frames").unwrap_or(if quick { 2 } else { 7 });
+    let shared: PathBuf = arg(&args, "--shared").unwrap_or_else(|| PathBuf::from("../shared"));
+    let mut scenes = vec![(
+        "subdiv_features".to_string(),
+        PathBuf::from("scenes/subdiv_features.rib"),
+    )];
+    match std::fs::read_dir(shared.join("scenes/subdiv")) {
+        Ok(dir) => {
+            let mut found: Vec<_> = dir
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.extension().is_some_and(|e| e == "rib"))
+                .collect();
+            found.sort();
+            for p in found {
+                let name = p.file_stem().unwrap_or_default().to_string_lossy().to_string();
+                scenes.push((name, p));
+            }
+        }
+        Err(_) => eprintln!("SKIP: ../shared/scenes/subdiv not found (only our own scene is benchmarked)"),
+    }
+    let res = if quick { [320, 180] } else { [1280, 720] };
+    let mut renderer = Renderer::new().unwrap_or_else(|e| {
+        eprintln!("subdiv-bench: {e}");
+        std::process::exit(2);
+    });
+    println!("adapter: {}\n", renderer.adapter());
+    println!(
+        "Table 7.3: GPU ms/frame by patch kinds, {}x{}, 1 spp (table splits; children converted to Bezier)\n",
+        res[0], res[1]
+    );
+    println!("| scene | configurations | prepare ms (CPU) | All | Init All | Only Border | Init All / All | Only Border / All |");
+    println!("|---|---|---|---|---|---|---|---|");
+    for (name, path) in &scenes {
+        let runs: Vec<Run> = [SubdivKinds::All, SubdivKinds::InitAll, SubdivKinds::OnlyBorder]
+            .into_iter()
+            .map(|k| run(&mut renderer, path, res, 1, k, frames))
+            .collect();
+        let cell = |r: &Run| {
+            format!(
+                "{:.3} ({} splits; {} to Bezier)",
+                r.gpu_ms, r.stats.table_splits, r.stats.table_to_bezier
+            )
+        };
+        println!(
+            "| {name} | {} | {:.1} | {} | {} | {} | {:.2} | {:.2} |",
+            runs[0].stats.subdivision_configs,
+            runs[0].prepare_ms,
+            cell(&runs[0]),
+            cell(&runs[1]),
+            cell(&runs[2]),
+            runs[1].gpu_ms / runs[0].gpu_ms,
+            runs[2].gpu_ms / runs[0].gpu_ms,
+        );
+    }
+    println!("\nTable 7.6: All, {}x{}\n", res[0], res[1]);
+    println!("| scene | spp | GPU ms/frame | micropolygons | grids 16/8/4 | table grids | bbox px 0/1/2-3/4+ (%) |");
+    println!("|---|---|---|---|---|---|---|");
+    for name in ["pawn", "helmet", "cube"] {
+        let Some((_, path)) = scenes.iter().find(|(n, _)| n == name) else {
+            continue;
+        };
+        for spp in [1, 4] {
+            let r = run(&mut renderer, path, res, spp, SubdivKinds::All, frames);
+            let s = &r.stats;
+            let total = s.histogram.iter().sum::<u64>().max(1) as f64;
+            let h: Vec<String> = s
+                .histogram
+                .iter()
+                .map(|&n| format!("{:.1}", 100.0 * n as f64 / total))
+                .collect();
+            println!(
+                "| {name} | {} | {:.3} | {} | {}/{}/{} | {} | {} |",
+                spp * spp,
+                r.gpu_ms,
+                s.micropolygons,
+                s.grids[0],
+                s.grids[1],
+                s.grids[2],
+                s.table_grids,
+                h.join("/")
+            );
+        }
+    }
+    println!(
+        "\nGPU time: timestamp queries around every pass where the adapter has them, \
+         else wall clock ({frames} frames after one warm-up, median); prepare: one \
+         CPU Catmull-Clark step, the ring configurations and their tables, and the upload"
+    );
+}
