@@ -253,7 +253,9 @@ WorldEnd
     let (job, world) = scene_builder::build_with_world(src, "cube.rib", &overrides).unwrap();
     let shift = glam::DMat4::from_translation(glam::DVec3::new(0.3, -0.2, 1.0));
     let mut placed = job.scene.clone();
-    world.place(shift * world.world_to_camera, &mut placed).unwrap();
+    world
+        .place(shift * world.world_to_camera, &mut placed)
+        .unwrap();
     let (before, after) = (
         &job.scene.subdivision_meshes[0].positions,
         &placed.subdivision_meshes[0].positions,
@@ -262,7 +264,10 @@ WorldEnd
     for (p, q) in before.iter().zip(after) {
         let want = shift.transform_point3(glam::DVec3::from(p.map(f64::from)));
         for k in 0..3 {
-            assert!((q[k] as f64 - want[k]).abs() <= 1e-5, "{p:?} -> {q:?}, want {want:?}");
+            assert!(
+                (q[k] as f64 - want[k]).abs() <= 1e-5,
+                "{p:?} -> {q:?}, want {want:?}"
+            );
         }
     }
 }

@@ -12,6 +12,9 @@
 //!   hole, triangles) and, when present, every `../shared/scenes/subdiv`.
 //! - The three kind switches render the same surface (All / Init All /
 //!   Only Border agree to a few edge pixels).
+//! - A cube with every edge infinitely sharp renders as the cube: its
+//!   silhouette against the analytic one (the hull of the projected
+//!   corners), IoU > 0.99.
 
 use reyes_pipeline::cpu::subdiv::{Mesh, Surface};
 use reyes_pipeline::{Frame, RenderSettings, Scene, Shading, SubdivKinds};
@@ -210,4 +213,84 @@ fn the_kind_switches_render_the_same_surface() {
     assert_eq!(s_init.table_to_bezier + s_border.table_to_bezier, 0);
     assert!(s_border.table_splits > s_init.table_splits);
     assert!(s_init.table_splits >= s_all.table_splits);
+}
+
+#[test]
+fn an_infinitely_sharp_cube_renders_as_a_cube() {
+    // Every edge infinitely sharp: the limit surface is the cube itself.
+    let src = r#"
+Format 160 120 1
+PixelSamples 4 4
+Projection "perspective" "fov" 40
+Translate 0 0 6
+Rotate 25 1 0 0
+Rotate 35 0 1 0
+WorldBegin
+Surface "constant"
+SubdivisionMesh "catmull-clark" [4 4 4 4 4 4]
+  [0 3 2 1  4 5 6 7  0 1 5 4  1 2 6 5  2 3 7 6  3 0 4 7]
+  ["crease" "crease" "crease" "crease" "crease" "crease" "crease" "crease" "crease" "crease" "crease" "crease"]
+  [2 1 2 1 2 1 2 1 2 1 2 1 2 1 2 1 2 1 2 1 2 1 2 1]
+  [0 1 1 2 2 3 3 0 4 5 5 6 6 7 7 4 0 4 1 5 2 6 3 7]
+  [10 10 10 10 10 10 10 10 10 10 10 10]
+  "P" [-1 -1 -1  1 -1 -1  1 1 -1  -1 1 -1  -1 -1 1  1 -1 1  1 1 1  -1 1 1]
+WorldEnd
+"#;
+    let job = reyes::scene_builder::build(src, "sharp_cube.rib", &overrides(None, None))
+        .unwrap_or_else(|e| panic!("{}", e.render(Some(src))));
+    let scene = job.scene;
+    let frame = render("sharp cube", &scene, &settings(SubdivKinds::All, 0));
+    let gpu = reyes_pipeline::cpu::metrics::alpha_mask(&frame.image, 0.5);
+    // The analytic silhouette: the convex hull of the projected corners.
+    let cam = reyes_pipeline::cpu::camera::Projector::new(&scene.camera);
+    let corners: Vec<glam::DVec2> = scene.subdivision_meshes[0]
+        .positions
+        .iter()
+        .map(|p| {
+            cam.raster(glam::DVec3::from(p.map(f64::from)))
+                .expect("in front")
+        })
+        .collect();
+    let hull = convex_hull(&corners);
+    let [w, h] = scene.camera.resolution;
+    let analytic: Vec<bool> = (0..(w * h) as usize)
+        .map(|i| {
+            let p = glam::DVec2::new((i % w as usize) as f64 + 0.5, (i / w as usize) as f64 + 0.5);
+            (0..hull.len()).all(|k| {
+                let (a, b) = (hull[k], hull[(k + 1) % hull.len()]);
+                (b - a).perp_dot(p - a) >= 0.0
+            })
+        })
+        .collect();
+    let overlap = reyes_pipeline::cpu::metrics::iou(&gpu, &analytic);
+    let differ = reyes_pipeline::cpu::metrics::mask_differences(&gpu, &analytic);
+    let covered = analytic.iter().filter(|&&c| c).count();
+    println!("sharp cube: IoU {overlap:.5} against the analytic silhouette, {differ} of {covered} pixels differ");
+    assert!(overlap > 0.99, "IoU {overlap}");
+}
+
+/// The convex hull of `points`, counter-clockwise (Andrew's monotone chain).
+fn convex_hull(points: &[glam::DVec2]) -> Vec<glam::DVec2> {
+    let mut p = points.to_vec();
+    p.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    let mut hull: Vec<glam::DVec2> = Vec::new();
+    for pass in 0..2 {
+        let start = hull.len();
+        for &q in &p {
+            while hull.len() >= start + 2 {
+                let (a, b) = (hull[hull.len() - 2], hull[hull.len() - 1]);
+                if (b - a).perp_dot(q - a) <= 0.0 {
+                    hull.pop();
+                } else {
+                    break;
+                }
+            }
+            hull.push(q);
+        }
+        hull.pop();
+        if pass == 0 {
+            p.reverse();
+        }
+    }
+    hull
 }

@@ -43,7 +43,8 @@ fn run(
     kinds: SubdivKinds,
     frames: usize,
 ) -> Run {
-    let src = std::fs::read_to_string(path).unwrap_or_else(|e| fail(&format!("{}: {e}", path.display())));
+    let src =
+        std::fs::read_to_string(path).unwrap_or_else(|e| fail(&format!("{}: {e}", path.display())));
     let overrides = Overrides {
         resolution: Some(res),
         pixel_samples: Some([spp, spp]),
@@ -95,11 +96,17 @@ fn main() {
                 .collect();
             found.sort();
             for p in found {
-                let name = p.file_stem().unwrap_or_default().to_string_lossy().to_string();
+                let name = p
+                    .file_stem()
+                    .unwrap_or_default()
+                    .to_string_lossy()
+                    .to_string();
                 scenes.push((name, p));
             }
         }
-        Err(_) => eprintln!("SKIP: ../shared/scenes/subdiv not found (only our own scene is benchmarked)"),
+        Err(_) => {
+            eprintln!("SKIP: ../shared/scenes/subdiv not found (only our own scene is benchmarked)")
+        }
     }
     let res = if quick { [320, 180] } else { [1280, 720] };
     let mut renderer = Renderer::new().unwrap_or_else(|e| {
@@ -114,10 +121,14 @@ fn main() {
     println!("| scene | configurations | prepare ms (CPU) | All | Init All | Only Border | Init All / All | Only Border / All |");
     println!("|---|---|---|---|---|---|---|---|");
     for (name, path) in &scenes {
-        let runs: Vec<Run> = [SubdivKinds::All, SubdivKinds::InitAll, SubdivKinds::OnlyBorder]
-            .into_iter()
-            .map(|k| run(&mut renderer, path, res, 1, k, frames))
-            .collect();
+        let runs: Vec<Run> = [
+            SubdivKinds::All,
+            SubdivKinds::InitAll,
+            SubdivKinds::OnlyBorder,
+        ]
+        .into_iter()
+        .map(|k| run(&mut renderer, path, res, 1, k, frames))
+        .collect();
         let cell = |r: &Run| {
             format!(
                 "{:.3} ({} splits; {} to Bezier)",

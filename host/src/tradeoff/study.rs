@@ -107,8 +107,7 @@ pub fn kinds_name(k: SubdivKinds) -> &'static str {
     }
 }
 
-impl Knobs {
-}
+impl Knobs {}
 
 /// One setting to measure: its series (the knob it varies, or
 /// "combination" / "preset") and its label within the series.
@@ -197,9 +196,17 @@ pub fn sweep() -> Vec<Point> {
         add("exec", label.into(), Knobs { exec, ..b });
     }
     for shading in [Shading::Link, Shading::Inline] {
-        add("shading", shading_name(shading).into(), Knobs { shading, ..b });
+        add(
+            "shading",
+            shading_name(shading).into(),
+            Knobs { shading, ..b },
+        );
     }
-    for subdiv_kinds in [SubdivKinds::All, SubdivKinds::InitAll, SubdivKinds::OnlyBorder] {
+    for subdiv_kinds in [
+        SubdivKinds::All,
+        SubdivKinds::InitAll,
+        SubdivKinds::OnlyBorder,
+    ] {
         add(
             "subdiv kinds",
             kinds_name(subdiv_kinds).into(),
@@ -585,7 +592,8 @@ mod tests {
         assert!(has("bound", &|k| k.bound == BoundFormula::BoundingBox));
         assert!(has("exec", &|k| k.exec == Exec::Multipass));
         assert!(has("shading", &|k| k.shading == Shading::Inline));
-        assert!(has("subdiv kinds", &|k| k.subdiv_kinds == SubdivKinds::OnlyBorder));
+        assert!(has("subdiv kinds", &|k| k.subdiv_kinds
+            == SubdivKinds::OnlyBorder));
         assert_eq!(points.iter().filter(|p| p.series == "preset").count(), 3);
     }
 

@@ -52,5 +52,4 @@ mod tests {
             assert!((b.eval(u, v) - want).length() < 1e-5, "({u}, {v})");
         }
     }
-
 }

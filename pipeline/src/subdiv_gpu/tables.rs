@@ -20,6 +20,7 @@
 //!
 //! [`TableSet::words`] packs them for `subdiv.wgsl`.
 
+use super::bezier::bezier_points;
 use super::local::{cut_out, key, Local};
 use crate::cpu::subdiv::eval::{bspline, regular_patch};
 use crate::cpu::subdiv::limit::stable;
@@ -27,7 +28,6 @@ use crate::cpu::subdiv::mesh::child_at;
 use crate::cpu::subdiv::refine::{classify, Rule};
 use crate::cpu::subdiv::{refine, refine_stencils, vertex_limit, Mesh};
 use crate::gpu::layout::{PATCH_TABLE_BORDER, PATCH_TABLE_IRREGULAR, PATCH_TABLE_REGULAR};
-use super::bezier::bezier_points;
 use glam::DVec3;
 use std::collections::HashMap;
 
