@@ -1070,8 +1070,8 @@ fn valence_64_vertex_renders_and_matches_the_reference() {
     assert_eq!(non_finite_pixels(&frame.image), 0, "NaN pixels");
     let s = &frame.stats;
     println!(
-        "valence 64: {} exact + {} approximated patches, {} bounds, {} micropolygons",
-        s.subdivision_patches[0], s.subdivision_patches[1], s.bounds, s.micropolygons
+        "valence 64: {} regular faces as Bezier + {} table patches, {} table splits, {} bounds, {} micropolygons",
+        s.subdivision_patches[0], s.subdivision_patches[1], s.table_splits, s.bounds, s.micropolygons
     );
     assert!(s.input_patches <= 20_000 && s.bounds <= 60_000, "{s}");
     let cpu = reyes_tests::subdiv_coverage(&sc, false);
