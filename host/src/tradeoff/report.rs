@@ -45,7 +45,7 @@ pub fn markdown(config: &StudyConfig, studies: &[SceneStudy], adapter: &str) -> 
         config.command
     );
     let caveat = if adapter.contains("llvmpipe") {
-        " On lavapipe (a CPU rasterizer sharing the machine's cores) times are noisy to ±10 % and scale very differently from a GPU; the presets were chosen from the H100 run."
+        " On lavapipe (a CPU rasterizer sharing the machine's cores) times are noisy to ±10 % and scale very differently from a GPU (BENCHMARKS.md has the H100's)."
     } else {
         ""
     };
@@ -168,25 +168,32 @@ const GUIDANCE: &str = "## Which settings to use when
 What the lavapipe study (the tables above) found, and the presets taken
 from it:
 
-- **Samples per pixel decide the error; ShadingRate decides the time.**
-  RMSE falls about 3x per 4x samples (1 → 4 → 16 → 64 spp: roughly 0.01,
-  0.003, 0.001, 0.0005 on every scene), while ShadingRate from 0.5 to 4
-  changes the error by a few per cent at the same samples but the time by
-  2–3x (micropolygon count). So the front is made of coarse-ShadingRate
-  points at rising sample counts; pushing ShadingRate below 1 buys little
-  until the samples are at 64.
+- **On untextured scenes samples per pixel decide the error and
+  ShadingRate the time.** RMSE falls about 3x per 4x samples (1 → 4 → 16 →
+  64 spp: roughly 0.01, 0.003, 0.001, 0.0005 on default, dragonhead and
+  pawn), while ShadingRate from 0.5 to 4 changes the error by a few per
+  cent at the same samples but the time by 2–3x (micropolygon count). So
+  the front is made of coarse-ShadingRate points at rising sample counts;
+  pushing ShadingRate below 1 buys little until the samples are at 64.
+- **On textured, RSL-shaded scenes ShadingRate decides the error too.** On
+  uteapot (the wood2 shader) samples beyond 4 barely help (RMSE 0.0085 →
+  0.0074 from 4 to 64 spp at ShadingRate 1) while ShadingRate 1 → 0.25
+  lowers it to about 0.005: shading detail finer than the micropolygons is
+  lost, not aliased. Use `--quality final` (ShadingRate 0.5) or lower
+  ShadingRate for look-dev of textures.
 - **Draft** (`--quality draft`: ShadingRate 8, 1 spp, hole 0.2): the fastest
   point on every scene's front; aliased edges (1 − SSIM about 5e-3 to 8e-3),
   no cracks; micropolygons about 2.8 pixels across, so shading is faceted.
   For layout, camera and lighting blocking. ShadingRate 4 with 4 spp costs
   about 1.3–1.5x draft for 3x less error, a good interactive middle.
 - **Default** (`--quality default`: ShadingRate 1, 16 spp, hole 0.1): at the
-  knee (1 − SSIM about 1e-4, RMSE about 0.001–0.002); ShadingRate 2 at 16
+  knee on the untextured scenes (1 − SSIM about 1e-4, RMSE about
+  0.001–0.002); ShadingRate 2 at 16
   spp is a little faster for nearly the same numbers, but ShadingRate 1 (one
   micropolygon per pixel, RenderMan's convention) keeps shading detail that
   these metrics do not see on untextured scenes, so the preset keeps it.
 - **Final** (`--quality final`: ShadingRate 0.5, 64 spp, hole 0.1): 1 −
-  SSIM about 2e-5 to 3e-5 of the converged reference at about half to a
+  SSIM about 1e-5 to 3e-5 of the converged reference (untextured scenes) at about half to a
   third of the time of ShadingRate 0.25; use 0.25 only for hero frames.
 - **Hole factor**: no crack pixel was found at any hole factor, 0 included,
   on these scenes (the edge bound and shared grid edges leave none at
@@ -202,5 +209,15 @@ from it:
   workgroups spin on the CPU's threads); on the H100 the megakernel is
   1.2–2.2x faster (BENCHMARKS.md). So `--exec` is not part of the presets:
   use the default megakernel on a GPU, `--exec multipass` on lavapipe.
-- **Link vs inline**: not yet available (see Method).
+- **Link vs inline**: the same image (tested). Inlining folds the
+  parameters and drops the shader switch: on lavapipe it was up to 1.2x
+  faster on the RSL-heavy scenes (dragonhead, uteapot) and level on the
+  rest; on the H100 the two are within 2 % (BENCHMARKS.md, shading), while
+  an inline pipeline is rebuilt per scene edit (0.9–6 s there). So link
+  stays the default (and the viewer's), inline is for final renders of a
+  fixed scene; it is not part of the presets.
+- **Subdivision kinds**: the same surface (tested: identical coverage, and
+  every kind within 1e-6 of the limit surface); All is never slower and up
+  to 2.5x faster than Init All and 5x than Only Border (BENCHMARKS.md), so
+  All is the default and the others exist for the thesis's Table 7.3.
 ";
