@@ -197,16 +197,19 @@ from it:
   third of the time of ShadingRate 0.25; use 0.25 only for hero frames.
 - **Hole factor**: no crack pixel was found at any hole factor, 0 included,
   on these scenes (the edge bound and shared grid edges leave none at
-  this resolution); 0.4 visibly thickens silhouettes (RMSE up 10–20 %).
+  this resolution); 0.4 visibly thickens silhouettes (RMSE up 1–20 %).
   Keep 0.1; draft uses 0.2 as a margin for its coarse micropolygons at no
   measured cost.
-- **Dice sizes**: one size (16² only) never lowered the error and was
-  slower on dragonhead (many small patches); keep three.
-- **Bound formula**: the bounding-box bound gives the same error as the
-  edge-length bound and was slower on every scene; keep edge.
+- **Dice sizes**: one size (16² only) changed the error by at most 1 % and
+  was slower on dragonhead, pawn and cubes_semisharp (up to 1.6x: many
+  small patches); keep three.
+- **Bound formula**: the bounding-box bound was slower on four of five
+  scenes (up to 2.4x) for the same error (lower on uteapot, where its extra
+  splits act like a finer ShadingRate); keep edge.
 - **Megakernel vs multipass**: the same image bit for bit (tested). On
-  lavapipe multipass is 2–3x faster (the persistent megakernel's 8
-  workgroups spin on the CPU's threads); on the H100 the megakernel is
+  lavapipe multipass was 2–3x faster on the larger scenes and slower on the
+  small ones (the persistent megakernel's 8 workgroups spin on the CPU's
+  threads); on the H100 the megakernel is
   1.2–2.2x faster (BENCHMARKS.md). So `--exec` is not part of the presets:
   use the default megakernel on a GPU, `--exec multipass` on lavapipe.
 - **Link vs inline**: the same image (tested). Inlining folds the
