@@ -157,6 +157,14 @@ pub fn markdown(config: &StudyConfig, studies: &[SceneStudy], adapter: &str) -> 
         );
     }
     o.push('\n');
+    if !adapter.contains("llvmpipe") {
+        let _ = writeln!(
+            o,
+            "*This run is on {adapter}; the guidance below was written from the \
+             lavapipe study (`docs/tradeoff.md`) — compare its claims with the \
+             tables above.*\n"
+        );
+    }
     o.push_str(GUIDANCE);
     o
 }
