@@ -480,3 +480,97 @@ fn corner_rows(m: &Mesh, k: usize, force: bool) -> Option<PointRows> {
         _ => [p, dv, neg(du)],
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cpu::subdiv::mesh::CreaseChain;
+    use crate::cpu::subdiv::{Options, Surface};
+    use crate::subdiv_mesh::InterpolateBoundary;
+
+    /// A cube with a semi-sharp crease loop, an infinitely sharp edge, a
+    /// sharp corner and a hole: every rule the tables must reproduce.
+    fn tagged_cube() -> Mesh {
+        let p: Vec<DVec3> = (0..8)
+            .map(|i| DVec3::new((i & 1) as f64, ((i >> 1) & 1) as f64, (i >> 2) as f64 * 1.3))
+            .collect();
+        let faces: [i64; 24] = [
+            0, 2, 3, 1, 4, 5, 7, 6, 0, 1, 5, 4, 1, 3, 7, 5, 3, 2, 6, 7, 2, 0, 4, 6,
+        ];
+        let creases = [
+            CreaseChain {
+                vertices: vec![4, 5, 7, 6, 4],
+                sharpness: 1.5,
+            },
+            CreaseChain {
+                vertices: vec![0, 1],
+                sharpness: 10.0,
+            },
+        ];
+        Mesh::new(
+            &[4; 6],
+            &faces,
+            p,
+            &creases,
+            &[(3, 10.0)],
+            &[5],
+            Options {
+                interpolate_boundary: InterpolateBoundary::EdgesAndCorners,
+                ..Default::default()
+            },
+        )
+        .expect("a valid mesh")
+    }
+
+    #[test]
+    fn table_rows_reproduce_the_reference_limit_surface() {
+        let control = tagged_cube();
+        let surface = Surface::new(&control);
+        let level1 = surface.level1.clone();
+        let mut set = TableSet::default();
+        let mut worst = 0.0f64;
+        for f in 0..level1.topology.face_count() as u32 {
+            if !level1.renderable(f as usize) {
+                continue;
+            }
+            let (cfg, ring) = set.add_face(&level1, f).expect("tables");
+            let pts: Vec<DVec3> = ring.iter().map(|&v| level1.points[v as usize]).collect();
+            for (u, v) in [
+                (0.0, 0.0),
+                (0.3, 0.0),
+                (0.5, 0.5),
+                (0.9, 0.2),
+                (1.0, 1.0),
+                (0.01, 0.7),
+            ] {
+                let rows = set.eval_rows(cfg, u, v, 0);
+                let got: DVec3 = rows[0].iter().zip(&pts).map(|(w, p)| *w * *p).sum();
+                worst = worst.max((got - surface.eval(f, u, v).position).length());
+            }
+        }
+        assert!(worst < 1e-12, "worst {worst:e}");
+        // semi-sharp tags decay: the closure stays small
+        assert!(
+            set.configs.len() < 200,
+            "{} configurations",
+            set.configs.len()
+        );
+        // The packed headers point at headers and inside the words.
+        let (words, offsets) = set.words();
+        assert_eq!(offsets.len(), set.configs.len());
+        let headers = (set.configs.len() * CFG_WORDS) as u32;
+        for &h in &offsets {
+            let h = h as usize;
+            for k in 0..4 {
+                let child = words[h + CFG_CHILD + k];
+                assert!(child < headers && child % CFG_WORDS as u32 == 0);
+                assert!((words[h + CFG_ROWS + k] as usize) < words.len());
+                let b = words[h + CFG_BEZIER + k];
+                assert!(b == NO_TABLE || (b as usize) < words.len());
+            }
+            assert!(words[h + CFG_DICE..h + CFG_DICE + 2]
+                .iter()
+                .all(|&d| (d as usize) < words.len()));
+        }
+    }
+}
