@@ -93,6 +93,10 @@ pub struct RenderSettings {
     /// Initial capacity of each work queue in items; `None` sizes it from
     /// the scene. Overflow re-runs the frame with larger queues.
     pub queue_capacity: Option<u32>,
+    /// Initial capacity of the patch-record and ring-point pools that
+    /// table-patch splits fill; `None` sizes them from the scene and the
+    /// last frames. Overflow re-runs the frame with larger pools.
+    pub pool_capacity: Option<[u32; 2]>,
     /// Rasterize without 64-bit atomics even where the adapter has them
     /// (tests the fallback path).
     pub force_depth_fallback: bool,
@@ -119,6 +123,7 @@ impl Default for RenderSettings {
             eye_splits: 10,
             single_dice_size: false,
             queue_capacity: None,
+            pool_capacity: None,
             force_depth_fallback: false,
             workgroups: None,
             capture_grid_points: 0,

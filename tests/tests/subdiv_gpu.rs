@@ -12,6 +12,8 @@
 //!   hole, triangles) and, when present, every `../shared/scenes/subdiv`.
 //! - The three kind switches render the same surface (All / Init All /
 //!   Only Border agree to a few edge pixels).
+//! - Pools too small for the table splits re-run the frame to the same
+//!   image.
 //! - A cube with every edge infinitely sharp renders as the cube: its
 //!   silhouette against the analytic one (the hull of the projected
 //!   corners), IoU > 0.99.
@@ -293,4 +295,38 @@ fn convex_hull(points: &[glam::DVec2]) -> Vec<glam::DVec2> {
         }
     }
     hull
+}
+
+#[test]
+fn full_pools_rerun_to_the_same_image() {
+    // Pools far too small for the table splits: the frame re-runs with
+    // larger ones and loses nothing.
+    let scene = load_scene(
+        &workspace_root().join("scenes/subdiv_features.rib"),
+        &overrides(None, None),
+    );
+    for kinds in [SubdivKinds::All, SubdivKinds::OnlyBorder] {
+        let roomy = render("roomy pools", &scene, &settings(kinds, 0));
+        let tiny = render(
+            "tiny pools",
+            &scene,
+            &RenderSettings {
+                pool_capacity: Some([16, 64]),
+                ..settings(kinds, 0)
+            },
+        );
+        println!(
+            "{kinds:?}: {} re-runs with tiny pools (roomy: {}), {} records {} points",
+            tiny.stats.overflow_reruns,
+            roomy.stats.overflow_reruns,
+            tiny.stats.pool_records,
+            tiny.stats.pool_points
+        );
+        assert!(tiny.stats.overflow_reruns > 0);
+        assert_eq!(tiny.stats.micropolygons, roomy.stats.micropolygons);
+        assert!(
+            tiny.image.rgba == roomy.image.rgba,
+            "{kinds:?}: images differ"
+        );
+    }
 }

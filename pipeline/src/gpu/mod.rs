@@ -297,7 +297,9 @@ impl Renderer {
         // room for what the last ones needed.
         let pool_base = [scene.buffers.num_records, scene.buffers.num_points];
         let has_tables = scene.subdivision_patches.iter().any(|&c| c > 0) || border;
-        let mut pools = if has_tables {
+        let mut pools = if let Some(p) = settings.pool_capacity {
+            p.map(|c| c.max(16))
+        } else if has_tables {
             [
                 self.pool_hint[0]
                     .max(4 * scene.subdiv_faces.len() as u32)
@@ -406,7 +408,7 @@ impl Renderer {
                 })
                 .collect();
             self.capacity_hint = self.capacity_hint.max(capacity);
-            if has_tables {
+            if has_tables && settings.pool_capacity.is_none() {
                 self.pool_hint = pools;
             }
             let [w, h] = scene.camera.resolution;
