@@ -95,13 +95,7 @@ fn widened_box(c: array<vec3<f32>, 16>, d: f32) -> array<vec3<f32>, 16> {
         lo = min(lo, c[i]);
         hi = max(hi, c[i]);
     }
-    lo -= vec3<f32>(d);
-    hi += vec3<f32>(d);
-    var out: array<vec3<f32>, 16>;
-    for (var i = 0u; i < 16u; i++) {
-        out[i] = select(lo, hi, vec3<bool>((i & 1u) != 0u, (i & 2u) != 0u, (i & 4u) != 0u));
-    }
-    return out;
+    return box_corners(lo - vec3<f32>(d), hi + vec3<f32>(d));
 }
 
 fn bound_item(it: WorkItem) -> u32 {

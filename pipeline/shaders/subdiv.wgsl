@@ -91,8 +91,12 @@ fn table_hull(pa: Patch, widen: f32) -> array<vec3<f32>, 16> {
         lo = min(lo, p);
         hi = max(hi, p);
     }
-    lo -= vec3<f32>(widen);
-    hi += vec3<f32>(widen);
+    return box_corners(lo - vec3<f32>(widen), hi + vec3<f32>(widen));
+}
+
+// The eight corners of box [lo, hi], twice (the 16-point hull shape the
+// bound stage takes).
+fn box_corners(lo: vec3<f32>, hi: vec3<f32>) -> array<vec3<f32>, 16> {
     var out: array<vec3<f32>, 16>;
     for (var i = 0u; i < 16u; i++) {
         out[i] = select(lo, hi, vec3<bool>((i & 1u) != 0u, (i & 2u) != 0u, (i & 4u) != 0u));

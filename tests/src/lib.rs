@@ -35,6 +35,20 @@ pub fn shared_dir() -> Option<PathBuf> {
     dir.is_dir().then(|| dir.canonicalize().unwrap_or(dir))
 }
 
+/// The `.rib` files of `shared/scenes/subdiv`, sorted.
+///
+/// # Panics
+/// If the directory cannot be read.
+pub fn shared_subdiv_scenes(shared: &Path) -> Vec<PathBuf> {
+    let mut files: Vec<_> = std::fs::read_dir(shared.join("scenes/subdiv"))
+        .expect("scenes/subdiv")
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "rib"))
+        .collect();
+    files.sort();
+    files
+}
+
 /// Prints `SKIP: ../shared not found (<what>)` where the user sees it.
 pub fn print_skip(what: &str) {
     // Straight to the stderr handle: libtest captures `eprintln!` for

@@ -36,15 +36,7 @@ const NUDGE: f64 = 1.0 / (1u64 << 24) as f64;
 fn scenes() -> Vec<PathBuf> {
     let mut out = vec![workspace_root().join("scenes/subdiv_features.rib")];
     match reyes_tests::shared_dir() {
-        Some(shared) => {
-            let mut files: Vec<_> = std::fs::read_dir(shared.join("scenes/subdiv"))
-                .expect("scenes/subdiv")
-                .map(|e| e.expect("entry").path())
-                .filter(|p| p.extension().is_some_and(|e| e == "rib"))
-                .collect();
-            files.sort();
-            out.extend(files);
-        }
+        Some(shared) => out.extend(reyes_tests::shared_subdiv_scenes(&shared)),
         None => {
             reyes_tests::print_skip("../shared/scenes/subdiv in the GPU subdivision accuracy test")
         }

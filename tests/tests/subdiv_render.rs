@@ -13,12 +13,7 @@ const MIN_IOU: f64 = 0.98;
 #[test]
 fn every_subdiv_scene_renders_and_matches_the_reference() {
     let shared = reyes_tests::shared_or_skip!("subdivision scenes on the GPU");
-    let mut files: Vec<_> = std::fs::read_dir(shared.join("scenes/subdiv"))
-        .expect("scenes/subdiv")
-        .map(|e| e.expect("entry").path())
-        .filter(|p| p.extension().is_some_and(|e| e == "rib"))
-        .collect();
-    files.sort();
+    let files = reyes_tests::shared_subdiv_scenes(&shared);
     let mut failures = Vec::new();
     for rib in &files {
         let name = rib.file_stem().expect("stem").to_string_lossy().to_string();

@@ -219,16 +219,7 @@ impl TableSet {
         let cfg = &self.configs[c];
         let n = cfg.n();
         if let Some(grid) = &cfg.bspline {
-            let (bu, du) = bspline(s);
-            let (bv, dv) = bspline(t);
-            let w = |a: &[f64; 4], b: &[f64; 4]| -> Vec<f64> {
-                (0..16).map(|k| a[k % 4] * b[k / 4]).collect()
-            };
-            return [
-                combine(&w(&bu, &bv), grid, n),
-                combine(&w(&du, &bv), grid, n),
-                combine(&w(&bu, &dv), grid, n),
-            ];
+            return bspline_rows(grid, s, t, n);
         }
         let corner = match (s, t) {
             (0.0, 0.0) => Some(0),
@@ -259,15 +250,10 @@ impl TableSet {
             combine(&ds, rows, n),
             combine(&dt, rows, n),
         );
-        let neg = |r: Row| -> Row { r.into_iter().map(|x| -2.0 * x).collect() };
-        let dbl = |r: Row| -> Row { r.into_iter().map(|x| 2.0 * x).collect() };
-        // The child's (s', t') as a function of the parent's (child_at).
-        match k {
-            0 => [p, dbl(ds), dbl(dt)],
-            1 => [p, neg(dt), dbl(ds)],
-            2 => [p, neg(ds), neg(dt)],
-            _ => [p, dbl(dt), neg(ds)],
-        }
+        // The child's (s', t') as a function of the parent's (child_at):
+        // k quarter turns at half the size.
+        let [ds, dt] = quarter_turns(k, ds, dt, 2.0);
+        [p, ds, dt]
     }
 
     /// Tangent rows spanning the limit tangent plane at corner `k` of
@@ -285,15 +271,8 @@ impl TableSet {
         };
         let [a, b] = if let Some(grid) = &cfg.bspline {
             let (s, t) = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)][k];
-            let (bu, du) = bspline(s);
-            let (bv, dv) = bspline(t);
-            let w = |a: &[f64; 4], b: &[f64; 4]| -> Vec<f64> {
-                (0..16).map(|i| a[i % 4] * b[i / 4]).collect()
-            };
-            return [
-                combine(&w(&du, &bv), grid, n),
-                combine(&w(&bu, &dv), grid, n),
-            ];
+            let [_, ds, dt] = bspline_rows(grid, s, t, n);
+            return [ds, dt];
         } else if steps == 0 {
             start()
         } else {
@@ -301,14 +280,7 @@ impl TableSet {
             // turn k quarters from this (s, t) (see `eval_rows`).
             let [ds, dt] = self.corner_tangents(cfg.children[k], 0, steps - 1);
             let rows = &cfg.child_rows[k];
-            let (ds, dt) = (combine(&ds, rows, n), combine(&dt, rows, n));
-            let neg = |r: Row| -> Row { r.into_iter().map(|x| -x).collect() };
-            match k {
-                0 => [ds, dt],
-                1 => [neg(dt), ds],
-                2 => [neg(ds), neg(dt)],
-                _ => [dt, neg(ds)],
-            }
+            quarter_turns(k, combine(&ds, rows, n), combine(&dt, rows, n), 1.0)
         };
         orthonormalize(a, b)
     }
@@ -356,6 +328,34 @@ impl TableSet {
             }
         }
         (w, offset)
+    }
+}
+
+/// Position, ∂/∂s and ∂/∂t rows at `(s, t)` of a uniform B-spline patch
+/// whose 16 points (u fastest) are `grid`'s rows over `n` ring points.
+fn bspline_rows(grid: &[Row], s: f64, t: f64, n: usize) -> PointRows {
+    let (bu, du) = bspline(s);
+    let (bv, dv) = bspline(t);
+    let w =
+        |a: &[f64; 4], b: &[f64; 4]| -> Vec<f64> { (0..16).map(|k| a[k % 4] * b[k / 4]).collect() };
+    [
+        combine(&w(&bu, &bv), grid, n),
+        combine(&w(&du, &bv), grid, n),
+        combine(&w(&bu, &dv), grid, n),
+    ]
+}
+
+/// The tangent pair `(a, b)` of a frame turned `k` quarter turns from
+/// this one, in this frame's terms, times `scale`: `(a, b)`, `(-b, a)`,
+/// `(-a, -b)`, `(b, -a)` (children and corners turn a quarter per index;
+/// see `mesh::CHILD_FRAMES`).
+fn quarter_turns(k: usize, a: Row, b: Row, scale: f64) -> [Row; 2] {
+    let times = |r: Row, f: f64| -> Row { r.into_iter().map(|x| f * x).collect() };
+    match k % 4 {
+        0 => [times(a, scale), times(b, scale)],
+        1 => [times(b, -scale), times(a, scale)],
+        2 => [times(a, -scale), times(b, -scale)],
+        _ => [times(b, scale), times(a, -scale)],
     }
 }
 
@@ -470,15 +470,9 @@ fn corner_rows(m: &Mesh, k: usize, force: bool) -> Option<PointRows> {
     } else {
         (limit[1].clone(), limit[2].clone())
     };
-    let p = limit[0].clone();
-    let neg = |r: Row| -> Row { r.into_iter().map(|x| -x).collect() };
     // Corner k's (leaving, arriving) edges are (+s, +t) rotated k times.
-    Some(match k {
-        0 => [p, du, dv],
-        1 => [p, neg(dv), du],
-        2 => [p, neg(du), neg(dv)],
-        _ => [p, dv, neg(du)],
-    })
+    let [ds, dt] = quarter_turns(k, du, dv, 1.0);
+    Some([limit[0].clone(), ds, dt])
 }
 
 #[cfg(test)]
