@@ -100,6 +100,11 @@ struct CapturedPoint {
     pad2: u32,
 }
 
+// Cs at (u, v) of a patch's own parameters: bilinear in its corners.
+fn patch_color(pa: Patch, u: f32, v: f32) -> vec3<f32> {
+    return mix(mix(pa.cs[0].rgb, pa.cs[1].rgb, u), mix(pa.cs[2].rgb, pa.cs[3].rgb, u), v);
+}
+
 struct Patch {
     // 16 control points in camera space, u fastest; w unused
     cp: array<vec4<f32>, 16>,
@@ -108,6 +113,9 @@ struct Patch {
     // texture coordinates (s, t) at the corners: st[0] = (u0 v0, u1 v0),
     // st[1] = (u0 v1, u1 v1) of the patch's own (u, v)
     st: array<vec4<f32>, 2>,
+    // colour (Cs) at the corners u0 v0, u1 v0, u0 v1, u1 v1 (w unused):
+    // the primitive's varying Cs, else the attributes' Color
+    cs: array<vec4<f32>, 4>,
     attributes: u32,
     // PATCH_* below: what the patch is (and the patch-kind view's colour)
     kind: u32,

@@ -44,8 +44,7 @@ fn illuminate(mat: Material, p: vec3<f32>, nf: vec3<f32>, v: vec3<f32>, roughnes
     return out;
 }
 
-fn shade_point(mat: Material, p: vec3<f32>, n: vec3<f32>) -> Shaded {
-    let cs = mat.color.rgb;
+fn shade_point(mat: Material, cs: vec3<f32>, p: vec3<f32>, n: vec3<f32>) -> Shaded {
     let os = mat.opacity.rgb;
     let nn = normalize(n);
     let i = p;

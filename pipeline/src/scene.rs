@@ -80,6 +80,9 @@ pub struct BezierPatch {
     /// u0 v1, u1 v1), from the primitive's "st" (or "s", "t"); `None`: the
     /// RISpec default s = u, t = v.
     pub st: Option<[[f32; 2]; 4]>,
+    /// Colour (Cs) at the same corners, from the primitive's varying `Cs`;
+    /// `None`: the attributes' `Color`.
+    pub cs: Option<[[f32; 3]; 4]>,
 }
 
 /// The built-in surface shaders (RSL shaders arrive with the shading issue;

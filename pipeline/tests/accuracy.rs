@@ -36,6 +36,7 @@ fn scene() -> Scene {
             attributes: 0,
             uv: [0.0, 1.0, 0.0, 1.0],
             st: None,
+            cs: None,
         });
     }
     Scene {

@@ -25,6 +25,7 @@ fn dragonhead(rib: &str) -> Scene {
             attributes: 0,
             uv: [0.0, 1.0, 0.0, 1.0],
             st: None,
+            cs: None,
         });
     }
     Scene {

@@ -70,6 +70,7 @@ fn patch(points: [[f32; 3]; 16]) -> BezierPatch {
         attributes: 0,
         uv: [0.0, 1.0, 0.0, 1.0],
         st: None,
+        cs: None,
     }
 }
 

@@ -127,15 +127,33 @@ enum Positions {
 enum PrimColor {
     Constant([f64; 3]),
     PerPatch(Vec<[f64; 3]>),
+    /// Per patch corner (varying), `nu x nv` with u fastest as in
+    /// [`Shape::varying_counts`]; interpolated bilinearly over each patch.
+    PerCorner(Vec<[f64; 3]>, usize, usize),
 }
 
 impl PrimColor {
+    /// The attributes' colour of `patch`: `default` where the primitive
+    /// has none or gives it per corner.
     fn get(this: &Option<PrimColor>, patch: usize, default: [f64; 3]) -> [f64; 3] {
         match this {
-            None => default,
+            None | Some(PrimColor::PerCorner(..)) => default,
             Some(PrimColor::Constant(c)) => *c,
             Some(PrimColor::PerPatch(v)) => v[patch],
         }
+    }
+
+    /// The corner colours of sub-patch (pu, pv) (u0 v0, u1 v0, u0 v1,
+    /// u1 v1) for a per-corner colour.
+    fn corners(this: &Option<PrimColor>, pu: usize, pv: usize) -> Option<[[f32; 3]; 4]> {
+        let Some(PrimColor::PerCorner(values, nu, nv)) = this else {
+            return None;
+        };
+        let at = |du: usize, dv: usize| {
+            let (i, j) = ((pu + du) % nu, (pv + dv) % nv);
+            values[j * nu + i].map(|x| x as f32)
+        };
+        Some([at(0, 0), at(1, 0), at(0, 1), at(1, 1)])
     }
 }
 
@@ -219,16 +237,16 @@ impl SceneBuilder {
         self.check_counts(&what, &shape, params)?;
         let positions = positions(at, &what, params)?;
         let st = self.prim_st(params, &shape)?;
-        let cs = self.prim_color(params, "Cs")?;
-        let os = self.prim_color(params, "Os")?;
+        let cs = self.prim_color(params, "Cs", &shape)?;
+        let os = self.prim_color(params, "Os", &shape)?;
         let m = self.object_to_camera(at, "a patch")?;
         let (cu, cv) = (
             basis::to_bezier(&self.state.ubasis),
             basis::to_bezier(&self.state.vbasis),
         );
         let (color, opacity) = (self.state.color, self.state.opacity);
-        let shared = (cs.is_none() || matches!(cs, Some(PrimColor::Constant(_))))
-            && (os.is_none() || matches!(os, Some(PrimColor::Constant(_))));
+        let shared = !matches!(cs, Some(PrimColor::PerPatch(_)))
+            && !matches!(os, Some(PrimColor::PerPatch(_)));
         let mut shared_index = None;
         for pv in 0..vpatches {
             for pu in 0..upatches {
@@ -264,6 +282,7 @@ impl SceneBuilder {
                     attributes,
                     uv: uv.map(|x| x as f32),
                     st: st.as_ref().map(|st| st.corners(&shape, pu, pv)),
+                    cs: PrimColor::corners(&cs, pu, pv),
                 });
             }
         }
@@ -394,7 +413,15 @@ impl SceneBuilder {
         }))
     }
 
-    fn prim_color(&mut self, params: &ParamList, name: &str) -> RiResult<Option<PrimColor>> {
+    /// `Cs` or `Os` of a patch primitive: constant, uniform, and for `Cs`
+    /// varying (and facevarying, the same on patches; vertex on bilinear
+    /// patches, where it is varying) per patch corner.
+    fn prim_color(
+        &mut self,
+        params: &ParamList,
+        name: &str,
+        shape: &Shape,
+    ) -> RiResult<Option<PrimColor>> {
         let Some(p) = params
             .get(name)
             .filter(|p| p.source != DeclSource::Inferred)
@@ -413,6 +440,16 @@ impl SceneBuilder {
         Ok(match p.decl.class {
             Class::Constant => Some(PrimColor::Constant(triples(&values)[0])),
             Class::Uniform => Some(PrimColor::PerPatch(triples(&values))),
+            Class::Varying | Class::FaceVarying if name == "Cs" => {
+                let (nu, nv) = shape.varying_counts();
+                Some(PrimColor::PerCorner(triples(&values), nu, nv))
+            }
+            Class::Vertex | Class::FaceVertex
+                if name == "Cs" && shape.kind == PatchType::Bilinear =>
+            {
+                let (nu, nv) = shape.varying_counts();
+                Some(PrimColor::PerCorner(triples(&values), nu, nv))
+            }
             _ => {
                 self.warn_once(
                     format!("varying {name}"),

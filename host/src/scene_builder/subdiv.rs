@@ -304,6 +304,7 @@ impl SceneBuilder {
         }
     }
 
+    /// `Cs` of a mesh, any class (the reference refines it with the mesh).
     fn subdiv_color(&mut self, params: &ParamList) -> RiResult<Option<PrimColor>> {
         let Some(p) = params
             .get("Cs")
@@ -325,14 +326,7 @@ impl SceneBuilder {
             Class::Uniform => Interpolation::Uniform,
             Class::Varying => Interpolation::Varying,
             Class::Vertex => Interpolation::Vertex,
-            Class::FaceVarying | Class::FaceVertex => {
-                self.warn_once(
-                    "facevarying Cs".into(),
-                    &p.loc,
-                    format!("`{}` \"Cs\" is not supported yet: using the attribute Color (reported once)", p.decl),
-                );
-                return Ok(None);
-            }
+            Class::FaceVarying | Class::FaceVertex => Interpolation::FaceVarying,
         };
         Ok(Some(PrimColor {
             interpolation,

@@ -53,6 +53,8 @@ pub struct GpuPatch {
     pub cp: [[f32; 4]; 16],
     pub uv: [f32; 4],
     pub st: [[f32; 4]; 2],
+    /// Colour (Cs) at the corners u0 v0, u1 v0, u0 v1, u1 v1 (w unused).
+    pub cs: [[f32; 4]; 4],
     pub attributes: u32,
     pub kind: u32,
     /// Subdivision patches: the base (level-1) face they come from; else
@@ -270,7 +272,7 @@ mod tests {
             m,
             GpuPatch,
             "Patch",
-            [cp, uv, st, attributes, kind, source, rotation, ring, config]
+            [cp, uv, st, cs, attributes, kind, source, rotation, ring, config]
         );
         check!(
             m,

@@ -57,10 +57,23 @@ pub fn scene_data_cached(
     let bad = |m: String| Err(RenderError::Scene(m));
     let meshes = &scene.subdivision_meshes;
     let subdiv = crate::subdiv_gpu::cached_topology(meshes, cache)
-        .and_then(|t| crate::subdiv_gpu::subdiv_data_with(meshes, t))
+        .and_then(|t| {
+            // a bad attributes index is reported below
+            let color = |a: u32| {
+                scene
+                    .attributes
+                    .get(a as usize)
+                    .map_or([1.0; 3], |a| a.color)
+            };
+            crate::subdiv_gpu::subdiv_data_with(meshes, t, color)
+        })
         .map_err(RenderError::Scene)?;
     if !subdiv.points.iter().all(|p| finite(p)) {
         return bad("a subdivision mesh has a NaN or infinite point".into());
+    }
+    let patch_colors = subdiv.bezier.iter().chain(&subdiv.table_patches);
+    if !patch_colors.flat_map(|p| &p.cs).all(|c| finite(c)) {
+        return bad("a subdivision mesh has a NaN or infinite colour".into());
     }
     let all_patches = &scene.patches;
     let mut patches = Vec::with_capacity(all_patches.len());
@@ -87,6 +100,11 @@ pub fn scene_data_cached(
                 "patch {i} has a NaN or infinite texture coordinate"
             ));
         }
+        let cs =
+            p.cs.unwrap_or([scene.attributes[p.attributes as usize].color; 4]);
+        if !finite(cs.as_flattened()) {
+            return bad(format!("patch {i} has a NaN or infinite colour"));
+        }
         patches.push(GpuPatch {
             cp,
             uv: p.uv,
@@ -94,6 +112,7 @@ pub fn scene_data_cached(
                 [st[0][0], st[0][1], st[1][0], st[1][1]],
                 [st[2][0], st[2][1], st[3][0], st[3][1]],
             ],
+            cs: cs.map(|[r, g, b]| [r, g, b, 1.0]),
             attributes: p.attributes,
             kind: PATCH_BEZIER,
             source: NO_SOURCE,
@@ -429,6 +448,7 @@ mod tests {
                 attributes: 0,
                 uv: [0.0, 1.0, 0.0, 1.0],
                 st: None,
+                cs: None,
             }],
             attributes: vec![Attributes::default()],
             ..Default::default()

@@ -10,8 +10,11 @@
 //!
 //! Which of a regular face's two forms a frame starts from is the
 //! [`crate::SubdivKinds`] switch (the thesis's All / Init All / Only
-//! Border). Facevarying, varying and vertex `st` are taken at the level-1
-//! face's corners and interpolated bilinearly inside it.
+//! Border). Primitive variables (`st`, `Cs`; constant, uniform, varying,
+//! vertex, facevarying) are refined with the mesh by the reference, taken
+//! at the level-1 face's corners and interpolated bilinearly inside it:
+//! exact for varying data, within the level-1 mesh's refinement of vertex
+//! and facevarying data.
 
 pub mod bezier;
 pub mod local;
@@ -47,10 +50,16 @@ fn to_f32(p: DVec3) -> [f32; 4] {
     [p.x as f32, p.y as f32, p.z as f32, 1.0]
 }
 
-/// `st` at the four corners of level-1 face `f` (defaults: the face's u, v).
-fn corner_st(level1: &Mesh, f: usize) -> [[f32; 2]; 4] {
-    let default = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
-    let Some(p) = level1.primvar("st") else {
+/// Primitive variable `name` (`N` components) at the four corners of
+/// level-1 face `f`, in the face's corner order (`default` where the mesh
+/// has none).
+fn corner_values<const N: usize>(
+    level1: &Mesh,
+    f: usize,
+    name: &str,
+    default: [[f32; N]; 4],
+) -> [[f32; N]; 4] {
+    let Some(p) = level1.primvar(name) else {
         return default;
     };
     let t = &level1.topology;
@@ -64,8 +73,8 @@ fn corner_st(level1: &Mesh, f: usize) -> [[f32; 2]; 4] {
             }
             Interpolation::FaceVarying => start + k,
         };
-        match p.values.get(i * 2..i * 2 + 2) {
-            Some(v) => [v[0] as f32, v[1] as f32],
+        match p.values.get(i * N..i * N + N) {
+            Some(v) => std::array::from_fn(|c| v[c] as f32),
             None => default[k],
         }
     })
@@ -137,15 +146,18 @@ pub fn cached_topology<'c>(
     Ok(cache.as_ref().expect("just filled"))
 }
 
-/// The patches, rings and tables of `meshes` (camera-space points).
+/// The patches, rings and tables of `meshes` (camera-space points; `Cs`
+/// defaults to white).
 pub fn subdiv_data(meshes: &[SubdivisionMesh]) -> Result<SubdivData, String> {
-    subdiv_data_with(meshes, &subdiv_topology(meshes)?)
+    subdiv_data_with(meshes, &subdiv_topology(meshes)?, |_| [1.0; 3])
 }
 
-/// [`subdiv_data`] with the tables of `topology` (made for `meshes`).
+/// [`subdiv_data`] with the tables of `topology` (made for `meshes`);
+/// `color(attributes)` is the `Cs` of a mesh without its own.
 pub fn subdiv_data_with(
     meshes: &[SubdivisionMesh],
     topology: &SubdivTopology,
+    color: impl Fn(u32) -> [f32; 3],
 ) -> Result<SubdivData, String> {
     let mut out = SubdivData {
         tables: topology.words.clone(),
@@ -166,13 +178,25 @@ pub fn subdiv_data_with(
         let (mesh, level1) = (&meshes[*m as usize], &levels[*m as usize]);
         let source = out.faces.len() as u32;
         out.faces.push([*m, *f]);
-        let st = corner_st(level1, *f as usize);
+        // RISpec: s and t default to the face's u and v
+        let st = corner_values(
+            level1,
+            *f as usize,
+            "st",
+            [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]],
+        );
+        let cs = corner_values(level1, *f as usize, "Cs", [color(mesh.attributes); 4]);
         let mut patch = GpuPatch::zeroed();
         patch.uv = [0.0, 1.0, 0.0, 1.0];
         patch.st = [
             [st[0][0], st[0][1], st[1][0], st[1][1]],
             [st[3][0], st[3][1], st[2][0], st[2][1]],
         ];
+        // (u, v) order: the face's corners 0, 1, 3, 2
+        patch.cs = [0, 1, 3, 2].map(|k| {
+            let [r, g, b] = cs[k];
+            [r, g, b, 1.0]
+        });
         patch.attributes = mesh.attributes;
         patch.source = source;
         let points: Vec<DVec3> = ring.iter().map(|&v| level1.points[v as usize]).collect();
