@@ -7,32 +7,38 @@
 //! `cargo run --release -p reyes --bin reyes-bench -- [--frames N] [--quick]
 //! [--workgroups N] [--shared DIR]` from the workspace root.
 
+use clap::Parser;
 use reyes::scene_builder::{build, Overrides};
 use reyes_pipeline::{Exec, RenderSettings, Renderer};
 use std::path::PathBuf;
 
+/// Megakernel against multipass on our scenes and the shared ones, in one
+/// run; prints a Markdown table. Run from the workspace root.
+#[derive(Parser)]
+#[command(name = "reyes-bench")]
+struct Args {
+    /// Timed frames per case (after one warm-up); default 7, 2 with --quick.
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    frames: Option<u64>,
+    /// 320x180 and 1 and 4 samples per pixel only.
+    #[arg(long)]
+    quick: bool,
+    /// Megakernel workgroups (default: the renderer's).
+    #[arg(long)]
+    workgroups: Option<u32>,
+    /// The shared folder (its scenes/bezier and scenes/subdiv).
+    #[arg(long, default_value = "../shared")]
+    shared: PathBuf,
+}
+
 fn main() {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let quick = args.iter().any(|a| a == "--quick");
-    let frames = args
-        .iter()
-        .position(|a| a == "--frames")
-        .and_then(|i| args.get(i + 1))
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(if quick { 2 } else { 7usize });
-    let workgroups: Option<u32> = args
-        .iter()
-        .position(|a| a == "--workgroups")
-        .and_then(|i| args.get(i + 1))
-        .and_then(|s| s.parse().ok());
+    let args = Args::parse();
+    let quick = args.quick;
+    let frames = args.frames.unwrap_or(if quick { 2 } else { 7 }) as usize;
+    let workgroups = args.workgroups;
     // Paths relative to the current directory (the workspace root) so that
     // a copied binary runs elsewhere; `--shared DIR` points at shared/.
-    let shared_root = args
-        .iter()
-        .position(|a| a == "--shared")
-        .and_then(|i| args.get(i + 1))
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from("../shared"));
+    let shared_root = args.shared;
     let mut scenes = vec![("default", PathBuf::from("scenes/default.rib"))];
     let shared = shared_root.join("scenes/bezier");
     if shared.is_dir() {

@@ -9,15 +9,27 @@
 //! [--res W H] [--shared DIR]` from the workspace root. Set
 //! `__GL_SHADER_DISK_CACHE=0` on NVIDIA so "cold" is cold.
 
+use clap::Parser;
 use reyes::scene_builder::{build, build_with_shaders, Overrides};
 use reyes::shading::ShaderEnv;
 use reyes_pipeline::{RenderSettings, Renderer, Shading};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-fn arg<T: std::str::FromStr>(args: &[String], name: &str) -> Option<T> {
-    let i = args.iter().position(|a| a == name)?;
-    args.get(i + 1)?.parse().ok()
+/// Built-in, link and inline shading, pipeline builds and a link-mode
+/// shader swap, in one run; prints Markdown. Run from the workspace root.
+#[derive(Parser)]
+#[command(name = "shading-bench")]
+struct Args {
+    /// Timed frames per case (after one warm-up).
+    #[arg(long, default_value_t = 7, value_parser = clap::value_parser!(u64).range(1..))]
+    frames: u64,
+    /// Resolution: width and height.
+    #[arg(long, num_args = 2, value_names = ["W", "H"], default_values_t = [1280, 720])]
+    res: Vec<u32>,
+    /// The shared folder (its scenes/bezier).
+    #[arg(long, default_value = "../shared")]
+    shared: PathBuf,
 }
 
 fn median(v: &mut [f64]) -> f64 {
@@ -37,16 +49,10 @@ const MODES: [(Shading, &str); 3] = [
 ];
 
 fn main() {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let frames: usize = arg(&args, "--frames").unwrap_or(7);
-    let res: [u32; 2] = match args.iter().position(|a| a == "--res") {
-        Some(i) => [
-            args.get(i + 1).and_then(|s| s.parse().ok()).unwrap_or(1280),
-            args.get(i + 2).and_then(|s| s.parse().ok()).unwrap_or(720),
-        ],
-        None => [1280, 720],
-    };
-    let shared: PathBuf = arg(&args, "--shared").unwrap_or_else(|| PathBuf::from("../shared"));
+    let args = Args::parse();
+    let frames = args.frames as usize;
+    let res: [u32; 2] = [args.res[0], args.res[1]];
+    let shared = args.shared;
     // (name, RIB, the surface shader whose code the swap test edits)
     let mut scenes = vec![
         ("default", PathBuf::from("scenes/default.rib"), "plastic"),

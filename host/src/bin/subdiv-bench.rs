@@ -8,15 +8,25 @@
 //! `cargo run --release -p reyes --bin subdiv-bench -- [--frames N]
 //! [--quick] [--shared DIR]` from the workspace root.
 
+use clap::Parser;
 use reyes::scene_builder::{build, Overrides};
 use reyes_pipeline::{RenderSettings, RenderStats, Renderer, SubdivKinds};
 use std::path::{Path, PathBuf};
 
-fn arg<T: std::str::FromStr>(args: &[String], name: &str) -> Option<T> {
-    args.iter()
-        .position(|a| a == name)
-        .and_then(|i| args.get(i + 1))
-        .and_then(|s| s.parse().ok())
+/// Tables 7.3 and 7.6 for our subdivision scene and the shared ones, in
+/// one run; prints Markdown. Run from the workspace root.
+#[derive(Parser)]
+#[command(name = "subdiv-bench")]
+struct Args {
+    /// Timed frames per case (after one warm-up); default 7, 2 with --quick.
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    frames: Option<u64>,
+    /// 320x180 only.
+    #[arg(long)]
+    quick: bool,
+    /// The shared folder (its scenes/subdiv).
+    #[arg(long, default_value = "../shared")]
+    shared: PathBuf,
 }
 
 fn fail(what: &str) -> ! {
@@ -80,10 +90,10 @@ fn run(
 }
 
 fn main() {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let quick = args.iter().any(|a| a == "--quick");
-    let frames: usize = arg(&args, "--frames").unwrap_or(if quick { 2 } else { 7 });
-    let shared: PathBuf = arg(&args, "--shared").unwrap_or_else(|| PathBuf::from("../shared"));
+    let args = Args::parse();
+    let quick = args.quick;
+    let frames = args.frames.unwrap_or(if quick { 2 } else { 7 }) as usize;
+    let shared = args.shared;
     let mut scenes = vec![(
         "subdiv_features".to_string(),
         PathBuf::from("scenes/subdiv_features.rib"),
