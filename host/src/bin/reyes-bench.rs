@@ -29,6 +29,17 @@ struct Args {
     /// The shared folder (its scenes/bezier and scenes/subdiv).
     #[arg(long, default_value = "../shared")]
     shared: PathBuf,
+    /// A new renderer (cold buffers and size hints) for every case, so no
+    /// case inherits the queue and pool sizes an earlier one grew.
+    #[arg(long)]
+    fresh: bool,
+}
+
+fn new_renderer() -> Renderer {
+    Renderer::new().unwrap_or_else(|e| {
+        eprintln!("reyes-bench: {e}");
+        std::process::exit(2);
+    })
 }
 
 fn main() {
@@ -63,16 +74,13 @@ fn main() {
     } else {
         &[[1, 1], [4, 4]]
     };
-    let mut renderer = match Renderer::new() {
-        Ok(r) => r,
-        Err(e) => {
-            eprintln!("reyes-bench: {e}");
-            std::process::exit(2);
-        }
-    };
+    let mut renderer = new_renderer();
     println!("adapter: {}\n", renderer.adapter());
-    println!("| scene | size | spp | exec | GPU ms/frame | of which composite | wall ms stages | wall ms composite+read-back | micropolygons | Mmp/s | grids 16/8/4 | bbox px 0/1/2-3/4+ (%) | slices |");
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    if args.fresh {
+        println!("A new renderer for every case (--fresh).\n");
+    }
+    println!("| scene | size | spp | exec | GPU ms/frame | of which composite | wall ms stages | wall ms composite+read-back | micropolygons | Mmp/s | grids 16/8/4 | bbox px 0/1/2-3/4+ (%) | slices | queue capacity |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for (name, path) in &scenes {
         let src = match std::fs::read_to_string(path) {
             Ok(s) => s,
@@ -94,15 +102,20 @@ fn main() {
                         std::process::exit(1);
                     }
                 };
-                let prepared = match renderer.prepare(&job.scene) {
+                let prepare = |renderer: &mut Renderer| match renderer.prepare(&job.scene) {
                     Ok(p) => p,
                     Err(e) => {
                         eprintln!("reyes-bench: {name}: {e}");
                         std::process::exit(1);
                     }
                 };
+                let mut prepared = prepare(&mut renderer);
                 let mut images = Vec::new();
                 for exec in [Exec::Megakernel, Exec::Multipass] {
+                    if args.fresh {
+                        renderer = new_renderer();
+                        prepared = prepare(&mut renderer);
+                    }
                     let settings = RenderSettings {
                         exec,
                         workgroups,
@@ -143,7 +156,7 @@ fn main() {
                         .map(|&n| format!("{:.1}", 100.0 * n as f64 / total))
                         .collect();
                     println!(
-                        "| {name} | {}x{} | {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {} | {:.0} | {}/{}/{} | {} | {} |",
+                        "| {name} | {}x{} | {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {} | {:.0} | {}/{}/{} | {} | {} | {} |",
                         res[0],
                         res[1],
                         spp[0] * spp[1],
@@ -159,6 +172,7 @@ fn main() {
                         s.grids[2],
                         h.join("/"),
                         s.slices,
+                        s.queue_capacity[0],
                     );
                 }
                 let (a, b) = (&images[0], &images[1]);
@@ -174,7 +188,7 @@ fn main() {
                     .zip(&b.rgba)
                     .map(|(p, q)| (p - q).abs())
                     .fold(0.0f32, f32::max);
-                println!("| {name} | {}x{} | {} | megakernel = multipass: {} pixels differ, max diff {max} | | | | | | | | | |", res[0], res[1], spp[0] * spp[1], differing);
+                println!("| {name} | {}x{} | {} | megakernel = multipass: {} pixels differ, max diff {max} | | | | | | | | | | |", res[0], res[1], spp[0] * spp[1], differing);
             }
         }
     }

@@ -27,6 +27,17 @@ struct Args {
     /// The shared folder (its scenes/subdiv).
     #[arg(long, default_value = "../shared")]
     shared: PathBuf,
+    /// A new renderer (cold buffers and size hints) for every case, so no
+    /// case inherits the queue and pool sizes an earlier one grew.
+    #[arg(long)]
+    fresh: bool,
+}
+
+fn new_renderer() -> Renderer {
+    Renderer::new().unwrap_or_else(|e| {
+        eprintln!("subdiv-bench: {e}");
+        std::process::exit(2);
+    })
 }
 
 fn fail(what: &str) -> ! {
@@ -52,7 +63,11 @@ fn run(
     spp: u32,
     kinds: SubdivKinds,
     frames: usize,
+    fresh: bool,
 ) -> Run {
+    if fresh {
+        *renderer = new_renderer();
+    }
     let src =
         std::fs::read_to_string(path).unwrap_or_else(|e| fail(&format!("{}: {e}", path.display())));
     let overrides = Overrides {
@@ -119,13 +134,13 @@ fn main() {
         }
     }
     let res = if quick { [320, 180] } else { [1280, 720] };
-    let mut renderer = Renderer::new().unwrap_or_else(|e| {
-        eprintln!("subdiv-bench: {e}");
-        std::process::exit(2);
-    });
+    let mut renderer = new_renderer();
     println!("adapter: {}\n", renderer.adapter());
+    if args.fresh {
+        println!("A new renderer for every case (--fresh).\n");
+    }
     println!(
-        "Table 7.3: GPU ms/frame by patch kinds, {}x{}, 1 spp (table splits; children converted to Bezier)\n",
+        "Table 7.3: GPU ms/frame by patch kinds, {}x{}, 1 spp (table splits; children converted to Bezier; megakernel slices and steps; overflow re-runs)\n",
         res[0], res[1]
     );
     println!("| scene | configurations | prepare ms (CPU) | All | Init All | Only Border | Init All / All | Only Border / All |");
@@ -137,12 +152,20 @@ fn main() {
             SubdivKinds::OnlyBorder,
         ]
         .into_iter()
-        .map(|k| run(&mut renderer, path, res, 1, k, frames))
+        .map(|k| run(&mut renderer, path, res, 1, k, frames, args.fresh))
         .collect();
         let cell = |r: &Run| {
+            let reruns = match r.stats.overflow_reruns {
+                0 => String::new(),
+                n => format!("; {n} re-runs"),
+            };
             format!(
-                "{:.3} ({} splits; {} to Bezier)",
-                r.gpu_ms, r.stats.table_splits, r.stats.table_to_bezier
+                "{:.3} ({} splits; {} to Bezier; {} slices, {} steps{reruns})",
+                r.gpu_ms,
+                r.stats.table_splits,
+                r.stats.table_to_bezier,
+                r.stats.slices,
+                r.stats.steps,
             )
         };
         println!(
@@ -164,7 +187,15 @@ fn main() {
             continue;
         };
         for spp in [1, 4] {
-            let r = run(&mut renderer, path, res, spp, SubdivKinds::All, frames);
+            let r = run(
+                &mut renderer,
+                path,
+                res,
+                spp,
+                SubdivKinds::All,
+                frames,
+                args.fresh,
+            );
             let s = &r.stats;
             let total = s.histogram.iter().sum::<u64>().max(1) as f64;
             let h: Vec<String> = s
