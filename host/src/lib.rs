@@ -2,6 +2,7 @@
 //! the GPU pipeline and writes images. The binary is a thin `cli` wrapper.
 
 pub mod basis;
+pub mod bench;
 pub mod cli;
 pub mod diag;
 pub mod output;

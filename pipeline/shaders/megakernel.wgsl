@@ -26,7 +26,12 @@ const FIRST_STEP_EDGES: u32 = 7500u;
 #else
 const FIRST_STEP_EDGES: u32 = MAX_STEP_EDGES;
 #endif
-// Consecutive idle steps after which a workgroup ends its slice early.
+// Consecutive idle steps after which a workgroup without claims ends its
+// slice early. A workgroup that holds a claimed batch whose first slot is
+// not ready yet keeps waiting (up to the edge budget): its producer is in
+// the middle of a step, and nobody else may take those slots, so leaving
+// would stall them until the next slice (measured on the H100: a chain of
+// splits at an extraordinary vertex took 3 to 7 slices and 3x the time).
 const IDLE_LIMIT: u32 = 256u;
 
 var<workgroup> wg_pending: array<vec2<u32>, 4>;
@@ -72,7 +77,11 @@ fn decide() {
     if atomicLoad(&control.outstanding) == 0u {
         wg_action = vec4<u32>(ACTION_DONE, 0u, 0u, 0u);
     } else {
-        wg_action = vec4<u32>(ACTION_IDLE, 0u, 0u, 0u);
+        var holding = 0u;
+        for (var q = 0u; q < NUM_QUEUES; q++) {
+            holding |= u32(wg_pending[q].y > 0u);
+        }
+        wg_action = vec4<u32>(ACTION_IDLE, 0u, 0u, holding);
     }
 }
 
@@ -104,7 +113,8 @@ fn megakernel(@builtin(local_invocation_index) lid: u32, @builtin(workgroup_id) 
             // step and every lane adds 12 per loop since (the lanes' own
             // `edges` differ, and lanes leaving the loop apart would break
             // the barriers).
-            if idle >= IDLE_LIMIT || seen + 12u * idle + step_max > EDGE_BUDGET {
+            let holding = action.w != 0u;
+            if (idle >= IDLE_LIMIT && !holding) || seen + 12u * idle + step_max > EDGE_BUDGET {
                 break;
             }
             continue;

@@ -19,6 +19,7 @@ fn study_runs_end_to_end_on_a_tiny_config() {
         width: 48,
         timing: Timing {
             warmup: 0,
+            warmup_ms: 0,
             frames: 1,
         },
         points: smoke_sweep(),

@@ -8,6 +8,7 @@
 //! [--workgroups N] [--shared DIR]` from the workspace root.
 
 use clap::Parser;
+use reyes::bench::warm_up;
 use reyes::scene_builder::{build, Overrides};
 use reyes_pipeline::{Exec, RenderSettings, Renderer};
 use std::path::PathBuf;
@@ -17,7 +18,7 @@ use std::path::PathBuf;
 #[derive(Parser)]
 #[command(name = "reyes-bench")]
 struct Args {
-    /// Timed frames per case (after one warm-up); default 7, 2 with --quick.
+    /// Timed frames per case (after the warm-up); default 7, 2 with --quick.
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
     frames: Option<u64>,
     /// 320x180 and 1 and 4 samples per pixel only.
@@ -33,6 +34,10 @@ struct Args {
     /// case inherits the queue and pool sizes an earlier one grew.
     #[arg(long)]
     fresh: bool,
+    /// Untimed frames for at least this long before each case's timed ones
+    /// (at least one frame).
+    #[arg(long, default_value_t = 300)]
+    warmup_ms: u64,
 }
 
 fn new_renderer() -> Renderer {
@@ -126,16 +131,19 @@ fn main() {
                     let mut comp = Vec::new();
                     let mut comp_wall = Vec::new();
                     let mut last = None;
-                    // one warm-up frame (pipeline JIT, buffer sizing)
-                    for i in 0..frames + 1 {
+                    // warm-up (pipeline JIT, buffer sizing, GPU clocks)
+                    let warmup = std::time::Duration::from_millis(args.warmup_ms);
+                    if let Err(e) = warm_up(&mut renderer, &prepared, &settings, 1, warmup) {
+                        eprintln!("reyes-bench: {name}: {e}");
+                        std::process::exit(1);
+                    }
+                    for i in 1..frames + 1 {
                         match renderer.render_prepared(&prepared, &settings) {
                             Ok(f) => {
-                                if i > 0 {
-                                    gpu.push(f.stats.gpu_ms);
-                                    wall.push(f.stats.stage_wall_ms);
-                                    comp.push(f.stats.gpu_composite_ms);
-                                    comp_wall.push(f.stats.composite_wall_ms);
-                                }
+                                gpu.push(f.stats.gpu_ms);
+                                wall.push(f.stats.stage_wall_ms);
+                                comp.push(f.stats.gpu_composite_ms);
+                                comp_wall.push(f.stats.composite_wall_ms);
                                 last = Some(f.stats);
                                 if i == frames {
                                     images.push(f.image);
@@ -194,7 +202,8 @@ fn main() {
     }
     println!(
         "\nGPU time: timestamp queries around every pass where the adapter has them, \
-         else wall clock ({frames} frames after one warm-up, median)"
+         else wall clock ({frames} frames after {} ms of warm-up frames, median)",
+        args.warmup_ms
     );
 }
 

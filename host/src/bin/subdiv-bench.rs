@@ -9,6 +9,7 @@
 //! [--quick] [--shared DIR]` from the workspace root.
 
 use clap::Parser;
+use reyes::bench::warm_up;
 use reyes::scene_builder::{build, Overrides};
 use reyes_pipeline::{RenderSettings, RenderStats, Renderer, SubdivKinds};
 use std::path::{Path, PathBuf};
@@ -18,7 +19,7 @@ use std::path::{Path, PathBuf};
 #[derive(Parser)]
 #[command(name = "subdiv-bench")]
 struct Args {
-    /// Timed frames per case (after one warm-up); default 7, 2 with --quick.
+    /// Timed frames per case (after the warm-up); default 7, 2 with --quick.
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
     frames: Option<u64>,
     /// 320x180 only.
@@ -31,6 +32,17 @@ struct Args {
     /// case inherits the queue and pool sizes an earlier one grew.
     #[arg(long)]
     fresh: bool,
+    /// Untimed frames for at least this long before each case's timed ones
+    /// (at least one frame).
+    #[arg(long, default_value_t = 300)]
+    warmup_ms: u64,
+}
+
+/// How every case is timed.
+struct Timing {
+    frames: usize,
+    fresh: bool,
+    warmup: std::time::Duration,
 }
 
 fn new_renderer() -> Renderer {
@@ -62,10 +74,9 @@ fn run(
     res: [u32; 2],
     spp: u32,
     kinds: SubdivKinds,
-    frames: usize,
-    fresh: bool,
+    timing: &Timing,
 ) -> Run {
-    if fresh {
+    if timing.fresh {
         *renderer = new_renderer();
     }
     let src =
@@ -87,14 +98,14 @@ fn run(
     };
     let mut gpu = Vec::new();
     let mut last = None;
-    // one warm-up frame (pipeline JIT, buffer and pool sizing)
-    for i in 0..frames + 1 {
+    // warm-up (pipeline JIT, buffer and pool sizing, GPU clocks)
+    warm_up(renderer, &prepared, &settings, 1, timing.warmup)
+        .unwrap_or_else(|e| fail(&format!("{}: {e}", path.display())));
+    for _ in 0..timing.frames {
         let f = renderer
             .render_prepared(&prepared, &settings)
             .unwrap_or_else(|e| fail(&format!("{}: {e}", path.display())));
-        if i > 0 {
-            gpu.push(f.stats.gpu_ms);
-        }
+        gpu.push(f.stats.gpu_ms);
         last = Some(f.stats);
     }
     Run {
@@ -108,6 +119,11 @@ fn main() {
     let args = Args::parse();
     let quick = args.quick;
     let frames = args.frames.unwrap_or(if quick { 2 } else { 7 }) as usize;
+    let timing = Timing {
+        frames,
+        fresh: args.fresh,
+        warmup: std::time::Duration::from_millis(args.warmup_ms),
+    };
     let shared = args.shared;
     let mut scenes = vec![(
         "subdiv_features".to_string(),
@@ -152,7 +168,7 @@ fn main() {
             SubdivKinds::OnlyBorder,
         ]
         .into_iter()
-        .map(|k| run(&mut renderer, path, res, 1, k, frames, args.fresh))
+        .map(|k| run(&mut renderer, path, res, 1, k, &timing))
         .collect();
         let cell = |r: &Run| {
             let reruns = match r.stats.overflow_reruns {
@@ -187,15 +203,7 @@ fn main() {
             continue;
         };
         for spp in [1, 4] {
-            let r = run(
-                &mut renderer,
-                path,
-                res,
-                spp,
-                SubdivKinds::All,
-                frames,
-                args.fresh,
-            );
+            let r = run(&mut renderer, path, res, spp, SubdivKinds::All, &timing);
             let s = &r.stats;
             let total = s.histogram.iter().sum::<u64>().max(1) as f64;
             let h: Vec<String> = s
@@ -218,7 +226,8 @@ fn main() {
     }
     println!(
         "\nGPU time: timestamp queries around every pass where the adapter has them, \
-         else wall clock ({frames} frames after one warm-up, median); prepare: one \
-         CPU Catmull-Clark step, the ring configurations and their tables, and the upload"
+         else wall clock ({frames} frames after {} ms of warm-up frames, median); prepare: one \
+         CPU Catmull-Clark step, the ring configurations and their tables, and the upload",
+        args.warmup_ms
     );
 }

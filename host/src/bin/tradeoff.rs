@@ -25,11 +25,11 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     if args.iter().any(|a| a == "--help" || a == "-h") {
         println!(
-            "tradeoff [--out DIR] [--quick] [--frames N] [--width W] [--shared DIR]\n\
+            "tradeoff [--out DIR] [--quick] [--frames N] [--width W] [--warmup-ms MS] [--shared DIR]\n\
              Sweeps ShadingRate, samples, dice sizes, hole factor, bound and exec against a\n\
              converged reference; writes DIR/<scene>.csv, DIR/<scene>.png and DIR.md.\n\
-             Defaults: DIR docs/tradeoff, width 640, 5 frames; --quick: DIR\n\
-             target/tradeoff-quick, width 160, 1 frame."
+             Defaults: DIR docs/tradeoff, width 640, 5 frames after 300 ms of warm-up\n\
+             frames; --quick: DIR target/tradeoff-quick, width 160, 1 frame, no warm-up."
         );
         return ExitCode::SUCCESS;
     }
@@ -38,6 +38,13 @@ fn main() -> ExitCode {
         value(&args, flag).map_or(Ok(default), |v| {
             v.parse().map_err(|_| format!("{flag} {v}: not a number"))
         })
+    };
+    let warmup_ms = match parse("--warmup-ms", if quick { 0 } else { 300 }) {
+        Ok(ms) => ms as u64,
+        Err(e) => {
+            eprintln!("tradeoff: {e}");
+            return ExitCode::from(1);
+        }
     };
     let (frames, width) = match (
         parse("--frames", if quick { 1 } else { 5 }),
@@ -71,7 +78,11 @@ fn main() -> ExitCode {
     let config = StudyConfig {
         scenes,
         width,
-        timing: Timing { warmup: 1, frames },
+        timing: Timing {
+            warmup: 1,
+            warmup_ms,
+            frames,
+        },
         points: sweep(),
         doc: Some(out.with_extension("md")),
         out_dir: out,

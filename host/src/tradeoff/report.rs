@@ -49,7 +49,7 @@ pub fn markdown(config: &StudyConfig, studies: &[SceneStudy], adapter: &str) -> 
     } else {
         ""
     };
-    let _ = writeln!(o, "Adapter: {adapter}. Resolution: {} pixels across, the height from each scene's own aspect. GPU time: `RenderStats::gpu_ms`, median of {} frames after {} warm-up frame(s).{caveat}\n", config.width, config.timing.frames, config.timing.warmup);
+    let _ = writeln!(o, "Adapter: {adapter}. Resolution: {} pixels across, the height from each scene's own aspect. GPU time: `RenderStats::gpu_ms`, median of {} frames after {} warm-up frame(s) lasting at least {} ms.{caveat}\n", config.width, config.timing.frames, config.timing.warmup, config.timing.warmup_ms);
     let _ = writeln!(o, "## Method\n");
     let _ = writeln!(o, "- **Reference**: the same renderer at converged settings, `{}` (256 samples per pixel). Its geometry is held against the independent f64 CPU evaluation by the test suite (`tests/tests/silhouettes.rs`: silhouette IoU ≥ 0.98 against `cpu::raster`; `pipeline/tests/accuracy.rs`: diced points within 1e-5 of the f64 surface, normals within 1e-3 rad).", Knobs::REFERENCE.describe());
     let _ = writeln!(o, "- **Baseline** for the one-knob sweeps: `{}`. Each sweep varies one knob from it: ShadingRate (replacing the RIB's), samples per pixel, dice sizes (three: 16², 8², 4² vs one: 16²), hole factor, bound formula, megakernel vs multipass, RSL link vs inline, subdivision patch kinds. The *combination* series moves ShadingRate and samples together (where the front lies); the *preset* series are the `--quality` presets.", Knobs::BASELINE.describe());

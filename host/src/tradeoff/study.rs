@@ -321,10 +321,12 @@ pub struct SceneStudy {
     pub reference: Image,
 }
 
-/// How many frames to time per point (after one untimed warm-up frame).
+/// How many frames to time per point, after `warmup` untimed frames that
+/// last at least `warmup_ms` ([`crate::bench::warm_up`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Timing {
     pub warmup: usize,
+    pub warmup_ms: u64,
     pub frames: usize,
 }
 
@@ -349,13 +351,14 @@ fn measure(
     let settings = knobs.settings();
     let mut times = Vec::new();
     let mut last = None;
-    for i in 0..timing.warmup + timing.frames.max(1) {
+    let warmup = std::time::Duration::from_millis(timing.warmup_ms);
+    crate::bench::warm_up(renderer, &prepared, &settings, timing.warmup, warmup)
+        .map_err(|e| format!("{}: {e}", knobs.describe()))?;
+    for _ in 0..timing.frames.max(1) {
         let frame = renderer
             .render_prepared(&prepared, &settings)
             .map_err(|e| format!("{}: {e}", knobs.describe()))?;
-        if i >= timing.warmup {
-            times.push(frame.stats.gpu_ms);
-        }
+        times.push(frame.stats.gpu_ms);
         last = Some(frame);
     }
     let frame = last.expect("at least one frame is rendered");
@@ -377,8 +380,8 @@ pub fn run_scene(
     // resolution (lavapipe allows 128 MiB per buffer: 640x480 at 49 spp)
     // gets the most square samples that fit, and the report says so.
     let one = Timing {
-        warmup: timing.warmup,
         frames: 1,
+        ..timing
     };
     let mut reference = None;
     for n in [16u32, 14, 12, 10, 8, 7, 6, 5, 4] {
