@@ -1,12 +1,16 @@
 //! What the benchmark binaries and the trade-off study share: bringing the
 //! GPU up to speed before timing.
 //!
-//! Measured on the H100, the same frame took 1.0 ms in a renderer just
-//! created and 5.1 ms in one that had rendered other cases before (even
-//! the trivial composite pass: 0.035 against 0.168 ms), which points at
-//! the GPU's clocks, lowered while it idles between short frames (the host
-//! reads every frame back). Rendering untimed frames for a fixed time
-//! before each measurement holds the load steady whatever ran before.
+//! Every measured case starts after untimed frames that last a fixed time
+//! (at least one frame): the pipelines are compiled, the queues and pools
+//! sized, and the GPU under steady load, whatever ran before.
+//!
+//! This does not undo the one history effect measured so far: on the H100
+//! and H200, frames of a renderer that has run both executors (megakernel
+//! and multipass) took 1.5–5x longer than the same frames in a new
+//! renderer, with the GPU in P0 at its top clock (nvidia-smi) — so the
+//! benchmarks that compare executors take `--fresh` (a new renderer per
+//! case).
 
 use reyes_pipeline::{PreparedScene, RenderError, RenderSettings, Renderer};
 use std::time::{Duration, Instant};

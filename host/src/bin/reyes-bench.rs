@@ -4,8 +4,12 @@
 //! table of median GPU ms/frame, micropolygons/s and the Table 7.6
 //! histogram.
 //!
+//! Every case runs in a new renderer after a timed warm-up
+//! ([`reyes::bench`]).
+//!
 //! `cargo run --release -p reyes --bin reyes-bench -- [--frames N] [--quick]
-//! [--workgroups N] [--shared DIR]` from the workspace root.
+//! [--workgroups N] [--warmup-ms MS] [--reuse-renderer] [--shared DIR]` from
+//! the workspace root.
 
 use clap::Parser;
 use reyes::bench::warm_up;
@@ -30,10 +34,10 @@ struct Args {
     /// The shared folder (its scenes/bezier and scenes/subdiv).
     #[arg(long, default_value = "../shared")]
     shared: PathBuf,
-    /// A new renderer (cold buffers and size hints) for every case, so no
-    /// case inherits the queue and pool sizes an earlier one grew.
+    /// One renderer for all cases instead of a new one per case (measured
+    /// up to 5x slower once it has run both executors; see `reyes::bench`).
     #[arg(long)]
-    fresh: bool,
+    reuse_renderer: bool,
     /// Untimed frames for at least this long before each case's timed ones
     /// (at least one frame).
     #[arg(long, default_value_t = 300)]
@@ -81,8 +85,9 @@ fn main() {
     };
     let mut renderer = new_renderer();
     println!("adapter: {}\n", renderer.adapter());
-    if args.fresh {
-        println!("A new renderer for every case (--fresh).\n");
+    let fresh = !args.reuse_renderer;
+    if !fresh {
+        println!("One renderer for every case (--reuse-renderer).\n");
     }
     println!("| scene | size | spp | exec | GPU ms/frame | of which composite | wall ms stages | wall ms composite+read-back | micropolygons | Mmp/s | grids 16/8/4 | bbox px 0/1/2-3/4+ (%) | slices | queue capacity |");
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
@@ -117,7 +122,7 @@ fn main() {
                 let mut prepared = prepare(&mut renderer);
                 let mut images = Vec::new();
                 for exec in [Exec::Megakernel, Exec::Multipass] {
-                    if args.fresh {
+                    if fresh {
                         renderer = new_renderer();
                         prepared = prepare(&mut renderer);
                     }
