@@ -8,9 +8,10 @@
 //! This does not undo the one history effect measured so far: on the H100
 //! and H200, frames of a renderer that has run both executors (megakernel
 //! and multipass) took 1.5–5x longer than the same frames in a new
-//! renderer, with the GPU in P0 at its top clock (nvidia-smi) — so the
-//! benchmarks that compare executors take `--fresh` (a new renderer per
-//! case).
+//! renderer, while nvidia-smi showed the GPU in P0 and mostly at its top
+//! clock. So `reyes-bench`, which compares executors, makes a new renderer
+//! for every case; the study (`tradeoff`) does not yet, and its points
+//! after a multipass point carry the effect.
 
 use reyes_pipeline::{PreparedScene, RenderError, RenderSettings, Renderer};
 use std::time::{Duration, Instant};

@@ -28,10 +28,12 @@ const FIRST_STEP_EDGES: u32 = MAX_STEP_EDGES;
 #endif
 // Consecutive idle steps after which a workgroup without claims ends its
 // slice early. A workgroup that holds a claimed batch whose first slot is
-// not ready yet keeps waiting (up to the edge budget): its producer is in
-// the middle of a step, and nobody else may take those slots, so leaving
-// would stall them until the next slice (measured on the H100: a chain of
-// splits at an extraordinary vertex took 3 to 7 slices and 3x the time).
+// not ready yet keeps waiting (up to the edge budget): nobody else may take
+// those slots, so leaving would stall them until the next slice (measured
+// on the H100: a chain of splits at an extraordinary vertex took 3 to 7
+// slices and 3x the time). Usually the slot's producer is mid-step; a batch
+// claimed past the reservation (two claims racing in `decide`) waits for
+// later producers or, at worst, spends the slice's edge budget.
 const IDLE_LIMIT: u32 = 256u;
 
 var<workgroup> wg_pending: array<vec2<u32>, 4>;

@@ -6,7 +6,8 @@
 //! the tables) and the number of ring configurations.
 //!
 //! `cargo run --release -p reyes --bin subdiv-bench -- [--frames N]
-//! [--quick] [--shared DIR]` from the workspace root.
+//! [--quick] [--fresh] [--warmup-ms MS] [--shared DIR]` from the workspace
+//! root.
 
 use clap::Parser;
 use reyes::bench::warm_up;

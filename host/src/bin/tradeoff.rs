@@ -29,7 +29,7 @@ fn main() -> ExitCode {
              Sweeps ShadingRate, samples, dice sizes, hole factor, bound and exec against a\n\
              converged reference; writes DIR/<scene>.csv, DIR/<scene>.png and DIR.md.\n\
              Defaults: DIR docs/tradeoff, width 640, 5 frames after 300 ms of warm-up\n\
-             frames; --quick: DIR target/tradeoff-quick, width 160, 1 frame, no warm-up."
+             frames; --quick: DIR target/tradeoff-quick, width 160, 1 frame after one warm-up frame."
         );
         return ExitCode::SUCCESS;
     }
