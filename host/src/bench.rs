@@ -10,8 +10,9 @@
 //! and multipass) took 1.5–5x longer than the same frames in a new
 //! renderer, while nvidia-smi showed the GPU in P0 and mostly at its top
 //! clock. So `reyes-bench`, which compares executors, makes a new renderer
-//! for every case; the study (`tradeoff`) does not yet, and its points
-//! after a multipass point carry the effect.
+//! for every case, and the study (`tradeoff`) renders its multipass points
+//! in a renderer of their own (its H100 run in `docs/tradeoff_h100.md`
+//! predates that and carries the effect).
 
 use reyes_pipeline::{PreparedScene, RenderError, RenderSettings, Renderer};
 use std::time::{Duration, Instant};

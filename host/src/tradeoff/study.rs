@@ -411,8 +411,19 @@ pub fn run_scene(
     ));
     let mut skipped = Vec::new();
     let mut measurements = Vec::new();
+    // Multipass points render in a renderer of their own: one that has run
+    // both executors was measured 1.5-5x slower on the H100 (`reyes::bench`).
+    let mut multipass: Option<Renderer> = None;
     for point in points {
-        let (gpu_ms, frame) = match measure(renderer, scene, &point.knobs, timing) {
+        let target = if point.knobs.exec == Exec::Multipass {
+            if multipass.is_none() {
+                multipass = Some(Renderer::new().map_err(|e| e.to_string())?);
+            }
+            multipass.as_mut().expect("just made")
+        } else {
+            &mut *renderer
+        };
+        let (gpu_ms, frame) = match measure(target, scene, &point.knobs, timing) {
             Ok(m) => m,
             Err(e) if too_big(&e) => {
                 progress(&format!(
