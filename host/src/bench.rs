@@ -1,5 +1,6 @@
 //! What the benchmark binaries and the trade-off study share: bringing the
-//! GPU up to speed before timing.
+//! GPU up to speed before timing, the median of the timed frames, and the
+//! renderer a binary exits without.
 //!
 //! Every measured case starts after untimed frames that last a fixed time
 //! (at least one frame): the pipelines are compiled, the queues and pools
@@ -33,4 +34,37 @@ pub fn warm_up(
         done += 1;
     }
     Ok(())
+}
+
+/// The median of `v` (the mean of the middle two for an even count; 0 for
+/// none).
+pub fn median(v: &[f64]) -> f64 {
+    let mut v = v.to_vec();
+    v.sort_by(f64::total_cmp);
+    match v.len() {
+        0 => 0.0,
+        n if n % 2 == 1 => v[n / 2],
+        n => 0.5 * (v[n / 2 - 1] + v[n / 2]),
+    }
+}
+
+/// A renderer, or `tool: <error>` on stderr and exit status 2 (no GPU
+/// adapter) for the benchmark binaries.
+pub fn renderer_or_exit(tool: &str) -> Renderer {
+    Renderer::new().unwrap_or_else(|e| {
+        eprintln!("{tool}: {e}");
+        std::process::exit(2);
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::median;
+
+    #[test]
+    fn median_of_odd_even_and_no_values() {
+        assert_eq!(median(&[3.0, 1.0, 2.0]), 2.0);
+        assert_eq!(median(&[4.0, 1.0, 2.0, 3.0]), 2.5);
+        assert_eq!(median(&[]), 0.0);
+    }
 }

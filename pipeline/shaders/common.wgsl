@@ -100,9 +100,10 @@ struct CapturedPoint {
     pad2: u32,
 }
 
-// Cs at (u, v) of a patch's own parameters: bilinear in its corners.
-fn patch_color(pa: Patch, u: f32, v: f32) -> vec3<f32> {
-    return mix(mix(pa.cs[0].rgb, pa.cs[1].rgb, u), mix(pa.cs[2].rgb, pa.cs[3].rgb, u), v);
+// Cs at (u, v) of a patch's own parameters: bilinear in its corner
+// colours `cs` (Patch.cs; only they are read, not the whole record).
+fn patch_color(cs: array<vec4<f32>, 4>, u: f32, v: f32) -> vec3<f32> {
+    return mix(mix(cs[0].rgb, cs[1].rgb, u), mix(cs[2].rgb, cs[3].rgb, u), v);
 }
 
 struct Patch {

@@ -89,7 +89,7 @@ fn dice_batch(lid: u32, q: u32, first: u32, count: u32) -> u32 {
     }
 #endif
     if live && builtin {
-        let b = shade_point(mat, patch_color(patches[pi], u, v), position, normal);
+        let b = shade_point(mat, patch_color(patches[pi].cs, u, v), position, normal);
         ci = b.ci;
         oi = b.oi;
         iterations += mat.light_count;

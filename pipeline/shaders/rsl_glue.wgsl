@@ -217,7 +217,7 @@ fn rsl_context(lid: u32, live: bool, grid_base: u32, n: u32, i: u32, k: u32, it:
     if RSL_READS_DPDV {
         c.dPdv = sp.dpdv / select(span.y, 1.0, span.y == 0.0);
     }
-    c.Cs = patch_color(pa, u, v);
+    c.Cs = patch_color(pa.cs, u, v);
     c.Os = mat.opacity.rgb;
     c.Oi = c.Os;
     c.u = mix(pa.uv.x, pa.uv.y, u);

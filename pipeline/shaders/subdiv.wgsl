@@ -157,10 +157,10 @@ fn evaluate_table(pi: u32, n: u32, i: u32, k: u32) -> TablePoint {
 
 // The corner colours of sub-box [a0, a1] x [b0, b1] (box coordinates) of a
 // patch.
-fn sub_box_cs(pa: Patch, a0: f32, a1: f32, b0: f32, b1: f32) -> array<vec4<f32>, 4> {
+fn sub_box_cs(cs: array<vec4<f32>, 4>, a0: f32, a1: f32, b0: f32, b1: f32) -> array<vec4<f32>, 4> {
     return array<vec4<f32>, 4>(
-        vec4<f32>(patch_color(pa, a0, b0), 1.0), vec4<f32>(patch_color(pa, a1, b0), 1.0),
-        vec4<f32>(patch_color(pa, a0, b1), 1.0), vec4<f32>(patch_color(pa, a1, b1), 1.0));
+        vec4<f32>(patch_color(cs, a0, b0), 1.0), vec4<f32>(patch_color(cs, a1, b0), 1.0),
+        vec4<f32>(patch_color(cs, a0, b1), 1.0), vec4<f32>(patch_color(cs, a1, b1), 1.0));
 }
 
 // The corner texture coordinates of sub-box [a0, a1] x [b0, b1] (box
@@ -201,7 +201,7 @@ fn write_table_child(pi: u32, c: u32, index: u32, ring: u32, convert: bool) -> u
     let span = vec2<f32>(pa.uv.y - pa.uv.x, pa.uv.w - pa.uv.z);
     child.uv = vec4<f32>(pa.uv.x + span.x * a0, pa.uv.x + span.x * (a0 + 0.5), pa.uv.z + span.y * b0, pa.uv.z + span.y * (b0 + 0.5));
     child.st = sub_box_st(pa, a0, a0 + 0.5, b0, b0 + 0.5);
-    child.cs = sub_box_cs(pa, a0, a0 + 0.5, b0, b0 + 0.5);
+    child.cs = sub_box_cs(pa.cs, a0, a0 + 0.5, b0, b0 + 0.5);
     child.attributes = pa.attributes;
     child.source = pa.source;
     let rotation = (pa.rotation + c) & 3u;

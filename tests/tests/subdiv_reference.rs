@@ -16,27 +16,16 @@ use reyes_pipeline::cpu::metrics::{alpha_mask, iou, mask_image};
 use reyes_pipeline::cpu::subdiv::{refine_levels, Mesh, Surface};
 use reyes_pipeline::InterpolateBoundary;
 use reyes_tests::{compare_images, load_scene, overrides, subdiv_coverage, Tolerance};
-use std::path::Path;
 
 /// What the refs README promises for an independent silhouette.
 const MIN_IOU: f64 = 0.98;
-
-fn scene_files(dir: &Path) -> Vec<std::path::PathBuf> {
-    let mut files: Vec<_> = std::fs::read_dir(dir)
-        .expect("scenes/subdiv")
-        .map(|e| e.expect("entry").path())
-        .filter(|p| p.extension().is_some_and(|e| e == "rib"))
-        .collect();
-    files.sort();
-    files
-}
 
 #[test]
 fn subdiv_silhouettes_match_aqsis() {
     let shared = reyes_tests::shared_or_skip!("subdivision silhouettes vs Aqsis");
     let mut failures = Vec::new();
     let mut compared = 0;
-    for rib in scene_files(&shared.join("scenes/subdiv")) {
+    for rib in reyes_tests::shared_subdiv_scenes(&shared) {
         let name = rib.file_stem().expect("stem").to_string_lossy().to_string();
         let scene = load_scene(&rib, &overrides(None, None));
         assert_eq!(scene.subdivision_meshes.len(), 1, "{name}");

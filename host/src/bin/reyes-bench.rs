@@ -12,7 +12,7 @@
 //! the workspace root.
 
 use clap::Parser;
-use reyes::bench::warm_up;
+use reyes::bench::{median, renderer_or_exit, warm_up};
 use reyes::scene_builder::{build, Overrides};
 use reyes_pipeline::{Exec, RenderSettings, Renderer};
 use std::path::PathBuf;
@@ -42,13 +42,6 @@ struct Args {
     /// (at least one frame).
     #[arg(long, default_value_t = 300)]
     warmup_ms: u64,
-}
-
-fn new_renderer() -> Renderer {
-    Renderer::new().unwrap_or_else(|e| {
-        eprintln!("reyes-bench: {e}");
-        std::process::exit(2);
-    })
 }
 
 fn main() {
@@ -83,7 +76,7 @@ fn main() {
     } else {
         &[[1, 1], [4, 4]]
     };
-    let mut renderer = new_renderer();
+    let mut renderer = renderer_or_exit("reyes-bench");
     println!("adapter: {}\n", renderer.adapter());
     let fresh = !args.reuse_renderer;
     if !fresh {
@@ -119,13 +112,15 @@ fn main() {
                         std::process::exit(1);
                     }
                 };
-                let mut prepared = prepare(&mut renderer);
+                // with --reuse-renderer both executors share one prepare
+                let mut shared = None;
                 let mut images = Vec::new();
                 for exec in [Exec::Megakernel, Exec::Multipass] {
                     if fresh {
-                        renderer = new_renderer();
-                        prepared = prepare(&mut renderer);
+                        renderer = renderer_or_exit("reyes-bench");
+                        shared = None;
                     }
+                    let prepared = shared.get_or_insert_with(|| prepare(&mut renderer));
                     let settings = RenderSettings {
                         exec,
                         workgroups,
@@ -138,12 +133,12 @@ fn main() {
                     let mut last = None;
                     // warm-up (pipeline JIT, buffer sizing, GPU clocks)
                     let warmup = std::time::Duration::from_millis(args.warmup_ms);
-                    if let Err(e) = warm_up(&mut renderer, &prepared, &settings, 1, warmup) {
+                    if let Err(e) = warm_up(&mut renderer, prepared, &settings, 1, warmup) {
                         eprintln!("reyes-bench: {name}: {e}");
                         std::process::exit(1);
                     }
                     for i in 1..frames + 1 {
-                        match renderer.render_prepared(&prepared, &settings) {
+                        match renderer.render_prepared(prepared, &settings) {
                             Ok(f) => {
                                 gpu.push(f.stats.gpu_ms);
                                 wall.push(f.stats.stage_wall_ms);
@@ -161,7 +156,7 @@ fn main() {
                         }
                     }
                     let s = last.expect("at least one frame");
-                    let g = median(&mut gpu);
+                    let g = median(&gpu);
                     let total = s.histogram.iter().sum::<u64>().max(1) as f64;
                     let h: Vec<String> = s
                         .histogram
@@ -175,9 +170,9 @@ fn main() {
                         spp[0] * spp[1],
                         s.exec,
                         g,
-                        median(&mut comp),
-                        median(&mut wall),
-                        median(&mut comp_wall),
+                        median(&comp),
+                        median(&wall),
+                        median(&comp_wall),
                         s.micropolygons,
                         s.micropolygons as f64 / (g * 1e3),
                         s.grids[0],
@@ -210,9 +205,4 @@ fn main() {
          else wall clock ({frames} frames after {} ms of warm-up frames, median)",
         args.warmup_ms
     );
-}
-
-fn median(v: &mut [f64]) -> f64 {
-    v.sort_by(|a, b| a.total_cmp(b));
-    v.get(v.len() / 2).copied().unwrap_or(0.0)
 }

@@ -10,6 +10,7 @@
 //! `__GL_SHADER_DISK_CACHE=0` on NVIDIA so "cold" is cold.
 
 use clap::Parser;
+use reyes::bench::median;
 use reyes::scene_builder::{build, build_with_shaders, Overrides};
 use reyes::shading::ShaderEnv;
 use reyes_pipeline::{RenderSettings, Renderer, Shading};
@@ -30,11 +31,6 @@ struct Args {
     /// The shared folder (its scenes/bezier).
     #[arg(long, default_value = "../shared")]
     shared: PathBuf,
-}
-
-fn median(v: &mut [f64]) -> f64 {
-    v.sort_by(|a, b| a.total_cmp(b));
-    v.get(v.len() / 2).copied().unwrap_or(0.0)
 }
 
 fn fail(m: String) -> ! {
@@ -107,7 +103,7 @@ fn main() {
                     gpu.push(f.stats.gpu_ms);
                 }
             }
-            ms.push(median(&mut gpu));
+            ms.push(median(&gpu));
         }
         // Through the pipeline cache: one build fills it, a fresh cache
         // seeded with its data builds again.
@@ -233,10 +229,10 @@ fn swap(
     let _ = std::fs::remove_dir_all(&dir);
     format!(
         "| {name} | {shader} | {:.1} | {:.1} | {:.1} | {:.0} | {:.0} |",
-        median(&mut compile),
-        median(&mut rebuild),
-        median(&mut upload),
-        median(&mut pipelines),
-        median(&mut total)
+        median(&compile),
+        median(&rebuild),
+        median(&upload),
+        median(&pipelines),
+        median(&total)
     )
 }

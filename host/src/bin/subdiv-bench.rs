@@ -10,7 +10,7 @@
 //! root.
 
 use clap::Parser;
-use reyes::bench::warm_up;
+use reyes::bench::{median, renderer_or_exit, warm_up};
 use reyes::scene_builder::{build, Overrides};
 use reyes_pipeline::{RenderSettings, RenderStats, Renderer, SubdivKinds};
 use std::path::{Path, PathBuf};
@@ -46,21 +46,9 @@ struct Timing {
     warmup: std::time::Duration,
 }
 
-fn new_renderer() -> Renderer {
-    Renderer::new().unwrap_or_else(|e| {
-        eprintln!("subdiv-bench: {e}");
-        std::process::exit(2);
-    })
-}
-
 fn fail(what: &str) -> ! {
     eprintln!("subdiv-bench: {what}");
     std::process::exit(1);
-}
-
-fn median(v: &mut [f64]) -> f64 {
-    v.sort_by(|a, b| a.total_cmp(b));
-    v.get(v.len() / 2).copied().unwrap_or(0.0)
 }
 
 struct Run {
@@ -78,7 +66,7 @@ fn run(
     timing: &Timing,
 ) -> Run {
     if timing.fresh {
-        *renderer = new_renderer();
+        *renderer = renderer_or_exit("subdiv-bench");
     }
     let src =
         std::fs::read_to_string(path).unwrap_or_else(|e| fail(&format!("{}: {e}", path.display())));
@@ -110,7 +98,7 @@ fn run(
         last = Some(f.stats);
     }
     Run {
-        gpu_ms: median(&mut gpu),
+        gpu_ms: median(&gpu),
         prepare_ms,
         stats: last.expect("a frame ran"),
     }
@@ -151,7 +139,7 @@ fn main() {
         }
     }
     let res = if quick { [320, 180] } else { [1280, 720] };
-    let mut renderer = new_renderer();
+    let mut renderer = renderer_or_exit("subdiv-bench");
     println!("adapter: {}\n", renderer.adapter());
     if args.fresh {
         println!("A new renderer for every case (--fresh).\n");

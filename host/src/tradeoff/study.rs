@@ -330,15 +330,6 @@ pub struct Timing {
     pub frames: usize,
 }
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    match v.len() {
-        0 => 0.0,
-        n if n % 2 == 1 => v[n / 2],
-        n => 0.5 * (v[n / 2 - 1] + v[n / 2]),
-    }
-}
-
 /// Renders `scene` with `knobs`: median GPU ms and the last frame.
 fn measure(
     renderer: &mut Renderer,
@@ -362,7 +353,7 @@ fn measure(
         last = Some(frame);
     }
     let frame = last.expect("at least one frame is rendered");
-    Ok((median(times), frame))
+    Ok((crate::bench::median(&times), frame))
 }
 
 /// Runs `points` on `scene` (already at the study's resolution) against the
@@ -618,7 +609,5 @@ mod tests {
         let s = Knobs::REFERENCE.apply(&scene);
         assert_eq!(s.attributes[0].shading_rate, 0.25);
         assert_eq!(s.camera.pixel_samples, [16, 16]);
-        assert_eq!(median(vec![3.0, 1.0, 2.0]), 2.0);
-        assert_eq!(median(vec![4.0, 1.0, 2.0, 3.0]), 2.5);
     }
 }

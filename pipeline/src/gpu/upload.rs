@@ -71,8 +71,9 @@ pub fn scene_data_cached(
     if !subdiv.points.iter().all(|p| finite(p)) {
         return bad("a subdivision mesh has a NaN or infinite point".into());
     }
-    let patch_colors = subdiv.bezier.iter().chain(&subdiv.table_patches);
-    if !patch_colors.flat_map(|p| &p.cs).all(|c| finite(c)) {
+    // the primitives' own colours (the attributes' are checked with them)
+    let mesh_colors = meshes.iter().filter_map(|m| m.color.as_ref());
+    if !mesh_colors.flat_map(|c| &c.values).all(|c| finite(c)) {
         return bad("a subdivision mesh has a NaN or infinite colour".into());
     }
     let all_patches = &scene.patches;
@@ -100,11 +101,11 @@ pub fn scene_data_cached(
                 "patch {i} has a NaN or infinite texture coordinate"
             ));
         }
-        let cs =
-            p.cs.unwrap_or([scene.attributes[p.attributes as usize].color; 4]);
-        if !finite(cs.as_flattened()) {
+        if p.cs.is_some_and(|cs| !finite(cs.as_flattened())) {
             return bad(format!("patch {i} has a NaN or infinite colour"));
         }
+        let cs =
+            p.cs.unwrap_or([scene.attributes[p.attributes as usize].color; 4]);
         patches.push(GpuPatch {
             cp,
             uv: p.uv,
