@@ -10,7 +10,7 @@
 use crate::output;
 use crate::progress::{self, ProgressMode};
 use crate::quality::{pixel_samples_for, Quality};
-use crate::scene_builder::{self, Overrides, RenderJob, RibSource};
+use crate::scene_builder::{self, BuildOptions, Overrides, RenderJob, RibSource};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use reyes_pipeline::{BoundFormula, Exec, RenderError, RenderSettings, Renderer};
 use std::path::{Path, PathBuf};
@@ -409,8 +409,8 @@ pub fn load(paths: &[PathBuf], overrides: &Overrides) -> Result<RenderJob, ExitC
         eprintln!("{e}");
         ExitCode::from(1)
     })?;
-    match scene_builder::build_sources(&sources, overrides) {
-        Ok(job) => {
+    match scene_builder::build(&sources, &BuildOptions::with_overrides(overrides)) {
+        Ok(scene_builder::Built { job, .. }) => {
             eprint!("{}", scene_builder::render_all_in(&job.warnings, &sources));
             Ok(job)
         }

@@ -2,7 +2,7 @@
 //! (issue 20): each scene in `tests/rib/defects/` failed before its fix.
 
 use reyes::output::read_image;
-use reyes::scene_builder::{build, BuildError, Overrides, RenderJob};
+use reyes::scene_builder::{build, BuildError, BuildOptions, Overrides, RenderJob, RibSource};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -16,13 +16,22 @@ fn scene(name: &str) -> (String, String) {
 
 fn built(name: &str) -> RenderJob {
     let (text, file) = scene(name);
-    build(&text, &file, &Overrides::default())
-        .unwrap_or_else(|e| panic!("{}", e.render(Some(&text))))
+    build(
+        &[RibSource::new(&file, &text)],
+        &BuildOptions::with_overrides(&Overrides::default()),
+    )
+    .map(|b| b.job)
+    .unwrap_or_else(|e| panic!("{}", e.render(Some(&text))))
 }
 
 fn failed(name: &str) -> BuildError {
     let (text, file) = scene(name);
-    build(&text, &file, &Overrides::default()).expect_err("the scene must fail")
+    build(
+        &[RibSource::new(&file, &text)],
+        &BuildOptions::with_overrides(&Overrides::default()),
+    )
+    .map(|b| b.job)
+    .expect_err("the scene must fail")
 }
 
 fn warnings(job: &RenderJob) -> Vec<String> {
@@ -47,13 +56,22 @@ fn near_affine_matrices_are_affine() {
     // and a far object's real projective entry stays projective.
     let patch = "Patch \"bilinear\" \"P\" [-1 -1 0  1 -1 0  -1 1 0  1 1 0]";
     let far = format!("WorldBegin\nTranslate 0 0 2000000\n{patch}\nWorldEnd\n");
-    let job =
-        build(&far, "far.rib", &Overrides::default()).unwrap_or_else(|e| panic!("{}", e.error));
+    let job = build(
+        &[RibSource::new("far.rib", &far)],
+        &BuildOptions::with_overrides(&Overrides::default()),
+    )
+    .map(|b| b.job)
+    .unwrap_or_else(|e| panic!("{}", e.error));
     assert_eq!(job.scene.patches.len(), 1);
     let far_projective = format!(
         "WorldBegin\nConcatTransform [1 0 0 0.05  0 1 0 0  0 0 1 0  0 0 100000 1]\n{patch}\nWorldEnd\n"
     );
-    let e = build(&far_projective, "fp.rib", &Overrides::default()).unwrap_err();
+    let e = build(
+        &[RibSource::new("fp.rib", &far_projective)],
+        &BuildOptions::with_overrides(&Overrides::default()),
+    )
+    .map(|b| b.job)
+    .unwrap_err();
     assert!(e.error.message.contains("projective"), "{}", e.error);
 }
 
@@ -73,13 +91,21 @@ fn object_definitions_are_skipped_whole() {
         "{w:?}"
     );
     let text = "WorldBegin\nObjectBegin 1\nWorldEnd\n";
-    let e = build(text, "open.rib", &Overrides::default()).unwrap_err();
+    let e = build(
+        &[RibSource::new("open.rib", text)],
+        &BuildOptions::with_overrides(&Overrides::default()),
+    )
+    .map(|b| b.job)
+    .unwrap_err();
     assert_eq!(e.error.to_string(), "open.rib:2:1: error: `ObjectBegin` is not closed by `ObjectEnd` before the end of the file");
     let e = build(
-        "WorldBegin\nObjectEnd\nWorldEnd\n",
-        "stray.rib",
-        &Overrides::default(),
+        &[RibSource::new(
+            "stray.rib",
+            "WorldBegin\nObjectEnd\nWorldEnd\n",
+        )],
+        &BuildOptions::with_overrides(&Overrides::default()),
     )
+    .map(|b| b.job)
     .unwrap_err();
     assert!(
         e.error.message.contains("without a matching"),
@@ -137,10 +163,13 @@ fn legacy_spellings_are_read_with_a_warning() {
     let e = failed("plainly_wrong.rib");
     assert_eq!(e.error.to_string(), "tests/rib/defects/plainly_wrong.rib:2:24: error: unknown wrap mode \"sometimes\" (expected \"periodic\" or \"nonperiodic\")");
     let e = build(
-        "WorldBegin\nRotate NaN 0 0 1\nWorldEnd\n",
-        "nan.rib",
-        &Overrides::default(),
+        &[RibSource::new(
+            "nan.rib",
+            "WorldBegin\nRotate NaN 0 0 1\nWorldEnd\n",
+        )],
+        &BuildOptions::with_overrides(&Overrides::default()),
     )
+    .map(|b| b.job)
     .unwrap_err();
     assert_eq!(e.error.loc.line, 2, "{}", e.error);
 }

@@ -8,7 +8,7 @@
 //! - `warnings/*.rib` → `*.warn`: the warnings of a build that succeeds.
 
 use reyes::rib::{lexer, trace};
-use reyes::scene_builder::{self, render_all, Overrides};
+use reyes::scene_builder::{self, render_all, BuildOptions, Overrides, RibSource};
 use std::fs;
 use std::path::{Path, PathBuf};
 
@@ -110,7 +110,12 @@ fn requests() {
 #[test]
 fn errors() {
     check("errors", "err", |src, name| {
-        match scene_builder::build(src, name, &Overrides::default()) {
+        match scene_builder::build(
+            &[RibSource::new(name, src)],
+            &BuildOptions::with_overrides(&Overrides::default()),
+        )
+        .map(|b| b.job)
+        {
             Ok(_) => panic!("{name} built without an error"),
             Err(e) => e.render(Some(src)),
         }
@@ -119,20 +124,23 @@ fn errors() {
 
 #[test]
 fn warnings() {
-    check("warnings", "warn", |src, name| {
-        match scene_builder::build(src, name, &Overrides::default()) {
-            Ok(job) => {
-                let s = &job.scene;
-                format!(
-                    "{}ok: {} patches, {} lights, {} attribute sets\n",
-                    render_all(&job.warnings, Some(src)),
-                    s.patches.len(),
-                    s.lights.len(),
-                    s.attributes.len()
-                )
-            }
-            Err(e) => panic!("{name} failed:\n{}", e.render(Some(src))),
+    check("warnings", "warn", |src, name| match scene_builder::build(
+        &[RibSource::new(name, src)],
+        &BuildOptions::with_overrides(&Overrides::default()),
+    )
+    .map(|b| b.job)
+    {
+        Ok(job) => {
+            let s = &job.scene;
+            format!(
+                "{}ok: {} patches, {} lights, {} attribute sets\n",
+                render_all(&job.warnings, Some(src)),
+                s.patches.len(),
+                s.lights.len(),
+                s.attributes.len()
+            )
         }
+        Err(e) => panic!("{name} failed:\n{}", e.render(Some(src))),
     });
 }
 

@@ -2,7 +2,7 @@
 //! scenes, when present) is mutated many times with a fixed-seed generator,
 //! and each result must build or fail with a diagnostic that renders.
 
-use reyes::scene_builder::{build, Overrides};
+use reyes::scene_builder::{build, BuildOptions, Overrides, RibSource};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -114,8 +114,13 @@ fn mutated_inputs_never_panic() {
         for round in 0..60 {
             let text = mutate(&src, &mut rng);
             let name = format!("{}#{round}", path.display());
-            let result =
-                std::panic::catch_unwind(|| match build(&text, &name, &Overrides::default()) {
+            let result = std::panic::catch_unwind(|| {
+                match build(
+                    &[RibSource::new(&name, &text)],
+                    &BuildOptions::with_overrides(&Overrides::default()),
+                )
+                .map(|b| b.job)
+                {
                     Ok(job) => {
                         for w in &job.warnings {
                             w.render(Some(&text));
@@ -126,7 +131,8 @@ fn mutated_inputs_never_panic() {
                         assert!(!e.render(Some(&text)).is_empty());
                         1
                     }
-                });
+                }
+            });
             match result {
                 Ok(k) => outcomes[k] += 1,
                 Err(_) => panic!("panic on mutated {name}:\n{text}"),

@@ -1,7 +1,7 @@
 //! Scene builder behaviour: RISpec transform conventions, camera defaults,
 //! patch conversion and counts, attributes, lights and surfaces.
 
-use reyes::scene_builder::{build, Overrides, RenderJob};
+use reyes::scene_builder::{build, BuildOptions, Overrides, RenderJob, RibSource};
 use reyes_pipeline::{Camera, FilterKind, Light, Projection, Surface};
 
 fn job(src: &str) -> RenderJob {
@@ -9,7 +9,12 @@ fn job(src: &str) -> RenderJob {
 }
 
 fn job_with(src: &str, overrides: &Overrides) -> RenderJob {
-    build(src, "test.rib", overrides).unwrap_or_else(|e| panic!("{}", e.render(Some(src))))
+    build(
+        &[RibSource::new("test.rib", src)],
+        &BuildOptions::with_overrides(overrides),
+    )
+    .map(|b| b.job)
+    .unwrap_or_else(|e| panic!("{}", e.render(Some(src))))
 }
 
 fn close(a: [f32; 3], b: [f32; 3]) -> bool {

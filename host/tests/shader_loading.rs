@@ -5,7 +5,7 @@
 //! `UPDATE_EXPECT=1 cargo test -p reyes --test shader_loading` rewrites
 //! them. The cases' shaders are in `tests/shading/{shaders,alt}`.
 
-use reyes::scene_builder::{build_with_shaders, render_all, Overrides, RenderJob};
+use reyes::scene_builder::{render_all, BuildOptions, Overrides, RenderJob, RibSource};
 use reyes::shading::{ShaderCache, ShaderEnv};
 use reyes_pipeline::{ParamType, Scene};
 use std::fmt::Write;
@@ -25,7 +25,15 @@ fn build_case(src: &str, name: &str) -> Result<RenderJob, String> {
         base_dir: shading_dir().join("cases"),
         cache: Arc::new(ShaderCache::new(None)),
     };
-    build_with_shaders(src, name, &Overrides::default(), &env).map_err(|e| e.render(Some(src)))
+    reyes::scene_builder::build(
+        &[RibSource::new(name, src)],
+        &BuildOptions {
+            shaders: Some(env.clone()),
+            ..BuildOptions::with_overrides(&Overrides::default())
+        },
+    )
+    .map(|b| b.job)
+    .map_err(|e| e.render(Some(src)))
 }
 
 fn nums(v: &[f32]) -> String {

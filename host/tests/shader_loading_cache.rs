@@ -4,7 +4,7 @@
 //! library, existing scenes, and the matrix convention. Temporary files go
 //! under Cargo's target tmp dir, never the user's home.
 
-use reyes::scene_builder::{build_with_shaders, Overrides, RenderJob};
+use reyes::scene_builder::{BuildOptions, Overrides, RenderJob, RibSource};
 use reyes::shading::{ShaderCache, ShaderEnv};
 use reyes_pipeline::{string_hash, Light, Scene};
 use std::path::{Path, PathBuf};
@@ -31,8 +31,15 @@ fn env_with(base_dir: &Path, cache: &Arc<ShaderCache>) -> ShaderEnv {
 }
 
 fn build(src: &str, env: &ShaderEnv) -> RenderJob {
-    build_with_shaders(src, "test.rib", &Overrides::default(), env)
-        .unwrap_or_else(|e| panic!("{}", e.render(Some(src))))
+    reyes::scene_builder::build(
+        &[RibSource::new("test.rib", src)],
+        &BuildOptions {
+            shaders: Some(env.clone()),
+            ..BuildOptions::with_overrides(&Overrides::default())
+        },
+    )
+    .map(|b| b.job)
+    .unwrap_or_else(|e| panic!("{}", e.render(Some(src))))
 }
 
 const PATCH: &str = "Patch \"bilinear\" \"P\" [0 0 0  1 0 0  0 1 0  1 1 0]";
@@ -182,8 +189,15 @@ fn shaders_off_leaves_the_rsl_fields_empty() {
     let src = format!(
         "WorldBegin\nLightSource \"pointlight\" 1\nLightSource \"spotlight\" 2\nSurface \"wood2\"\n{PATCH}\nWorldEnd\n"
     );
-    let job = build_with_shaders(&src, "t.rib", &Overrides::default(), &ShaderEnv::disabled())
-        .expect("builds");
+    let job = reyes::scene_builder::build(
+        &[RibSource::new("t.rib", &src)],
+        &BuildOptions {
+            shaders: Some(ShaderEnv::disabled()),
+            ..BuildOptions::with_overrides(&Overrides::default())
+        },
+    )
+    .map(|b| b.job)
+    .expect("builds");
     let s = &job.scene;
     assert_eq!(s.attributes[0].surface_shader, None);
     assert_eq!(s.light_shaders, vec![None, None]);

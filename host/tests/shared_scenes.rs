@@ -1,7 +1,7 @@
 //! The test scenes in `../shared/scenes` (beside the workspace, present in
 //! CI, absent in a fresh clone: then each test prints a SKIP line).
 
-use reyes::scene_builder::{build, Overrides, RenderJob};
+use reyes::scene_builder::{build, BuildOptions, Overrides, RenderJob, RibSource};
 use reyes_pipeline::{Light, Projection, Surface};
 use std::io::Write;
 use std::path::PathBuf;
@@ -19,7 +19,12 @@ fn load(rel: &str) -> Option<(RenderJob, String)> {
         );
         return None;
     };
-    match build(&src, rel, &Overrides::default()) {
+    match build(
+        &[RibSource::new(rel, &src)],
+        &BuildOptions::with_overrides(&Overrides::default()),
+    )
+    .map(|b| b.job)
+    {
         Ok(job) => Some((job, src)),
         Err(e) => panic!("{rel} does not build:\n{}", e.render(Some(&src))),
     }

@@ -7,7 +7,7 @@
 mod common;
 
 use common::{assert_close, centre, frame, temp_dir};
-use reyes::scene_builder::{self, Overrides};
+use reyes::scene_builder::{self, BuildOptions, Overrides, RibSource};
 use reyes::view::reload::{Reload, SceneState, Watcher};
 use reyes::view::session::Session;
 use reyes_pipeline::{Image, Light, Renderer};
@@ -146,10 +146,13 @@ fn a_moved_camera_survives_a_reload_and_reset_follows_the_new_rib() {
     // At the RIB camera the scene is exactly what `build` gives.
     let scene = state.scene().unwrap().unwrap();
     let built = scene_builder::build(
-        &std::fs::read_to_string(&path).unwrap(),
-        &path.display().to_string(),
-        &overrides,
+        &[RibSource::new(
+            path.display().to_string(),
+            std::fs::read_to_string(&path).unwrap(),
+        )],
+        &BuildOptions::with_overrides(&overrides),
     )
+    .map(|b| b.job)
     .unwrap()
     .scene;
     assert_eq!(scene, built);
@@ -164,8 +167,24 @@ fn world_space_placement_reproduces_the_rib_camera() {
     let file = concat!(env!("CARGO_MANIFEST_DIR"), "/../scenes/default.rib");
     let src = std::fs::read_to_string(file).unwrap();
     let overrides = Overrides::default();
-    let (job, world) = scene_builder::build_with_world(&src, file, &overrides).unwrap();
-    assert_eq!(job, scene_builder::build(&src, file, &overrides).unwrap());
+    let (job, world) = scene_builder::build(
+        &[RibSource::new(file, &src)],
+        &BuildOptions {
+            keep_world: true,
+            ..BuildOptions::with_overrides(&overrides)
+        },
+    )
+    .map(|b| (b.job, b.world.expect("kept")))
+    .unwrap();
+    assert_eq!(
+        job,
+        scene_builder::build(
+            &[RibSource::new(file, &src)],
+            &BuildOptions::with_overrides(&overrides)
+        )
+        .map(|b| b.job)
+        .unwrap()
+    );
     assert_eq!(world.patches.len(), job.scene.patches.len());
     assert_eq!(world.lights.len(), job.scene.lights.len());
     let mut placed = job.scene.clone();
@@ -250,7 +269,15 @@ SubdivisionMesh "catmull-clark" [4 4 4 4 4 4]
 WorldEnd
 "#;
     let overrides = Overrides::default();
-    let (job, world) = scene_builder::build_with_world(src, "cube.rib", &overrides).unwrap();
+    let (job, world) = scene_builder::build(
+        &[RibSource::new("cube.rib", src)],
+        &BuildOptions {
+            keep_world: true,
+            ..BuildOptions::with_overrides(&overrides)
+        },
+    )
+    .map(|b| (b.job, b.world.expect("kept")))
+    .unwrap();
     let shift = glam::DMat4::from_translation(glam::DVec3::new(0.3, -0.2, 1.0));
     let mut placed = job.scene.clone();
     world

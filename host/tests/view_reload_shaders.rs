@@ -14,7 +14,7 @@
 mod common;
 
 use common::{assert_close, centre, frame, png, temp_dir};
-use reyes::scene_builder::{self, Overrides};
+use reyes::scene_builder::{self, BuildOptions, Overrides, RibSource};
 use reyes::shading::normalize_path;
 use reyes::view::reload::{Reload, SceneState, Watcher};
 use reyes::view::session::Session;
@@ -231,8 +231,12 @@ fn render_still_falls_back_where_the_viewer_is_strict() {
     let rib_path = dir.join("scene.rib");
     std::fs::write(dir.join("flat.sl"), "surface flat() { Ci = ; }\n").unwrap();
     let src = rib("\"flat\"");
-    let job = scene_builder::build(&src, &rib_path.display().to_string(), &Overrides::default())
-        .expect("render builds with a fallback");
+    let job = scene_builder::build(
+        &[RibSource::new(rib_path.display().to_string(), &src)],
+        &BuildOptions::with_overrides(&Overrides::default()),
+    )
+    .map(|b| b.job)
+    .expect("render builds with a fallback");
     assert!(
         job.warnings
             .iter()

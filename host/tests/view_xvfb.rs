@@ -12,7 +12,7 @@ mod common;
 
 use common::display;
 use reyes::output;
-use reyes::scene_builder::{self, Overrides};
+use reyes::scene_builder::{self, BuildOptions, Overrides, RibSource};
 use reyes_pipeline::Renderer;
 use std::path::Path;
 use std::process::{Command, Stdio};
@@ -71,13 +71,13 @@ fn view_renders_the_scene_in_a_real_window() {
     // The same scene, offscreen, at the same size, through the same writer.
     let src = std::fs::read_to_string(&scene).unwrap();
     let job = scene_builder::build(
-        &src,
-        &scene.display().to_string(),
-        &Overrides {
+        &[RibSource::new(scene.display().to_string(), &src)],
+        &BuildOptions::with_overrides(&Overrides {
             resolution: Some([got.width, got.height]),
             ..Overrides::default()
-        },
+        }),
     )
+    .map(|b| b.job)
     .unwrap();
     let frame = Renderer::new()
         .expect("a Vulkan adapter")

@@ -2,7 +2,7 @@
 //! (each file in `tests/tests/` is one), shared by its tests behind a
 //! mutex, and RIB scenes built the way `reyes render` builds them.
 
-use reyes::scene_builder::{self, Overrides};
+use reyes::scene_builder::{self, BuildOptions, Overrides, RibSource};
 use reyes_pipeline::{Frame, RenderSettings, Renderer, Scene};
 use std::path::Path;
 use std::sync::{Mutex, MutexGuard, OnceLock};
@@ -34,7 +34,12 @@ pub fn load_scene(path: &Path, overrides: &Overrides) -> Scene {
     let src = std::fs::read_to_string(path)
         .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
     let name = path.display().to_string();
-    match scene_builder::build(&src, &name, overrides) {
+    match scene_builder::build(
+        &[RibSource::new(&name, &src)],
+        &BuildOptions::with_overrides(overrides),
+    )
+    .map(|b| b.job)
+    {
         Ok(job) => job.scene,
         Err(e) => panic!("{name} does not build:\n{}", e.render(Some(&src))),
     }

@@ -115,8 +115,15 @@ fn worst(image: &Image, region: &Region) -> (f64, usize) {
 fn primitive_colours_of_every_class_reach_the_shaders() {
     let path = workspace_root().join("tests/shading/primvar_color.rib");
     let src = std::fs::read_to_string(&path).unwrap();
-    let job = reyes::scene_builder::build(&src, &path.display().to_string(), &Default::default())
-        .unwrap_or_else(|e| panic!("{}", e.render(Some(&src))));
+    let job = reyes::scene_builder::build(
+        &[reyes::scene_builder::RibSource::new(
+            path.display().to_string(),
+            &src,
+        )],
+        &reyes::scene_builder::BuildOptions::with_overrides(&Default::default()),
+    )
+    .map(|b| b.job)
+    .unwrap_or_else(|e| panic!("{}", e.render(Some(&src))));
     assert!(
         job.warnings.is_empty(),
         "unexpected warnings: {:?}",

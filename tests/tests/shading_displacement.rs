@@ -18,7 +18,15 @@ fn scene(bound: f64) -> Scene {
     let src = std::fs::read_to_string(&path)
         .unwrap()
         .replace("@BOUND@", &bound.to_string());
-    match reyes::scene_builder::build(&src, &path.display().to_string(), &Default::default()) {
+    match reyes::scene_builder::build(
+        &[reyes::scene_builder::RibSource::new(
+            path.display().to_string(),
+            &src,
+        )],
+        &reyes::scene_builder::BuildOptions::with_overrides(&Default::default()),
+    )
+    .map(|b| b.job)
+    {
         Ok(job) => job.scene,
         Err(e) => panic!("{}", e.render(Some(&src))),
     }

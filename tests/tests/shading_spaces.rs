@@ -30,8 +30,15 @@ fn decoded(case: &Case, shading: Shading) -> Vec<Option<DVec3>> {
         case.space, case.scale, case.offset[0], case.offset[1], case.offset[2]
     );
     let src = template.replace("@SURFACE@", &surface);
-    let job = reyes::scene_builder::build(&src, &path.display().to_string(), &Default::default())
-        .unwrap_or_else(|e| panic!("{}", e.render(Some(&src))));
+    let job = reyes::scene_builder::build(
+        &[reyes::scene_builder::RibSource::new(
+            path.display().to_string(),
+            &src,
+        )],
+        &reyes::scene_builder::BuildOptions::with_overrides(&Default::default()),
+    )
+    .map(|b| b.job)
+    .unwrap_or_else(|e| panic!("{}", e.render(Some(&src))));
     for w in &job.warnings {
         println!("warning: {}", w.render(Some(&src)));
     }

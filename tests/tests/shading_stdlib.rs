@@ -29,7 +29,7 @@
 
 use glam::{DMat4, DVec3};
 use reyes::output::{read_image, write_image};
-use reyes::scene_builder::RenderJob;
+use reyes::scene_builder::{BuildOptions, RenderJob, RibSource};
 use reyes_pipeline::{Frame, Image, RenderSettings, Shading};
 use reyes_tests::{check_ref, compare_images, render, updating_refs, workspace_root, Tolerance};
 use std::path::PathBuf;
@@ -169,8 +169,12 @@ fn case_text(name: &str) -> String {
 /// shader that does not load falls back to defaultsurface with one).
 fn build(what: &str, src: &str) -> RenderJob {
     let path = stdlib_dir().join("scene.rib");
-    let job = reyes::scene_builder::build(src, &path.display().to_string(), &Default::default())
-        .unwrap_or_else(|e| panic!("{what} does not build:\n{}", e.render(Some(src))));
+    let job = reyes::scene_builder::build(
+        &[RibSource::new(path.display().to_string(), src)],
+        &BuildOptions::with_overrides(&Default::default()),
+    )
+    .map(|b| b.job)
+    .unwrap_or_else(|e| panic!("{what} does not build:\n{}", e.render(Some(src))));
     let warnings: Vec<String> = job.warnings.iter().map(|w| w.render(Some(src))).collect();
     for w in &warnings {
         println!("{what}: warning: {w}");

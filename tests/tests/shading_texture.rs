@@ -55,7 +55,7 @@
 //! (both centred).
 
 use reyes::output::write_image;
-use reyes::scene_builder::RenderJob;
+use reyes::scene_builder::{BuildOptions, RenderJob, RibSource};
 use reyes_pipeline::{Image, RenderSettings, Shading};
 use reyes_tests::{diff_dir, render, workspace_root};
 use std::path::{Path, PathBuf};
@@ -134,8 +134,12 @@ fn build(texdir: &Path, surface: &str) -> (RenderJob, String) {
         .replace("@TEXDIR@", &texdir.display().to_string())
         .replace("@SAMPLES@", &SAMPLES.to_string())
         .replace("@SURFACE@", surface);
-    let job = reyes::scene_builder::build(&src, &path.display().to_string(), &Default::default())
-        .unwrap_or_else(|e| panic!("{}", e.render(Some(&src))));
+    let job = reyes::scene_builder::build(
+        &[RibSource::new(path.display().to_string(), &src)],
+        &BuildOptions::with_overrides(&Default::default()),
+    )
+    .map(|b| b.job)
+    .unwrap_or_else(|e| panic!("{}", e.render(Some(&src))));
     (job, src)
 }
 

@@ -19,7 +19,7 @@
 //! Bounds are stated beside each assertion with the value measured on
 //! lavapipe when they were set.
 
-use reyes::scene_builder::{self, Overrides};
+use reyes::scene_builder::{self, BuildOptions, Overrides, RibSource};
 use reyes_pipeline::cpu::bezier::Patch;
 use reyes_pipeline::cpu::metrics::{alpha_mask, iou, mask_image};
 use reyes_pipeline::cpu::raster::{render_coverage, Coverage, RasterOptions};
@@ -724,7 +724,11 @@ const RIB_HEAD: &str = "Format 64 48 1\nProjection \"perspective\" \"fov\" 40\nW
 /// Builds `body` inside a world block, as file "bad.rib".
 fn build(body: &str) -> Result<scene_builder::RenderJob, scene_builder::BuildError> {
     let src = format!("{RIB_HEAD}{body}\nWorldEnd\n");
-    scene_builder::build(&src, "bad.rib", &Overrides::default())
+    scene_builder::build(
+        &[RibSource::new("bad.rib", &src)],
+        &BuildOptions::with_overrides(&Overrides::default()),
+    )
+    .map(|b| b.job)
 }
 
 #[test]

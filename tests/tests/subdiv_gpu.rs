@@ -230,8 +230,12 @@ SubdivisionMesh "catmull-clark" [4 4 4 4 4 4]
   "P" [-1 -1 -1  1 -1 -1  1 1 -1  -1 1 -1  -1 -1 1  1 -1 1  1 1 1  -1 1 1]
 WorldEnd
 "#;
-    let job = reyes::scene_builder::build(src, "sharp_cube.rib", &overrides(None, None))
-        .unwrap_or_else(|e| panic!("{}", e.render(Some(src))));
+    let job = reyes::scene_builder::build(
+        &[reyes::scene_builder::RibSource::new("sharp_cube.rib", src)],
+        &reyes::scene_builder::BuildOptions::with_overrides(&overrides(None, None)),
+    )
+    .map(|b| b.job)
+    .unwrap_or_else(|e| panic!("{}", e.render(Some(src))));
     let scene = job.scene;
     let frame = render("sharp cube", &scene, &settings(SubdivKinds::All, 0));
     let gpu = reyes_pipeline::cpu::metrics::alpha_mask(&frame.image, 0.5);

@@ -1,11 +1,11 @@
 //! RISpec options (camera, display, imaging) with their defaults, and the
 //! camera they make at `WorldBegin`.
 
-use super::{Overrides, SceneBuilder};
+use super::output::Output;
+use super::Overrides;
 use crate::diag::{Diagnostic, Location, RiResult};
 use crate::rib::{ParamList, Values};
 use crate::shading::searchpath::{self, PathEntry};
-use glam::DMat4;
 use reyes_pipeline::{Camera, FilterKind, PixelFilter, Projection};
 use std::path::{Path, PathBuf};
 
@@ -129,33 +129,20 @@ impl Options {
     }
 }
 
-impl SceneBuilder {
-    /// RISpec: options are frame-wide and may not change inside the world.
-    /// Returns `false` (after a warning) where the request is to be ignored.
-    fn option_allowed(&mut self, at: &Location, request: &str) -> bool {
-        if self.in_world() || self.ignoring_world {
-            self.warnings.push(Diagnostic::warning(
-                at,
-                format!("`{request}` is an option and cannot change inside WorldBegin/WorldEnd; ignored"),
-            ));
-            return false;
-        }
-        true
-    }
-
-    pub(super) fn display_request(
+/// The option requests; the caller has checked that options may change
+/// ([`super::frame::Frame::option_allowed`]).
+impl Options {
+    pub fn display(
         &mut self,
         at: &Location,
         name: &str,
         kind: &str,
         mode: &str,
         _params: &ParamList,
+        out: &mut Output,
     ) -> RiResult {
-        if !self.option_allowed(at, "Display") {
-            return Ok(());
-        }
         if name.starts_with('+') {
-            self.warn_once(
+            out.warn_once(
                 "Display+".into(),
                 at,
                 format!("additional display {name:?} is not supported; ignored (reported once)"),
@@ -167,12 +154,12 @@ impl SceneBuilder {
         if lower.contains('z') && lower != "z" {
             // "rgbz", "rgbaz": the colour goes out, the depth cannot yet.
             mode = mode.replace(['z', 'Z'], "");
-            self.warnings.push(Diagnostic::warning(
+            out.warnings.push(Diagnostic::warning(
                 at,
                 format!("display mode {lower:?}: depth output is not supported yet; writing {mode:?} without the z channel"),
             ));
         }
-        self.options.display = Some(DisplaySpec {
+        self.display = Some(DisplaySpec {
             name: name.to_string(),
             kind: kind.to_string(),
             mode,
@@ -180,16 +167,7 @@ impl SceneBuilder {
         Ok(())
     }
 
-    pub(super) fn format_request(
-        &mut self,
-        at: &Location,
-        x: i32,
-        y: i32,
-        aspect: f64,
-    ) -> RiResult {
-        if !self.option_allowed(at, "Format") {
-            return Ok(());
-        }
+    pub fn format(&mut self, at: &Location, x: i32, y: i32, aspect: f64) -> RiResult {
         if x < 1 || y < 1 || x > 65536 || y > 65536 {
             return Err(Diagnostic::error(
                 at,
@@ -198,49 +176,41 @@ impl SceneBuilder {
         }
         // RISpec: a non-positive pixel aspect ratio means "the device's",
         // and a file's pixels are square.
-        self.options.pixel_aspect = if aspect > 0.0 { aspect } else { 1.0 };
-        self.options.resolution = [x as u32, y as u32];
+        self.pixel_aspect = if aspect > 0.0 { aspect } else { 1.0 };
+        self.resolution = [x as u32, y as u32];
         Ok(())
     }
 
-    pub(super) fn frame_aspect_request(&mut self, at: &Location, aspect: f64) -> RiResult {
-        if !self.option_allowed(at, "FrameAspectRatio") {
-            return Ok(());
-        }
+    pub fn frame_aspect_ratio(&mut self, at: &Location, aspect: f64) -> RiResult {
         if aspect <= 0.0 {
             return Err(Diagnostic::error(
                 at,
                 format!("`FrameAspectRatio` must be positive, got {aspect}"),
             ));
         }
-        self.options.frame_aspect = Some(aspect);
+        self.frame_aspect = Some(aspect);
         Ok(())
     }
 
-    pub(super) fn screen_window_request(&mut self, at: &Location, w: [f64; 4]) -> RiResult {
-        if !self.option_allowed(at, "ScreenWindow") {
-            return Ok(());
-        }
+    pub fn screen_window(&mut self, at: &Location, w: [f64; 4]) -> RiResult {
         if w[0] == w[1] || w[2] == w[3] {
             return Err(Diagnostic::error(
                 at,
                 "`ScreenWindow` has zero width or height",
             ));
         }
-        self.options.screen_window = Some(w);
+        self.screen_window = Some(w);
         Ok(())
     }
 
-    pub(super) fn projection_request(
+    pub fn projection(
         &mut self,
         at: &Location,
         name: &str,
         params: &ParamList,
+        out: &mut Output,
     ) -> RiResult {
-        if !self.option_allowed(at, "Projection") {
-            return Ok(());
-        }
-        self.options.projection = match name {
+        self.projection = match name {
             "perspective" => {
                 let mut fov = 90.0;
                 if let Some(p) = params.get("fov") {
@@ -266,7 +236,7 @@ impl SceneBuilder {
             }
             "orthographic" | "null" | "" => Projection::Orthographic,
             other => {
-                self.warn_once(
+                out.warn_once(
                     format!("projection {other}"),
                     at,
                     format!("unknown projection {other:?}: using orthographic (RISpec)"),
@@ -274,30 +244,21 @@ impl SceneBuilder {
                 Projection::Orthographic
             }
         };
-        // RISpec: the current transformation becomes the identity, so that
-        // what follows defines the camera transformation.
-        self.state.ctm = DMat4::IDENTITY;
         Ok(())
     }
 
-    pub(super) fn clipping_request(&mut self, at: &Location, near: f64, far: f64) -> RiResult {
-        if !self.option_allowed(at, "Clipping") {
-            return Ok(());
-        }
+    pub fn clipping(&mut self, at: &Location, near: f64, far: f64) -> RiResult {
         if near <= 0.0 || far <= near {
             return Err(Diagnostic::error(
                 at,
                 format!("`Clipping` needs 0 < near < far, got {near} {far}"),
             ));
         }
-        self.options.clipping = [near, far];
+        self.clipping = [near, far];
         Ok(())
     }
 
-    pub(super) fn pixel_samples_request(&mut self, at: &Location, x: f64, y: f64) -> RiResult {
-        if !self.option_allowed(at, "PixelSamples") {
-            return Ok(());
-        }
+    pub fn pixel_samples(&mut self, at: &Location, x: f64, y: f64) -> RiResult {
         if x < 1.0 || y < 1.0 || x > 64.0 || y > 64.0 {
             return Err(Diagnostic::error(
                 at,
@@ -305,20 +266,18 @@ impl SceneBuilder {
             ));
         }
         // RIB gives floats; the sampler takes whole samples per direction.
-        self.options.pixel_samples = [x.round() as u32, y.round() as u32];
+        self.pixel_samples = [x.round() as u32, y.round() as u32];
         Ok(())
     }
 
-    pub(super) fn pixel_filter_request(
+    pub fn pixel_filter(
         &mut self,
         at: &Location,
         name: &str,
         x: f64,
         y: f64,
+        out: &mut Output,
     ) -> RiResult {
-        if !self.option_allowed(at, "PixelFilter") {
-            return Ok(());
-        }
         if x <= 0.0 || y <= 0.0 {
             return Err(Diagnostic::error(
                 at,
@@ -332,7 +291,7 @@ impl SceneBuilder {
             "catmull-rom" => FilterKind::CatmullRom,
             "sinc" => FilterKind::Sinc,
             other => {
-                self.warn_once(
+                out.warn_once(
                     format!("filter {other}"),
                     at,
                     format!(
@@ -342,28 +301,26 @@ impl SceneBuilder {
                 FilterKind::Gaussian
             }
         };
-        self.options.filter = PixelFilter {
+        self.filter = PixelFilter {
             kind,
             width: [x as f32, y as f32],
         };
         Ok(())
     }
 
-    pub(super) fn exposure_request(&mut self, at: &Location, gain: f64, gamma: f64) -> RiResult {
-        if !self.option_allowed(at, "Exposure") {
-            return Ok(());
-        }
+    pub fn exposure(&mut self, at: &Location, gain: f64, gamma: f64) -> RiResult {
         if gamma <= 0.0 {
             return Err(Diagnostic::error(
                 at,
                 format!("`Exposure` gamma must be positive, got {gamma}"),
             ));
         }
-        self.options.exposure = [gain, gamma];
+        self.exposure = [gain, gamma];
         Ok(())
     }
 
-    pub(super) fn quantize_request(
+    #[allow(clippy::too_many_arguments)] // Quantize's own arity
+    pub fn quantize(
         &mut self,
         at: &Location,
         kind: &str,
@@ -371,10 +328,8 @@ impl SceneBuilder {
         min: i32,
         max: i32,
         dither: f64,
+        out: &mut Output,
     ) -> RiResult {
-        if !self.option_allowed(at, "Quantize") {
-            return Ok(());
-        }
         if min > max {
             return Err(Diagnostic::error(
                 at,
@@ -391,16 +346,16 @@ impl SceneBuilder {
         }
         match kind.to_ascii_lowercase().as_str() {
             "rgba" => {}
-            "z" => self.warnings.push(Diagnostic::warning(
+            "z" => out.warnings.push(Diagnostic::warning(
                 at,
                 "`Quantize \"z\"` ignored: depth output is not supported yet",
             )),
-            _ => self.warnings.push(Diagnostic::warning(
+            _ => out.warnings.push(Diagnostic::warning(
                 at,
                 format!("`Quantize {kind:?}` ignored: the types are \"rgba\" and \"z\""),
             )),
         }
-        self.options.quantize.push(QuantizeSpec {
+        self.quantize.push(QuantizeSpec {
             kind: kind.to_string(),
             one,
             min,
@@ -410,26 +365,18 @@ impl SceneBuilder {
         Ok(())
     }
 
-    pub(super) fn option_request(
-        &mut self,
-        at: &Location,
-        name: &str,
-        params: &ParamList,
-    ) -> RiResult {
-        if !self.option_allowed(at, "Option") {
-            return Ok(());
-        }
+    pub fn option(&mut self, name: &str, params: &ParamList, out: &mut Output) -> RiResult {
         if name == "searchpath" {
-            self.searchpath_option(params)?;
+            self.searchpath_option(params, out)?;
         }
-        self.options.user.push((name.to_string(), params.clone()));
+        self.user.push((name.to_string(), params.clone()));
         Ok(())
     }
 
     /// `Option "searchpath" "shader" "a:b:&:@" "texture" "maps:&"`; other
     /// searchpaths (archive, display, ...) are kept in `user` only.
-    fn searchpath_option(&mut self, params: &ParamList) -> RiResult {
-        let base = self.options.base_dir.clone();
+    fn searchpath_option(&mut self, params: &ParamList, out: &mut Output) -> RiResult {
+        let base = self.base_dir.clone();
         for p in &params.params {
             if p.name != "shader" && p.name != "texture" {
                 continue;
@@ -447,14 +394,14 @@ impl SceneBuilder {
                 }
             };
             if p.name == "shader" {
-                let previous = std::mem::take(&mut self.options.shader_path);
-                self.options.shader_path = searchpath::parse_shader_path(&spec, &previous, &base);
+                let previous = std::mem::take(&mut self.shader_path);
+                self.shader_path = searchpath::parse_shader_path(&spec, &previous, &base);
             } else {
-                let previous = std::mem::take(&mut self.options.texture_path);
+                let previous = std::mem::take(&mut self.texture_path);
                 let (path, had_stdlib) = searchpath::parse_texture_path(&spec, &previous, &base);
-                self.options.texture_path = path;
+                self.texture_path = path;
                 if had_stdlib {
-                    self.warnings.push(Diagnostic::warning(
+                    out.warnings.push(Diagnostic::warning(
                         &p.loc,
                         "`@` (the standard shader library) holds no textures; ignored in the texture searchpath",
                     ));

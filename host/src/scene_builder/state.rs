@@ -1,11 +1,11 @@
-//! The graphics state (RISpec "attributes" plus the current transform) and
-//! the block stack of FrameBegin/WorldBegin/AttributeBegin/TransformBegin.
+//! The graphics state (RISpec "attributes" plus the current transform)
+//! and the requests that set it: transforms, `Color`, `Opacity`,
+//! `ShadingRate`, `Sides`, `Orientation`, `Basis`, `Attribute`,
+//! `GeometricApproximation`. (Shader attributes are the shaders' part's.)
 
-use super::options::Options;
-use super::{Phase, SceneBuilder};
 use crate::basis::{self, Matrix4};
 use crate::diag::{Diagnostic, Location, RiResult};
-use crate::rib::{Orientation, ParamList};
+use crate::rib::{BasisArg, Orientation, ParamList};
 use glam::{DMat4, DVec4};
 use reyes_pipeline::Surface;
 
@@ -65,10 +65,84 @@ impl Default for GraphicsState {
 }
 
 impl GraphicsState {
+    /// `Identity`: inside the world this is world space (`ctm` is
+    /// object-to-world there).
+    pub fn identity(&mut self) -> RiResult {
+        self.ctm = DMat4::IDENTITY;
+        Ok(())
+    }
+
+    /// `Transform`: replaces the current transform.
+    pub fn set_transform(&mut self, m: &[f64; 16]) -> RiResult {
+        self.ctm = DMat4::from_cols_array(m);
+        Ok(())
+    }
+
+    /// Applies `t` to objects before the current transform (RISpec):
+    /// `Translate`, `Scale`, `ConcatTransform`.
+    pub fn concat(&mut self, t: DMat4) -> RiResult {
+        self.ctm *= t;
+        Ok(())
+    }
+
+    pub fn rotate(&mut self, at: &Location, degrees: f64, axis: [f64; 3]) -> RiResult {
+        let axis = glam::DVec3::from(axis);
+        if axis.length_squared() == 0.0 {
+            return Err(Diagnostic::error(at, "`Rotate` axis is zero"));
+        }
+        // glam's axis-angle matrix is glRotate's; stored transposed, it is
+        // the RISpec's row-vector rotation.
+        self.concat(DMat4::from_axis_angle(
+            axis.normalize(),
+            degrees.to_radians(),
+        ))
+    }
+
+    pub fn shading_rate(&mut self, at: &Location, rate: f64) -> RiResult {
+        if rate <= 0.0 {
+            return Err(Diagnostic::error(
+                at,
+                format!("`ShadingRate` must be positive, got {rate}"),
+            ));
+        }
+        self.shading_rate = rate;
+        Ok(())
+    }
+
+    pub fn geometric_approximation(&mut self, kind: &str, value: f64) -> RiResult {
+        self.approximation.retain(|(k, _)| k != kind);
+        self.approximation.push((kind.to_string(), value));
+        Ok(())
+    }
+
+    pub fn basis(
+        &mut self,
+        at: &Location,
+        u: &BasisArg,
+        ustep: i32,
+        v: &BasisArg,
+        vstep: i32,
+    ) -> RiResult {
+        for step in [ustep, vstep] {
+            if step < 1 {
+                return Err(Diagnostic::error(
+                    at,
+                    format!("`Basis` steps must be at least 1, got {step}"),
+                ));
+            }
+        }
+        self.ubasis = u.matrix;
+        self.vbasis = v.matrix;
+        self.ustep = ustep as u32;
+        self.vstep = vstep as u32;
+        Ok(())
+    }
+
+    /// `Attribute name params`, kept by name (later values of a parameter
+    /// replace earlier ones).
     pub fn set_user_attribute(&mut self, name: &str, params: &ParamList) {
         match self.user.iter_mut().find(|(n, _)| n == name) {
             Some((_, list)) => {
-                // Later values of a parameter replace earlier ones.
                 for p in &params.params {
                     list.params.retain(|q| q.name != p.name);
                     list.params.push(p.clone());
@@ -78,13 +152,14 @@ impl GraphicsState {
         }
     }
 
-    pub fn reverse_orientation(&mut self) {
+    pub fn reverse_orientation(&mut self) -> RiResult {
         self.orientation = match self.orientation {
             Orientation::Outside => Orientation::Inside,
             Orientation::Inside => Orientation::Outside,
             Orientation::LeftHanded => Orientation::RightHanded,
             Orientation::RightHanded => Orientation::LeftHanded,
         };
+        Ok(())
     }
 
     pub fn set_light(&mut self, index: u32, on: bool) {
@@ -96,45 +171,6 @@ impl GraphicsState {
             _ => {}
         }
     }
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(super) enum BlockKind {
-    Frame,
-    World,
-    Attribute,
-    Transform,
-}
-
-impl BlockKind {
-    pub fn begin(self) -> &'static str {
-        match self {
-            BlockKind::Frame => "FrameBegin",
-            BlockKind::World => "WorldBegin",
-            BlockKind::Attribute => "AttributeBegin",
-            BlockKind::Transform => "TransformBegin",
-        }
-    }
-
-    fn end(self) -> &'static str {
-        match self {
-            BlockKind::Frame => "FrameEnd",
-            BlockKind::World => "WorldEnd",
-            BlockKind::Attribute => "AttributeEnd",
-            BlockKind::Transform => "TransformEnd",
-        }
-    }
-}
-
-/// An open block and what its end restores.
-pub(super) struct Block {
-    pub kind: BlockKind,
-    pub at: Location,
-    /// Restored at the end (`Frame` and `World` and `Attribute`), or only
-    /// its `ctm` (`Transform`).
-    saved: GraphicsState,
-    /// Restored at `FrameEnd`: options are frame-scoped.
-    saved_options: Option<Options>,
 }
 
 /// How far a matrix's projective row may stray from `[0 0 0 w]`, relative
@@ -171,165 +207,4 @@ pub(super) fn affine_within_tolerance(m: &DMat4) -> Option<DMat4> {
     }
     a.w_axis.w = 1.0;
     Some(a)
-}
-
-impl SceneBuilder {
-    /// Applies `t` to objects before the current transform (RISpec).
-    pub(super) fn concat(&mut self, t: DMat4) {
-        self.state.ctm *= t;
-    }
-
-    pub(super) fn in_world(&self) -> bool {
-        self.phase == Phase::World
-    }
-
-    /// Object to camera space; errors where a patch would become rational.
-    pub(super) fn object_to_camera(&self, at: &Location, what: &str) -> RiResult<DMat4> {
-        affine_within_tolerance(&(self.world_to_camera * self.state.ctm)).ok_or_else(|| {
-            Diagnostic::error(
-                at,
-                format!("the current transformation is projective: {what} needs an affine transformation"),
-            )
-        })
-    }
-
-    fn open(&mut self, at: &Location, kind: BlockKind) {
-        let saved_options = (kind == BlockKind::Frame).then(|| self.options.clone());
-        self.stack.push(Block {
-            kind,
-            at: at.clone(),
-            saved: self.state.clone(),
-            saved_options,
-        });
-    }
-
-    /// Pops the innermost block, which must be of `kind`.
-    fn close(&mut self, at: &Location, kind: BlockKind) -> RiResult<Block> {
-        let open = self.stack.iter().any(|b| b.kind == kind);
-        match self.stack.last() {
-            Some(top) if top.kind == kind => Ok(self.stack.pop().expect("checked")),
-            Some(top) if open => Err(Diagnostic::error(
-                at,
-                format!(
-                    "`{}` does not match the open `{}` at {}:{}",
-                    kind.end(),
-                    top.kind.begin(),
-                    top.at.line,
-                    top.at.col
-                ),
-            )),
-            _ => Err(Diagnostic::error(
-                at,
-                format!("`{}` without a matching `{}`", kind.end(), kind.begin()),
-            )),
-        }
-    }
-
-    pub(super) fn frame_begin_request(&mut self, at: &Location) -> RiResult {
-        if let Some(b) = self
-            .stack
-            .iter()
-            .find(|b| matches!(b.kind, BlockKind::Frame | BlockKind::World))
-        {
-            return Err(Diagnostic::error(
-                at,
-                format!(
-                    "`FrameBegin` inside the `{}` at {}:{}",
-                    b.kind.begin(),
-                    b.at.line,
-                    b.at.col
-                ),
-            ));
-        }
-        self.open(at, BlockKind::Frame);
-        Ok(())
-    }
-
-    pub(super) fn frame_end_request(&mut self, at: &Location) -> RiResult {
-        let block = self.close(at, BlockKind::Frame)?;
-        self.state = block.saved;
-        if let Some(options) = block.saved_options {
-            self.options = options;
-        }
-        Ok(())
-    }
-
-    pub(super) fn world_begin_request(&mut self, at: &Location) -> RiResult {
-        if let Some(b) = self.stack.iter().find(|b| b.kind != BlockKind::Frame) {
-            return Err(Diagnostic::error(
-                at,
-                format!(
-                    "`WorldBegin` inside the `{}` at {}:{}",
-                    b.kind.begin(),
-                    b.at.line,
-                    b.at.col
-                ),
-            ));
-        }
-        self.open(at, BlockKind::World);
-        if self.phase == Phase::BeforeWorld {
-            if let Some(d) = self.options.display.as_ref().filter(|d| d.is_depth_only()) {
-                // A shadow or depth pass: until depth output exists, skip
-                // it and let a later world block (the beauty pass) render.
-                let message = format!(
-                    "display {:?} (type {:?}, mode {:?}) is a depth pass: depth output is not supported yet, so this world block is skipped",
-                    d.name, d.kind, d.mode
-                );
-                self.warnings.push(Diagnostic::warning(at, message));
-                self.ignoring_world = true;
-                self.skipping_depth_pass = true;
-                self.state.ctm = DMat4::IDENTITY;
-                return Ok(());
-            }
-        }
-        if self.phase == Phase::AfterWorld {
-            self.ignoring_world = true;
-            self.warn_once(
-                "second world".into(),
-                at,
-                "only the first world block is rendered; later ones are ignored".into(),
-            );
-            self.state.ctm = DMat4::IDENTITY;
-            return Ok(());
-        }
-        self.phase = Phase::World;
-        self.world_to_camera = self.state.ctm;
-        self.scene.spaces.world_to_camera = super::rsl::matrix_f32(&self.world_to_camera);
-        self.state.ctm = DMat4::IDENTITY;
-        self.scene.camera = self.options.camera(&self.overrides);
-        self.frozen = Some(self.options.clone());
-        Ok(())
-    }
-
-    pub(super) fn world_end_request(&mut self, at: &Location) -> RiResult {
-        let block = self.close(at, BlockKind::World)?;
-        self.state = block.saved;
-        self.ignoring_world = false;
-        if !std::mem::take(&mut self.skipping_depth_pass) {
-            self.phase = Phase::AfterWorld;
-        }
-        Ok(())
-    }
-
-    pub(super) fn attribute_begin_request(&mut self, at: &Location) -> RiResult {
-        self.open(at, BlockKind::Attribute);
-        Ok(())
-    }
-
-    pub(super) fn attribute_end_request(&mut self, at: &Location) -> RiResult {
-        let block = self.close(at, BlockKind::Attribute)?;
-        self.state = block.saved;
-        Ok(())
-    }
-
-    pub(super) fn transform_begin_request(&mut self, at: &Location) -> RiResult {
-        self.open(at, BlockKind::Transform);
-        Ok(())
-    }
-
-    pub(super) fn transform_end_request(&mut self, at: &Location) -> RiResult {
-        let block = self.close(at, BlockKind::Transform)?;
-        self.state.ctm = block.saved.ctm;
-        Ok(())
-    }
 }

@@ -1,6 +1,6 @@
 //! The scene in world space, for a viewer that moves the camera: the
 //! builder's camera-space output is made for one fixed camera (RISpec: the
-//! transforms before `WorldBegin`), so [`super::build_with_world`] also
+//! transforms before `WorldBegin`), so [`super::build`] with [`super::BuildOptions::keep_world`] also
 //! keeps every patch's control points and every light's positions in world
 //! space, in f64, with the RIB's world-to-camera matrix. [`WorldScene::place`]
 //! re-transforms them for another camera.

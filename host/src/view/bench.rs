@@ -27,7 +27,7 @@
 //! finished the blit).
 
 use super::reload::FileEvent;
-use crate::scene_builder::{self, Overrides};
+use crate::scene_builder::{self, BuildOptions, RibSource};
 use crate::shading::{normalize_path, stdlib};
 use reyes_pipeline::Shading;
 use std::path::{Path, PathBuf};
@@ -160,8 +160,12 @@ impl ReloadBench {
             .map(Path::to_path_buf)
             .unwrap_or_default();
         let name = scene.display().to_string();
-        let job = scene_builder::build(&rib_text, &name, &Overrides::default())
-            .map_err(|e| format!("the scene does not build:\n{}", e.render(Some(&rib_text))))?;
+        let job = scene_builder::build(
+            &[RibSource::new(name, rib_text.as_str())],
+            &BuildOptions::default(),
+        )
+        .map(|b| b.job)
+        .map_err(|e| format!("the scene does not build:\n{}", e.render(Some(&rib_text))))?;
         let mut shader: Option<PathBuf> = None;
         let mut texture: Option<PathBuf> = None;
         for dep in &job.dependencies {

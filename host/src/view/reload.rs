@@ -22,7 +22,9 @@
 //! RIB camera.
 
 use super::camera::{scene_extent, CameraController};
-use crate::scene_builder::{self, Overrides, RenderJob, WorldScene};
+use crate::scene_builder::{
+    self, BuildOptions, Built, Overrides, RenderJob, RibSource, WorldScene,
+};
 use crate::shading::{normalize_path, Strict};
 use notify_debouncer_full::notify::{EventKind, RecommendedWatcher, RecursiveMode};
 use notify_debouncer_full::{new_debouncer, DebounceEventResult, Debouncer, RecommendedCache};
@@ -265,14 +267,23 @@ pub fn load(
             ),
         }
     })?;
-    match scene_builder::build_with_world_strict(&src, &name, overrides, strict) {
-        Ok((job, world)) => {
-            let warnings = scene_builder::render_all(&job.warnings, Some(&src));
+    let options = BuildOptions {
+        overrides: overrides.clone(),
+        strict: Some(strict.clone()),
+        keep_world: true,
+        ..BuildOptions::default()
+    };
+    let sources = [RibSource::new(name, src)];
+    let src = &sources[0].text;
+    match scene_builder::build(&sources, &options) {
+        Ok(Built { job, world }) => {
+            let world = world.expect("kept");
+            let warnings = scene_builder::render_all(&job.warnings, Some(src));
             Ok((Loaded { job, world }, warnings))
         }
         Err(e) => Err(LoadFailure {
             error: ViewError {
-                text: e.render(Some(&src)),
+                text: e.render(Some(src)),
             },
             dependencies: e.files,
         }),

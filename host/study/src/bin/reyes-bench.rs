@@ -12,7 +12,7 @@
 //! the workspace root.
 
 use clap::Parser;
-use reyes::scene_builder::{build, Overrides};
+use reyes::scene_builder::{build, BuildOptions, Overrides, RibSource};
 use reyes_pipeline::{Exec, RenderSettings, Renderer};
 use reyes_study::bench::{median, renderer_or_exit, warm_up};
 use std::path::PathBuf;
@@ -98,7 +98,12 @@ fn main() {
                     resolution: Some(res),
                     pixel_samples: Some(spp),
                 };
-                let job = match build(&src, &path.display().to_string(), &overrides) {
+                let job = match build(
+                    &[RibSource::new(path.display().to_string(), &src)],
+                    &BuildOptions::with_overrides(&overrides),
+                )
+                .map(|b| b.job)
+                {
                     Ok(j) => j,
                     Err(e) => {
                         eprint!("{}", e.render(Some(&src)));

@@ -10,7 +10,7 @@
 //! `__GL_SHADER_DISK_CACHE=0` on NVIDIA so "cold" is cold.
 
 use clap::Parser;
-use reyes::scene_builder::{build, build_with_shaders, Overrides};
+use reyes::scene_builder::{build, BuildOptions, Overrides, RibSource};
 use reyes::shading::ShaderEnv;
 use reyes_pipeline::{RenderSettings, Renderer, Shading};
 use reyes_study::bench::median;
@@ -81,7 +81,12 @@ fn main() {
         let src = std::fs::read_to_string(path)
             .unwrap_or_else(|e| fail(format!("{}: {e}", path.display())));
         let file = path.display().to_string();
-        let job = build(&src, &file, &overrides).unwrap_or_else(|e| fail(e.render(Some(&src))));
+        let job = build(
+            &[RibSource::new(&file, &src)],
+            &BuildOptions::with_overrides(&overrides),
+        )
+        .map(|b| b.job)
+        .unwrap_or_else(|e| fail(e.render(Some(&src))));
         let prepared = renderer
             .prepare(&job.scene)
             .unwrap_or_else(|e| fail(format!("{name}: {e}")));
@@ -208,8 +213,15 @@ fn swap(
         // the scene build finds the bundle in the cache it just filled;
         // time the build from the edit on, compile included
         let t1 = Instant::now();
-        let job = build_with_shaders(&src, &path.display().to_string(), overrides, &env)
-            .unwrap_or_else(|e| fail(e.render(Some(&src))));
+        let job = build(
+            &[RibSource::new(path.display().to_string(), &src)],
+            &BuildOptions {
+                shaders: Some(env.clone()),
+                ..BuildOptions::with_overrides(overrides)
+            },
+        )
+        .map(|b| b.job)
+        .unwrap_or_else(|e| fail(e.render(Some(&src))));
         let b = t1.elapsed().as_secs_f64() * 1e3 + c;
         let t2 = Instant::now();
         let prepared = renderer

@@ -10,7 +10,7 @@
 //! root.
 
 use clap::Parser;
-use reyes::scene_builder::{build, Overrides};
+use reyes::scene_builder::{build, BuildOptions, Overrides, RibSource};
 use reyes_pipeline::{RenderSettings, RenderStats, Renderer, SubdivKinds};
 use reyes_study::bench::{median, renderer_or_exit, warm_up};
 use std::path::{Path, PathBuf};
@@ -74,8 +74,12 @@ fn run(
         resolution: Some(res),
         pixel_samples: Some([spp, spp]),
     };
-    let job = build(&src, &path.display().to_string(), &overrides)
-        .unwrap_or_else(|e| fail(&e.render(Some(&src))));
+    let job = build(
+        &[RibSource::new(path.display().to_string(), &src)],
+        &BuildOptions::with_overrides(&overrides),
+    )
+    .map(|b| b.job)
+    .unwrap_or_else(|e| fail(&e.render(Some(&src))));
     let start = std::time::Instant::now();
     let prepared = renderer
         .prepare(&job.scene)

@@ -17,7 +17,7 @@ pub mod plot;
 pub mod report;
 pub mod study;
 
-use reyes::scene_builder::{build, Overrides};
+use reyes::scene_builder::{build, BuildOptions, Overrides, RibSource};
 use reyes_pipeline::{Renderer, Scene};
 use std::path::{Path, PathBuf};
 use study::{Point, SceneStudy, Timing};
@@ -86,7 +86,14 @@ pub fn default_scenes(root: &Path, shared: &Path) -> (Vec<StudyScene>, Vec<Strin
 pub fn load_scene(rib: &Path, width: u32) -> Result<Scene, String> {
     let src = std::fs::read_to_string(rib).map_err(|e| format!("{}: {e}", rib.display()))?;
     let name = rib.display().to_string();
-    let built = |o: &Overrides| build(&src, &name, o).map_err(|e| e.render(Some(&src)));
+    let built = |o: &Overrides| {
+        build(
+            &[RibSource::new(&name, &src)],
+            &BuildOptions::with_overrides(o),
+        )
+        .map(|b| b.job)
+        .map_err(|e| e.render(Some(&src)))
+    };
     let own = built(&Overrides::default())?.scene.camera.resolution;
     let height = ((width as f64 * own[1] as f64 / own[0].max(1) as f64).round() as u32).max(1);
     let scene = built(&Overrides {

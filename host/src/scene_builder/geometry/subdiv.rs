@@ -11,7 +11,7 @@
 //! ([`reyes_pipeline::cpu::subdiv::Mesh::from_scene`]), so a mesh that
 //! builds here always refines there.
 
-use super::SceneBuilder;
+use super::Primitive;
 use crate::diag::{Diagnostic, Location, RiResult};
 use crate::rib::{Class, DeclSource, Param, ParamList, SubdivArgs, Type};
 use glam::DVec3;
@@ -35,19 +35,10 @@ fn err(at: &Location, m: impl Into<String>) -> Diagnostic {
     Diagnostic::error(at, m)
 }
 
-impl SceneBuilder {
-    pub(super) fn subdivision_mesh_request(
-        &mut self,
-        at: &Location,
-        m: &SubdivArgs,
-        params: &ParamList,
-    ) -> RiResult {
-        if self.ignoring_world {
-            return Ok(());
-        }
-        if !self.in_world() {
-            return Err(err(at, format!("{WHAT} outside WorldBegin/WorldEnd")));
-        }
+impl Primitive<'_> {
+    pub fn subdivision_mesh(&mut self, m: &SubdivArgs, params: &ParamList) -> RiResult {
+        let at = self.at;
+        self.require_world(WHAT)?;
         match m.scheme.as_str() {
             "catmull-clark" => {}
             "loop" | "bilinear" => {
@@ -117,7 +108,7 @@ impl SceneBuilder {
         let st = self.subdiv_st(params)?;
         let cs = self.subdiv_color(params)?;
 
-        let matrix = self.object_to_camera(at, "a subdivision mesh")?;
+        let matrix = self.object_to_camera("a subdivision mesh")?;
         let mut positions = Vec::with_capacity(p.len());
         for q in &p {
             let c = matrix
@@ -139,7 +130,7 @@ impl SceneBuilder {
             }
             other => (color, other),
         };
-        let attributes = self.attributes_index(at, color, opacity, &matrix)?;
+        let attributes = self.attributes(color, opacity, &matrix)?;
         let mesh = SubdivisionMesh {
             face_vertex_counts: counts,
             vertex_indices: m.vertices.values.iter().map(|&v| v as u32).collect(),
@@ -152,7 +143,7 @@ impl SceneBuilder {
         if let Err(e) = Mesh::from_scene(&mesh) {
             return Err(locate(e, m, &tags));
         }
-        self.scene.subdivision_meshes.push(mesh);
+        self.out.scene.subdivision_meshes.push(mesh);
         Ok(())
     }
 
@@ -536,7 +527,7 @@ impl SceneBuilder {
                         None => {
                             // RISpec 3.2 tags have no string arguments: the
                             // tag alone can only be asking for Chaikin.
-                            self.warn_once(
+                            self.out.warn_once(
                                 "creasemethod".into(),
                                 tag_at,
                                 "tag \"creasemethod\" without a string argument: taken as \"chaikin\" (reported once)".into(),
@@ -546,7 +537,7 @@ impl SceneBuilder {
                     };
                 }
                 other => {
-                    self.warn_once(
+                    self.out.warn_once(
                         format!("subdiv tag {other}"),
                         tag_at,
                         format!("unknown SubdivisionMesh tag {other:?} ignored (reported once)"),

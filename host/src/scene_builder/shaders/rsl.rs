@@ -7,11 +7,12 @@
 //! edited that does not compile fails the build like a RIB error.
 //!
 //! Every file read (and every candidate looked for) is recorded, for
-//! [`super::RenderJob::dependencies`].
+//! [`crate::scene_builder::RenderJob::dependencies`].
 
-use super::{SceneBuilder, TextureSource};
 use crate::diag::{Diagnostic, Location, RiResult};
 use crate::rib::ParamList;
+use crate::scene_builder::output::Output;
+use crate::scene_builder::{matrix_f32, TextureSource};
 use crate::shading::params::{fill, Filled, Frames};
 use crate::shading::{
     convert, load_shader, normalize_path, stdlib, LoadError, PathEntry, Resolved, ShaderEnv, Strict,
@@ -30,8 +31,9 @@ pub(super) struct Shading {
     resolved: HashMap<(String, Vec<PathEntry>), Result<Resolved, LoadError>>,
     /// (source hash and compiler, shader name) → index into the library.
     codes: HashMap<(String, String), u32>,
-    /// `Debug` text of an instance → its index (identical requests share).
-    instances: HashMap<String, u32>,
+    /// [`instance_key`] of an instance → its index (identical requests
+    /// share).
+    instances: HashMap<Vec<u32>, u32>,
     /// The `defaultsurface` instance, made on first use.
     default_surface: Option<Option<u32>>,
     /// Texture names → index into `Scene::textures`, `None` if not loaded.
@@ -147,7 +149,7 @@ impl Shading {
 
 /// What [`SceneBuilder::take_dependencies`] gives.
 #[derive(Default)]
-pub(super) struct Dependencies {
+pub(in crate::scene_builder) struct Dependencies {
     pub read: Vec<PathBuf>,
     pub candidates: Vec<PathBuf>,
     pub textures: Vec<TextureSource>,
@@ -156,24 +158,19 @@ pub(super) struct Dependencies {
 /// What the viewer does instead of a fallback in strict mode.
 const STRICT_THEN: &str = "the viewer keeps the last good scene until it is fixed";
 
-impl SceneBuilder {
-    /// Turns the viewer's strict mode on (shaders must be on).
-    pub(super) fn set_strict(&mut self, strict: Strict) {
-        if let Some(shading) = self.shading.as_mut() {
-            shading.strict = Some(strict);
-        }
+impl Shading {
+    /// Turns the viewer's strict mode on.
+    pub fn set_strict(&mut self, strict: Strict) {
+        self.strict = Some(strict);
     }
 
     /// The files recorded so far: read, looked for and missing, and the
     /// textures loaded from files.
-    pub(super) fn take_dependencies(&mut self) -> Dependencies {
-        match self.shading.as_mut() {
-            Some(s) => Dependencies {
-                read: std::mem::take(&mut s.dependencies).into_iter().collect(),
-                candidates: std::mem::take(&mut s.candidates).into_iter().collect(),
-                textures: std::mem::take(&mut s.texture_files),
-            },
-            None => Dependencies::default(),
+    pub fn take_dependencies(&mut self) -> Dependencies {
+        Dependencies {
+            read: std::mem::take(&mut self.dependencies).into_iter().collect(),
+            candidates: std::mem::take(&mut self.candidates).into_iter().collect(),
+            textures: std::mem::take(&mut self.texture_files),
         }
     }
 }
@@ -185,11 +182,6 @@ pub(super) struct Made {
     pub filled: Filled,
 }
 
-/// The f32 matrix the pipeline takes: columns, `m[c][r]`.
-pub(super) fn matrix_f32(m: &DMat4) -> [[f32; 4]; 4] {
-    m.to_cols_array_2d().map(|c| c.map(|x| x as f32))
-}
-
 fn kind_word(kind: ShaderKind) -> &'static str {
     match kind {
         ShaderKind::Surface => "surface",
@@ -198,29 +190,49 @@ fn kind_word(kind: ShaderKind) -> &'static str {
     }
 }
 
-impl SceneBuilder {
-    /// The current transform at a request: its space to camera space.
-    pub(super) fn current_to_camera(&self) -> DMat4 {
-        self.world_to_camera * self.state.ctm
-    }
+/// Where a shader is looked up and its parameters placed: the frame's
+/// searchpaths and spaces at the request.
+pub(in crate::scene_builder) struct Lookup<'a> {
+    pub shader_path: &'a [PathEntry],
+    pub texture_path: &'a [PathBuf],
+    /// The current transform: its space to camera space ("shader" space).
+    pub current: DMat4,
+    pub world_to_camera: DMat4,
+    /// `CoordinateSystem` names → their space to camera.
+    pub named: &'a HashMap<String, DMat4>,
+}
 
+/// The shader a request asks for.
+pub(in crate::scene_builder) struct Wanted<'a> {
+    /// The request's name, for messages (`Surface`, `LightSource`, ...).
+    pub request: &'a str,
+    pub name: &'a str,
+    pub params: &'a ParamList,
+    pub kind: ShaderKind,
+    /// What happens instead when it cannot be had, for the warning.
+    pub fallback: &'a str,
+}
+
+impl Shading {
     /// An instance of shader `name` for the request `request` at `at`.
     /// `Ok(None)`: shaders are off, or it could not be had (warned, with
     /// `fallback` saying what happens instead).
-    pub(super) fn rsl_instance(
+    pub fn instance(
         &mut self,
         at: &Location,
-        request: &str,
-        name: &str,
-        params: &ParamList,
-        kind: ShaderKind,
-        fallback: &str,
+        lookup: &Lookup,
+        wanted: &Wanted,
+        out: &mut Output,
     ) -> RiResult<Option<Made>> {
-        let Some(shading) = self.shading.as_mut() else {
-            return Ok(None);
-        };
-        let path = self.options.shader_path.clone();
-        let key = (name.to_string(), path);
+        let Wanted {
+            request,
+            name,
+            params,
+            kind,
+            fallback,
+        } = *wanted;
+        let shading = self;
+        let key = (name.to_string(), lookup.shader_path.to_vec());
         let resolved = match shading.resolved.get(&key) {
             Some(r) => r.clone(),
             None => {
@@ -260,29 +272,29 @@ impl SceneBuilder {
         let (resolved, entry) = match found {
             Ok(f) => f,
             Err(message) => {
-                self.warn_once(format!("shader {request} {name}"), at, message);
+                out.warn_once(format!("shader {request} {name}"), at, message);
                 return Ok(None);
             }
         };
-        let code = match self.shader_code_index(&resolved, &entry) {
+        let code = match shading.shader_code_index(&resolved, &entry, out) {
             Ok(c) => c,
             Err(e) => {
                 let message = format!("shader {name:?} ({}): {e}; {fallback}", resolved.origin);
-                self.warn_once(format!("shader {request} {name}"), at, message);
+                out.warn_once(format!("shader {request} {name}"), at, message);
                 return Ok(None);
             }
         };
-        let current = self.current_to_camera();
+        let current = lookup.current;
         let frames = Frames {
             current,
-            world_to_camera: self.world_to_camera,
-            named: &self.named_spaces,
+            world_to_camera: lookup.world_to_camera,
+            named: lookup.named,
         };
         let filled = fill(name, &entry, params, &frames, at)?;
         for (key, w) in filled.warnings.clone() {
             match key {
-                Some(k) => self.warn_once(k, &w.loc, w.message),
-                None => self.warnings.push(w),
+                Some(k) => out.warn_once(k, &w.loc, w.message),
+                None => out.warnings.push(w),
             }
         }
         let categories = if kind == ShaderKind::Light {
@@ -298,14 +310,14 @@ impl SceneBuilder {
         } else {
             Vec::new()
         };
-        self.shader_textures(at, name, &entry, &filled, &resolved)?;
+        shading.shader_textures(at, lookup, name, (&entry, &filled, &resolved), out)?;
         let instance = ShaderInstance {
             code,
             params: filled.words.clone(),
             shader_to_camera: matrix_f32(&current),
             categories,
         };
-        let index = self.add_instance(instance);
+        let index = shading.add_instance(instance, out);
         Ok(Some(Made {
             index,
             entry,
@@ -314,14 +326,18 @@ impl SceneBuilder {
     }
 
     /// The library index of a shader's code, added on first use.
-    fn shader_code_index(&mut self, r: &Resolved, entry: &ShaderEntry) -> Result<u32, String> {
+    fn shader_code_index(
+        &mut self,
+        r: &Resolved,
+        entry: &ShaderEntry,
+        out: &mut Output,
+    ) -> Result<u32, String> {
         let code = convert::shader_code(&r.bundle, entry)?;
         let key = (code.source_hash.clone(), code.name.clone());
-        let shading = self.shading.as_mut().expect("shaders are on");
-        if let Some(&i) = shading.codes.get(&key) {
+        if let Some(&i) = self.codes.get(&key) {
             return Ok(i);
         }
-        let library = &mut self.scene.shaders;
+        let library = &mut out.scene.shaders;
         if library.runtime.is_empty() {
             // Every accepted bundle comes from this compiler version, so
             // its runtime library is the one all of them were validated with.
@@ -329,58 +345,49 @@ impl SceneBuilder {
         }
         let i = library.shaders.len() as u32;
         library.shaders.push(code);
-        shading.codes.insert(key, i);
+        self.codes.insert(key, i);
         Ok(i)
     }
 
-    fn add_instance(&mut self, instance: ShaderInstance) -> u32 {
-        let key = format!("{instance:?}");
-        let shading = self.shading.as_mut().expect("shaders are on");
-        if let Some(&i) = shading.instances.get(&key) {
+    fn add_instance(&mut self, instance: ShaderInstance, out: &mut Output) -> u32 {
+        let key = instance_key(&instance);
+        if let Some(&i) = self.instances.get(&key) {
             return i;
         }
-        let instances = &mut self.scene.shaders.instances;
+        let instances = &mut out.scene.shaders.instances;
         let i = instances.len() as u32;
         instances.push(instance);
-        shading.instances.insert(key, i);
+        self.instances.insert(key, i);
         i
     }
 
     /// The standard library's `defaultsurface`, whatever the searchpath:
     /// what primitives without a `Surface` (or with one that failed) get.
-    pub(super) fn default_surface_instance(&mut self, at: &Location) -> RiResult<Option<u32>> {
-        let Some(shading) = self.shading.as_mut() else {
-            return Ok(None);
-        };
-        if let Some(made) = shading.default_surface {
+    pub fn default_surface(
+        &mut self,
+        at: &Location,
+        lookup: &Lookup,
+        out: &mut Output,
+    ) -> RiResult<Option<u32>> {
+        if let Some(made) = self.default_surface {
             return Ok(made);
         }
         // Made in camera space: defaultsurface has no spatial parameters.
-        let saved = (
-            self.options.shader_path.clone(),
-            self.state.ctm,
-            self.world_to_camera,
-        );
-        self.options.shader_path = vec![PathEntry::Stdlib];
-        self.state.ctm = DMat4::IDENTITY;
-        self.world_to_camera = DMat4::IDENTITY;
-        let made = self.rsl_instance(
-            at,
-            "Surface",
-            "defaultsurface",
-            &ParamList::default(),
-            ShaderKind::Surface,
-            "these primitives have no RSL surface shader",
-        );
-        (
-            self.options.shader_path,
-            self.state.ctm,
-            self.world_to_camera,
-        ) = saved;
-        let index = made?.map(|m| m.index);
-        if let Some(shading) = self.shading.as_mut() {
-            shading.default_surface = Some(index);
-        }
+        let camera = Lookup {
+            shader_path: &[PathEntry::Stdlib],
+            current: DMat4::IDENTITY,
+            world_to_camera: DMat4::IDENTITY,
+            ..*lookup
+        };
+        let wanted = Wanted {
+            request: "Surface",
+            name: "defaultsurface",
+            params: &ParamList::default(),
+            kind: ShaderKind::Surface,
+            fallback: "these primitives have no RSL surface shader",
+        };
+        let index = self.instance(at, &camera, &wanted, out)?.map(|m| m.index);
+        self.default_surface = Some(index);
         Ok(index)
     }
 
@@ -391,10 +398,10 @@ impl SceneBuilder {
     fn shader_textures(
         &mut self,
         at: &Location,
+        lookup: &Lookup,
         shader: &str,
-        entry: &ShaderEntry,
-        filled: &Filled,
-        resolved: &Resolved,
+        (entry, filled, resolved): (&ShaderEntry, &Filled, &Resolved),
+        out: &mut Output,
     ) -> RiResult {
         let uses_shadow = entry.textures.iter().any(|t| t.kind == "shadow")
             || resolved
@@ -402,7 +409,7 @@ impl SceneBuilder {
                 .wgsl(entry)
                 .is_some_and(|w| w.contains("rsl_shadow("));
         if uses_shadow {
-            self.warn_once(
+            out.warn_once(
                 format!("shadow {shader}"),
                 at,
                 format!(
@@ -420,21 +427,25 @@ impl SceneBuilder {
             names.extend(filled.strings.get(p).into_iter().flatten().cloned());
         }
         for name in names {
-            self.load_texture_named(at, shader, &name)?;
+            self.load_texture_named(at, lookup.texture_path, shader, &name, out)?;
         }
         Ok(())
     }
 
-    fn load_texture_named(&mut self, at: &Location, shader: &str, name: &str) -> RiResult {
-        let Some(shading) = self.shading.as_mut() else {
-            return Ok(());
-        };
+    fn load_texture_named(
+        &mut self,
+        at: &Location,
+        dirs: &[PathBuf],
+        shader: &str,
+        name: &str,
+        out: &mut Output,
+    ) -> RiResult {
+        let shading = self;
         if name.is_empty() || shading.textures.contains_key(name) {
             return Ok(());
         }
-        let dirs: Vec<PathBuf> = self.options.texture_path.clone();
         let base = shading.env.base_dir.clone();
-        let found = crate::texture_file::resolve_texture(name, &dirs, &base);
+        let found = crate::texture_file::resolve_texture(name, dirs, &base);
         // The candidates in `resolve_texture`'s order, up to the one found.
         let candidates: Vec<PathBuf> = if Path::new(name).is_absolute() {
             vec![PathBuf::from(name)]
@@ -472,9 +483,9 @@ impl SceneBuilder {
         };
         let index = match loaded {
             Ok(texture) => {
-                let i = self.scene.textures.len() as u32;
-                self.scene.textures.push(texture);
-                if let (Some(shading), Some(path)) = (self.shading.as_mut(), &found) {
+                let i = out.scene.textures.len() as u32;
+                out.scene.textures.push(texture);
+                if let Some(path) = &found {
                     shading.dependencies.insert(normalize_path(path));
                     shading.texture_files.push(TextureSource {
                         path: normalize_path(path),
@@ -495,16 +506,24 @@ impl SceneBuilder {
             }
             Err(message) => {
                 // Watched, not required: it did not load this time either.
-                if let (Some(shading), Some(path)) = (self.shading.as_mut(), &found) {
+                if let Some(path) = &found {
                     shading.candidates.insert(normalize_path(path));
                 }
-                self.warnings.push(Diagnostic::warning(at, message));
+                out.warn(at, message);
                 None
             }
         };
-        if let Some(shading) = self.shading.as_mut() {
-            shading.textures.insert(name.to_string(), index);
-        }
+        shading.textures.insert(name.to_string(), index);
         Ok(())
     }
+}
+
+/// Every field of an instance as words, floats by their bits: equal keys
+/// are identical instances.
+fn instance_key(i: &ShaderInstance) -> Vec<u32> {
+    let mut key = vec![i.code, i.params.len() as u32];
+    key.extend(&i.params);
+    key.extend(i.shader_to_camera.iter().flatten().map(|x| x.to_bits()));
+    key.extend(&i.categories);
+    key
 }

@@ -5,12 +5,12 @@
 //! (`C_v · G · C_uᵀ`, see `basis.rs`); bilinear ones are degree-elevated,
 //! which is exact too. A `Patch` is a one-patch mesh (4x4 or 2x2 points).
 
-use super::SceneBuilder;
+use super::Primitive;
 use crate::basis::{self, Matrix4};
 use crate::diag::{Diagnostic, Location, RiResult};
 use crate::rib::{Class, DeclSource, Param, ParamList, PatchType, Type, Wrap};
 use glam::{DMat4, DVec3};
-use reyes_pipeline::{Attributes, BezierPatch};
+use reyes_pipeline::BezierPatch;
 
 /// The variables a patch understands; others are warned about once.
 const POSITIONS: [&str; 3] = ["P", "Pw", "Pz"];
@@ -186,11 +186,21 @@ fn elevate<const N: usize>(c: [[[f64; N]; 2]; 2]) -> [[f64; N]; 16] {
     out
 }
 
-impl SceneBuilder {
+impl Primitive<'_> {
+    /// `Patch`: a one-patch mesh of 4x4 or 2x2 points.
+    pub fn patch(&mut self, kind: PatchType, params: &ParamList) -> RiResult {
+        let n = match kind {
+            PatchType::Bicubic => 4,
+            PatchType::Bilinear => 2,
+        };
+        let (nonperiodic, req) = (Wrap::Nonperiodic, "Patch");
+        self.mesh(req, kind, n, nonperiodic, n, nonperiodic, params)
+    }
+
+    /// `PatchMesh`.
     #[allow(clippy::too_many_arguments)] // PatchMesh's own arity
-    pub(super) fn mesh(
+    pub fn mesh(
         &mut self,
-        at: &Location,
         req: &str,
         kind: PatchType,
         nu: i32,
@@ -199,16 +209,9 @@ impl SceneBuilder {
         vwrap: Wrap,
         params: &ParamList,
     ) -> RiResult {
-        if self.ignoring_world {
-            return Ok(());
-        }
+        let at = self.at;
         let what = format!("`{req} \"{}\"`", type_name(kind));
-        if !self.in_world() {
-            return Err(Diagnostic::error(
-                at,
-                format!("{what} outside WorldBegin/WorldEnd"),
-            ));
-        }
+        self.require_world(&what)?;
         if nu < 1 || nv < 1 {
             return Err(Diagnostic::error(
                 at,
@@ -239,7 +242,7 @@ impl SceneBuilder {
         let st = self.prim_st(params, &shape)?;
         let cs = self.prim_color(params, "Cs", &shape)?;
         let os = self.prim_color(params, "Os", &shape)?;
-        let m = self.object_to_camera(at, "a patch")?;
+        let m = self.object_to_camera("a patch")?;
         let (cu, cv) = (
             basis::to_bezier(&self.state.ubasis),
             basis::to_bezier(&self.state.vbasis),
@@ -259,14 +262,13 @@ impl SceneBuilder {
                 ];
                 let control = sub_patch(&shape, &positions, pu, pv, uv, &cu, &cv);
                 let points = to_camera(at, &m, &control)?;
-                if let Some(world) = &mut self.world {
+                if let Some(world) = &mut self.out.world {
                     world.push_patch(&self.state.ctm, &control);
                 }
                 let attributes = match shared_index {
                     Some(i) => i,
                     None => {
-                        let i = self.attributes_index(
-                            at,
+                        let i = self.attributes(
                             PrimColor::get(&cs, patch, color),
                             PrimColor::get(&os, patch, opacity),
                             &m,
@@ -277,7 +279,7 @@ impl SceneBuilder {
                         i
                     }
                 };
-                self.scene.patches.push(BezierPatch {
+                self.out.scene.patches.push(BezierPatch {
                     points,
                     attributes,
                     uv: uv.map(|x| x as f32),
@@ -294,55 +296,6 @@ impl SceneBuilder {
         let supported =
             |name: &str| POSITIONS.contains(&name) || ["Cs", "Os", "st", "s", "t"].contains(&name);
         self.check_primvar_counts(what, params, |class| shape.expected(class), supported)
-    }
-
-    /// Every declared variable of a primitive must have `expected(class)`
-    /// elements (undeclared ones warn and are ignored); declared ones that
-    /// `supported` does not name warn once as not supported yet.
-    pub(super) fn check_primvar_counts(
-        &mut self,
-        what: &str,
-        params: &ParamList,
-        expected: impl Fn(Class) -> (usize, &'static str),
-        supported: impl Fn(&str) -> bool,
-    ) -> RiResult {
-        for p in &params.params {
-            if p.source == DeclSource::Inferred {
-                self.warn_once(
-                    format!("primvar {}", p.name),
-                    &p.loc,
-                    format!(
-                        "undeclared primitive variable {:?} ignored (use Declare; reported once)",
-                        p.name
-                    ),
-                );
-                continue;
-            }
-            let (n, why) = expected(p.decl.class);
-            if p.elements() != n {
-                return Err(Diagnostic::error(
-                    &p.loc,
-                    format!(
-                        "{what} needs {n} {:?} value{} ({}: {why}), got {}",
-                        p.name,
-                        if n == 1 { "" } else { "s" },
-                        p.decl,
-                        p.elements()
-                    ),
-                ));
-            }
-            if !supported(&p.name) {
-                self.warn_once(
-                    format!("primvar {}", p.name),
-                    &p.loc,
-                    format!(
-                        "primitive variable {:?} is not supported yet; ignored (reported once)",
-                        p.name
-                    ),
-                );
-            }
-        }
-        Ok(())
     }
 
     /// The primitive's texture coordinates: "st" (`float[2]`), or "s" and
@@ -451,7 +404,7 @@ impl SceneBuilder {
                 Some(PrimColor::PerCorner(triples(&values), nu, nv))
             }
             _ => {
-                self.warn_once(
+                self.out.warn_once(
                     format!("varying {name}"),
                     &p.loc,
                     format!(
@@ -463,42 +416,6 @@ impl SceneBuilder {
                 None
             }
         })
-    }
-
-    /// The (deduplicated) attributes entry for the current state and a
-    /// primitive whose object space is `object_to_camera` (the primitive at
-    /// `at`, where making the `defaultsurface` instance could warn).
-    pub(super) fn attributes_index(
-        &mut self,
-        at: &Location,
-        color: [f64; 3],
-        opacity: [f64; 3],
-        object_to_camera: &DMat4,
-    ) -> RiResult<u32> {
-        let surface_shader = match self.state.surface_shader {
-            Some(i) => Some(i),
-            None => self.default_surface_instance(at)?,
-        };
-        let a = Attributes {
-            surface: self.state.surface,
-            color: color.map(|x| x as f32),
-            opacity: opacity.map(|x| x as f32),
-            shading_rate: self.state.shading_rate as f32,
-            lights: self.state.lights.clone(),
-            surface_shader,
-            displacement: self.state.displacement.map(|(i, _)| i),
-            displacement_bound: self.displacement_bound(object_to_camera),
-            object_to_camera: super::rsl::matrix_f32(object_to_camera),
-        };
-        // Debug text is an exact key: f32 Debug round-trips every value.
-        let key = format!("{a:?}");
-        if let Some(&i) = self.attribute_index.get(&key) {
-            return Ok(i);
-        }
-        let i = self.scene.attributes.len() as u32;
-        self.scene.attributes.push(a);
-        self.attribute_index.insert(key, i);
-        Ok(i)
     }
 }
 

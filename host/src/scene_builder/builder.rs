@@ -1,0 +1,354 @@
+//! The [`RiTarget`] that builds the scene: a router that hands every
+//! request to the part that owns it — the frame (block structure and
+//! options), the graphics state, the shaders, or a primitive kind — and
+//! the parts themselves.
+
+use super::frame::Frame;
+use super::geometry::Primitive;
+use super::options::Options;
+use super::output::Output;
+use super::shaders::{Cx, Dependencies, Shaders};
+use super::state::GraphicsState;
+use super::{Overrides, RenderJob};
+use crate::diag::{Diagnostic, Location, RiResult};
+use crate::rib::{
+    BasisArg, Decl, LightHandle, Orientation, ParamList, PatchType, RiTarget, SubdivArgs, Wrap,
+};
+use crate::shading::{ShaderEnv, Strict};
+use glam::DMat4;
+
+/// The [`RiTarget`] that builds the scene. Use [`super::build`] unless you
+/// drive the parser yourself.
+pub struct SceneBuilder {
+    pub(super) frame: Frame,
+    pub(super) state: GraphicsState,
+    shaders: Shaders,
+    pub(super) out: Output,
+}
+
+impl SceneBuilder {
+    /// A builder with shaders from `shaders`, and the viewer's strict mode
+    /// if `strict` is given.
+    pub fn new(overrides: Overrides, shaders: ShaderEnv, strict: Option<Strict>) -> SceneBuilder {
+        SceneBuilder {
+            frame: Frame::new(overrides, Options::for_base_dir(&shaders.base_dir)),
+            state: GraphicsState::default(),
+            shaders: Shaders::new(shaders, strict),
+            out: Output::default(),
+        }
+    }
+
+    /// The errors only visible at end of file: open blocks, no world.
+    pub fn check_end(&self, eof: &Location) -> RiResult {
+        self.frame.check_end(eof)
+    }
+
+    /// The files recorded so far ([`RenderJob::dependencies`] and the rest).
+    pub(super) fn take_dependencies(&mut self) -> Dependencies {
+        self.shaders.take_dependencies()
+    }
+
+    pub fn into_job(mut self) -> RenderJob {
+        let files = self.take_dependencies();
+        let options = self.frame.frozen.unwrap_or(self.frame.options);
+        let display = options.display.clone();
+        RenderJob {
+            scene: self.out.scene,
+            display_name: display.as_ref().map(|d| d.name.clone()),
+            display_type: display.as_ref().map_or("file".into(), |d| d.kind.clone()),
+            display_mode: display.as_ref().map_or("rgba".into(), |d| d.mode.clone()),
+            exposure: options.exposure,
+            quantize: options.quantize.clone(),
+            options: options.user.clone(),
+            warnings: self.out.warnings,
+            dependencies: files.read,
+            candidates: files.candidates,
+            texture_files: files.textures,
+        }
+    }
+
+    /// The options, where `request` may change them now.
+    fn options(&mut self, at: &Location, request: &str) -> Option<(&mut Options, &mut Output)> {
+        self.frame
+            .option_allowed(at, request, &mut self.out)
+            .then_some((&mut self.frame.options, &mut self.out))
+    }
+
+    /// The shaders and the parts their requests use.
+    fn shaders(&mut self) -> (&mut Shaders, Cx<'_>) {
+        let cx = Cx {
+            frame: &self.frame,
+            state: &mut self.state,
+            out: &mut self.out,
+        };
+        (&mut self.shaders, cx)
+    }
+
+    /// A primitive request at `at`; `None` inside a skipped world block.
+    fn primitive<'a>(&'a mut self, at: &'a Location) -> Option<Primitive<'a>> {
+        (!self.frame.ignoring_world).then_some(Primitive {
+            at,
+            state: &self.state,
+            frame: &self.frame,
+            shaders: &mut self.shaders,
+            out: &mut self.out,
+        })
+    }
+}
+
+/// Each request goes to its owner; this table is the map of who owns what.
+impl RiTarget for SceneBuilder {
+    fn warn(&mut self, warning: Diagnostic) {
+        self.out.warnings.push(warning);
+    }
+    fn version(&mut self, _at: &Location, _version: f64) -> RiResult {
+        Ok(())
+    }
+    fn declare(&mut self, _at: &Location, _name: &str, _decl: &Decl) -> RiResult {
+        // The parser keeps the declarations; nothing is scene state.
+        Ok(())
+    }
+
+    // Options: the frame's, outside the world block only.
+    fn display(
+        &mut self,
+        at: &Location,
+        name: &str,
+        kind: &str,
+        mode: &str,
+        params: &ParamList,
+    ) -> RiResult {
+        let Some((options, out)) = self.options(at, "Display") else {
+            return Ok(());
+        };
+        options.display(at, name, kind, mode, params, out)
+    }
+    fn format(&mut self, at: &Location, xres: i32, yres: i32, pixel_aspect: f64) -> RiResult {
+        let Some((options, _)) = self.options(at, "Format") else {
+            return Ok(());
+        };
+        options.format(at, xres, yres, pixel_aspect)
+    }
+    fn frame_aspect_ratio(&mut self, at: &Location, aspect: f64) -> RiResult {
+        let Some((options, _)) = self.options(at, "FrameAspectRatio") else {
+            return Ok(());
+        };
+        options.frame_aspect_ratio(at, aspect)
+    }
+    fn screen_window(&mut self, at: &Location, w: [f64; 4]) -> RiResult {
+        let Some((options, _)) = self.options(at, "ScreenWindow") else {
+            return Ok(());
+        };
+        options.screen_window(at, w)
+    }
+    fn projection(&mut self, at: &Location, name: &str, params: &ParamList) -> RiResult {
+        let Some((options, out)) = self.options(at, "Projection") else {
+            return Ok(());
+        };
+        options.projection(at, name, params, out)?;
+        // RISpec: the current transformation becomes the identity, so that
+        // what follows defines the camera transformation.
+        self.state.ctm = DMat4::IDENTITY;
+        Ok(())
+    }
+    fn clipping(&mut self, at: &Location, near: f64, far: f64) -> RiResult {
+        let Some((options, _)) = self.options(at, "Clipping") else {
+            return Ok(());
+        };
+        options.clipping(at, near, far)
+    }
+    fn pixel_samples(&mut self, at: &Location, x: f64, y: f64) -> RiResult {
+        let Some((options, _)) = self.options(at, "PixelSamples") else {
+            return Ok(());
+        };
+        options.pixel_samples(at, x, y)
+    }
+    fn pixel_filter(&mut self, at: &Location, name: &str, x: f64, y: f64) -> RiResult {
+        let Some((options, out)) = self.options(at, "PixelFilter") else {
+            return Ok(());
+        };
+        options.pixel_filter(at, name, x, y, out)
+    }
+    fn exposure(&mut self, at: &Location, gain: f64, gamma: f64) -> RiResult {
+        let Some((options, _)) = self.options(at, "Exposure") else {
+            return Ok(());
+        };
+        options.exposure(at, gain, gamma)
+    }
+    fn quantize(
+        &mut self,
+        at: &Location,
+        kind: &str,
+        one: i32,
+        min: i32,
+        max: i32,
+        dither: f64,
+    ) -> RiResult {
+        let Some((options, out)) = self.options(at, "Quantize") else {
+            return Ok(());
+        };
+        options.quantize(at, kind, one, min, max, dither, out)
+    }
+    fn option(&mut self, at: &Location, name: &str, params: &ParamList) -> RiResult {
+        let Some((options, out)) = self.options(at, "Option") else {
+            return Ok(());
+        };
+        options.option(name, params, out)
+    }
+
+    // Block structure: the frame's.
+    fn frame_begin(&mut self, at: &Location, _frame: i32) -> RiResult {
+        self.frame.frame_begin(at, &self.state)
+    }
+    fn frame_end(&mut self, at: &Location) -> RiResult {
+        self.frame.frame_end(at, &mut self.state)
+    }
+    fn world_begin(&mut self, at: &Location) -> RiResult {
+        self.frame.world_begin(at, &mut self.state, &mut self.out)
+    }
+    fn world_end(&mut self, at: &Location) -> RiResult {
+        self.frame.world_end(at, &mut self.state)
+    }
+    fn attribute_begin(&mut self, at: &Location) -> RiResult {
+        self.frame.attribute_begin(at, &self.state)
+    }
+    fn attribute_end(&mut self, at: &Location) -> RiResult {
+        self.frame.attribute_end(at, &mut self.state)
+    }
+    fn transform_begin(&mut self, at: &Location) -> RiResult {
+        self.frame.transform_begin(at, &self.state)
+    }
+    fn transform_end(&mut self, at: &Location) -> RiResult {
+        self.frame.transform_end(at, &mut self.state)
+    }
+
+    // Transforms and attributes: the graphics state's.
+    fn identity(&mut self, _at: &Location) -> RiResult {
+        self.state.identity()
+    }
+    fn translate(&mut self, _at: &Location, d: [f64; 3]) -> RiResult {
+        self.state.concat(DMat4::from_translation(d.into()))
+    }
+    fn rotate(&mut self, at: &Location, degrees: f64, axis: [f64; 3]) -> RiResult {
+        self.state.rotate(at, degrees, axis)
+    }
+    fn scale(&mut self, _at: &Location, s: [f64; 3]) -> RiResult {
+        self.state.concat(DMat4::from_scale(s.into()))
+    }
+    fn concat_transform(&mut self, _at: &Location, m: &[f64; 16]) -> RiResult {
+        self.state.concat(DMat4::from_cols_array(m))
+    }
+    fn transform(&mut self, _at: &Location, m: &[f64; 16]) -> RiResult {
+        self.state.set_transform(m)
+    }
+    fn color(&mut self, _at: &Location, c: [f64; 3]) -> RiResult {
+        self.state.color = c;
+        Ok(())
+    }
+    fn opacity(&mut self, _at: &Location, o: [f64; 3]) -> RiResult {
+        self.state.opacity = o;
+        Ok(())
+    }
+    fn shading_rate(&mut self, at: &Location, rate: f64) -> RiResult {
+        self.state.shading_rate(at, rate)
+    }
+    fn attribute(&mut self, _at: &Location, name: &str, params: &ParamList) -> RiResult {
+        if name == "displacementbound" {
+            let (shaders, cx) = self.shaders();
+            shaders.displacement_bound_attribute(params, cx)?;
+        }
+        self.state.set_user_attribute(name, params);
+        Ok(())
+    }
+    fn geometric_approximation(&mut self, _at: &Location, kind: &str, value: f64) -> RiResult {
+        self.state.geometric_approximation(kind, value)
+    }
+    fn sides(&mut self, _at: &Location, sides: i32) -> RiResult {
+        self.state.sides = sides;
+        Ok(())
+    }
+    fn orientation(&mut self, _at: &Location, o: Orientation) -> RiResult {
+        self.state.orientation = o;
+        Ok(())
+    }
+    fn reverse_orientation(&mut self, _at: &Location) -> RiResult {
+        self.state.reverse_orientation()
+    }
+    fn basis(
+        &mut self,
+        at: &Location,
+        u: &BasisArg,
+        ustep: i32,
+        v: &BasisArg,
+        vstep: i32,
+    ) -> RiResult {
+        self.state.basis(at, u, ustep, v, vstep)
+    }
+
+    // Shaders and lights: the shaders' part.
+    fn surface(&mut self, at: &Location, name: &str, params: &ParamList) -> RiResult {
+        let (shaders, cx) = self.shaders();
+        shaders.surface(at, name, params, cx)
+    }
+    fn light_source(
+        &mut self,
+        at: &Location,
+        name: &str,
+        handle: &LightHandle,
+        params: &ParamList,
+    ) -> RiResult {
+        let (shaders, cx) = self.shaders();
+        shaders.light_source(at, name, handle, params, cx)
+    }
+    fn area_light_source(
+        &mut self,
+        at: &Location,
+        name: &str,
+        handle: &LightHandle,
+        params: &ParamList,
+    ) -> RiResult {
+        let (shaders, cx) = self.shaders();
+        shaders.area_light_source(at, name, handle, params, cx)
+    }
+    fn illuminate(&mut self, at: &Location, handle: &LightHandle, on: bool) -> RiResult {
+        let (shaders, cx) = self.shaders();
+        shaders.illuminate(at, handle, on, cx)
+    }
+    fn displacement(&mut self, at: &Location, name: &str, params: &ParamList) -> RiResult {
+        let (shaders, cx) = self.shaders();
+        shaders.displacement(at, name, params, cx)
+    }
+    fn coordinate_system(&mut self, _at: &Location, name: &str) -> RiResult {
+        let (shaders, cx) = self.shaders();
+        shaders.coordinate_system(name, cx)
+    }
+
+    // Geometry: one file per primitive kind under `geometry/`.
+    fn patch(&mut self, at: &Location, kind: PatchType, params: &ParamList) -> RiResult {
+        self.primitive(at)
+            .map_or(Ok(()), |mut p| p.patch(kind, params))
+    }
+    fn patch_mesh(
+        &mut self,
+        at: &Location,
+        kind: PatchType,
+        nu: i32,
+        uwrap: Wrap,
+        nv: i32,
+        vwrap: Wrap,
+        params: &ParamList,
+    ) -> RiResult {
+        self.primitive(at).map_or(Ok(()), |mut p| {
+            p.mesh("PatchMesh", kind, nu, uwrap, nv, vwrap, params)
+        })
+    }
+    fn subdivision_mesh(
+        &mut self,
+        at: &Location,
+        mesh: &SubdivArgs,
+        params: &ParamList,
+    ) -> RiResult {
+        self.primitive(at)
+            .map_or(Ok(()), |mut p| p.subdivision_mesh(mesh, params))
+    }
+}

@@ -1,0 +1,295 @@
+//! The frame: the RISpec's block structure (FrameBegin, WorldBegin,
+//! AttributeBegin, TransformBegin and their ends), the options in force,
+//! and the camera fixed at `WorldBegin`. Options may only change outside
+//! the world block ([`Frame::option_allowed`]).
+
+use super::options::Options;
+use super::output::Output;
+use super::state::{affine_within_tolerance, GraphicsState};
+use super::Overrides;
+use crate::diag::{Diagnostic, Location, RiResult};
+use glam::DMat4;
+
+/// Where we are in the RISpec's block structure.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Phase {
+    /// Options and the camera transform.
+    BeforeWorld,
+    /// Inside the (first) world block.
+    World,
+    /// The first world block has ended; later frames are ignored.
+    AfterWorld,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum BlockKind {
+    Frame,
+    World,
+    Attribute,
+    Transform,
+}
+
+impl BlockKind {
+    fn begin(self) -> &'static str {
+        match self {
+            BlockKind::Frame => "FrameBegin",
+            BlockKind::World => "WorldBegin",
+            BlockKind::Attribute => "AttributeBegin",
+            BlockKind::Transform => "TransformBegin",
+        }
+    }
+
+    fn end(self) -> &'static str {
+        match self {
+            BlockKind::Frame => "FrameEnd",
+            BlockKind::World => "WorldEnd",
+            BlockKind::Attribute => "AttributeEnd",
+            BlockKind::Transform => "TransformEnd",
+        }
+    }
+}
+
+/// An open block and what its end restores.
+struct Block {
+    kind: BlockKind,
+    at: Location,
+    /// Restored at the end (`Frame` and `World` and `Attribute`), or only
+    /// its `ctm` (`Transform`).
+    saved: GraphicsState,
+    /// Restored at `FrameEnd`: options are frame-scoped.
+    saved_options: Option<Options>,
+}
+
+/// The block structure, the options and the camera.
+pub(super) struct Frame {
+    pub overrides: Overrides,
+    pub options: Options,
+    stack: Vec<Block>,
+    phase: Phase,
+    /// Inside a second world block, whose contents are skipped.
+    pub ignoring_world: bool,
+    /// The skipped world block is a depth pass (a later one may render).
+    skipping_depth_pass: bool,
+    /// World to camera, fixed at `WorldBegin` (identity before it, so that
+    /// `object_to_camera` also works for lights declared before the world).
+    pub world_to_camera: DMat4,
+    /// The options frozen at the first `WorldBegin`.
+    pub frozen: Option<Options>,
+}
+
+impl Frame {
+    pub fn new(overrides: Overrides, options: Options) -> Frame {
+        Frame {
+            overrides,
+            options,
+            stack: Vec::new(),
+            phase: Phase::BeforeWorld,
+            ignoring_world: false,
+            skipping_depth_pass: false,
+            world_to_camera: DMat4::IDENTITY,
+            frozen: None,
+        }
+    }
+
+    pub fn in_world(&self) -> bool {
+        self.phase == Phase::World
+    }
+
+    /// The current transform of `state`: its space to camera space.
+    pub fn current_to_camera(&self, state: &GraphicsState) -> DMat4 {
+        self.world_to_camera * state.ctm
+    }
+
+    /// Object to camera space; errors where a patch would become rational.
+    pub fn object_to_camera(
+        &self,
+        state: &GraphicsState,
+        at: &Location,
+        what: &str,
+    ) -> RiResult<DMat4> {
+        affine_within_tolerance(&self.current_to_camera(state)).ok_or_else(|| {
+            Diagnostic::error(
+                at,
+                format!("the current transformation is projective: {what} needs an affine transformation"),
+            )
+        })
+    }
+
+    /// RISpec: options are frame-wide and may not change inside the world.
+    /// Returns `false` (after a warning) where the request is to be ignored.
+    pub fn option_allowed(&self, at: &Location, request: &str, out: &mut Output) -> bool {
+        if self.in_world() || self.ignoring_world {
+            out.warn(
+                at,
+                format!("`{request}` is an option and cannot change inside WorldBegin/WorldEnd; ignored"),
+            );
+            return false;
+        }
+        true
+    }
+
+    /// The errors only visible at end of file: open blocks, no world.
+    pub fn check_end(&self, eof: &Location) -> RiResult {
+        if let Some(open) = self.stack.last() {
+            return Err(Diagnostic::error(
+                &open.at,
+                format!(
+                    "`{}` is not closed before the end of the file",
+                    open.kind.begin()
+                ),
+            ));
+        }
+        if self.frozen.is_none() {
+            return Err(Diagnostic::error(
+                eof,
+                "the file has no WorldBegin/WorldEnd block: nothing to render",
+            ));
+        }
+        Ok(())
+    }
+
+    fn open(&mut self, at: &Location, kind: BlockKind, state: &GraphicsState) {
+        let saved_options = (kind == BlockKind::Frame).then(|| self.options.clone());
+        self.stack.push(Block {
+            kind,
+            at: at.clone(),
+            saved: state.clone(),
+            saved_options,
+        });
+    }
+
+    /// Pops the innermost block, which must be of `kind`.
+    fn close(&mut self, at: &Location, kind: BlockKind) -> RiResult<Block> {
+        let open = self.stack.iter().any(|b| b.kind == kind);
+        match self.stack.last() {
+            Some(top) if top.kind == kind => Ok(self.stack.pop().expect("checked")),
+            Some(top) if open => Err(Diagnostic::error(
+                at,
+                format!(
+                    "`{}` does not match the open `{}` at {}:{}",
+                    kind.end(),
+                    top.kind.begin(),
+                    top.at.line,
+                    top.at.col
+                ),
+            )),
+            _ => Err(Diagnostic::error(
+                at,
+                format!("`{}` without a matching `{}`", kind.end(), kind.begin()),
+            )),
+        }
+    }
+
+    pub fn frame_begin(&mut self, at: &Location, state: &GraphicsState) -> RiResult {
+        if let Some(b) = self
+            .stack
+            .iter()
+            .find(|b| matches!(b.kind, BlockKind::Frame | BlockKind::World))
+        {
+            return Err(Diagnostic::error(
+                at,
+                format!(
+                    "`FrameBegin` inside the `{}` at {}:{}",
+                    b.kind.begin(),
+                    b.at.line,
+                    b.at.col
+                ),
+            ));
+        }
+        self.open(at, BlockKind::Frame, state);
+        Ok(())
+    }
+
+    pub fn frame_end(&mut self, at: &Location, state: &mut GraphicsState) -> RiResult {
+        let block = self.close(at, BlockKind::Frame)?;
+        *state = block.saved;
+        if let Some(options) = block.saved_options {
+            self.options = options;
+        }
+        Ok(())
+    }
+
+    pub fn world_begin(
+        &mut self,
+        at: &Location,
+        state: &mut GraphicsState,
+        out: &mut Output,
+    ) -> RiResult {
+        if let Some(b) = self.stack.iter().find(|b| b.kind != BlockKind::Frame) {
+            return Err(Diagnostic::error(
+                at,
+                format!(
+                    "`WorldBegin` inside the `{}` at {}:{}",
+                    b.kind.begin(),
+                    b.at.line,
+                    b.at.col
+                ),
+            ));
+        }
+        self.open(at, BlockKind::World, state);
+        if self.phase == Phase::BeforeWorld {
+            if let Some(d) = self.options.display.as_ref().filter(|d| d.is_depth_only()) {
+                // A shadow or depth pass: until depth output exists, skip
+                // it and let a later world block (the beauty pass) render.
+                let message = format!(
+                    "display {:?} (type {:?}, mode {:?}) is a depth pass: depth output is not supported yet, so this world block is skipped",
+                    d.name, d.kind, d.mode
+                );
+                out.warn(at, message);
+                self.ignoring_world = true;
+                self.skipping_depth_pass = true;
+                state.ctm = DMat4::IDENTITY;
+                return Ok(());
+            }
+        }
+        if self.phase == Phase::AfterWorld {
+            self.ignoring_world = true;
+            out.warn_once(
+                "second world".into(),
+                at,
+                "only the first world block is rendered; later ones are ignored".into(),
+            );
+            state.ctm = DMat4::IDENTITY;
+            return Ok(());
+        }
+        self.phase = Phase::World;
+        self.world_to_camera = state.ctm;
+        out.scene.spaces.world_to_camera = super::matrix_f32(&self.world_to_camera);
+        state.ctm = DMat4::IDENTITY;
+        out.scene.camera = self.options.camera(&self.overrides);
+        self.frozen = Some(self.options.clone());
+        Ok(())
+    }
+
+    pub fn world_end(&mut self, at: &Location, state: &mut GraphicsState) -> RiResult {
+        let block = self.close(at, BlockKind::World)?;
+        *state = block.saved;
+        self.ignoring_world = false;
+        if !std::mem::take(&mut self.skipping_depth_pass) {
+            self.phase = Phase::AfterWorld;
+        }
+        Ok(())
+    }
+
+    pub fn attribute_begin(&mut self, at: &Location, state: &GraphicsState) -> RiResult {
+        self.open(at, BlockKind::Attribute, state);
+        Ok(())
+    }
+
+    pub fn attribute_end(&mut self, at: &Location, state: &mut GraphicsState) -> RiResult {
+        let block = self.close(at, BlockKind::Attribute)?;
+        *state = block.saved;
+        Ok(())
+    }
+
+    pub fn transform_begin(&mut self, at: &Location, state: &GraphicsState) -> RiResult {
+        self.open(at, BlockKind::Transform, state);
+        Ok(())
+    }
+
+    pub fn transform_end(&mut self, at: &Location, state: &mut GraphicsState) -> RiResult {
+        let block = self.close(at, BlockKind::Transform)?;
+        state.ctm = block.saved.ctm;
+        Ok(())
+    }
+}

@@ -1,0 +1,124 @@
+//! What a build makes: the camera-space scene, its world-space copy for
+//! the viewer, and the warnings in source order; with the deduplication of
+//! attribute entries that every primitive kind shares.
+
+use super::world::WorldScene;
+use crate::diag::{Diagnostic, Location};
+use reyes_pipeline::{Attributes, Scene, Surface};
+use std::collections::{HashMap, HashSet};
+
+/// The build's product so far; every part writes here.
+#[derive(Default)]
+pub(super) struct Output {
+    pub scene: Scene,
+    /// World-space copies of the patches and lights, kept only when the
+    /// build asks for them ([`super::BuildOptions::keep_world`]).
+    pub world: Option<WorldScene>,
+    pub warnings: Vec<Diagnostic>,
+    /// Keys of once-only warnings already given.
+    warned: HashSet<String>,
+    /// [`attributes_key`] of each `Scene::attributes` entry → its index.
+    attribute_index: HashMap<Vec<u32>, u32>,
+}
+
+impl Output {
+    pub fn warn(&mut self, at: &Location, message: impl Into<String>) {
+        self.warnings.push(Diagnostic::warning(at, message));
+    }
+
+    /// Warns once per `key` (a request, shader or parameter name).
+    pub fn warn_once(&mut self, key: String, at: &Location, message: String) {
+        if self.warned.insert(key) {
+            self.warnings.push(Diagnostic::warning(at, message));
+        }
+    }
+
+    /// The index of `a` in `Scene::attributes`, added if no equal entry is
+    /// there yet.
+    pub fn attributes_index(&mut self, a: Attributes) -> u32 {
+        let key = attributes_key(&a);
+        if let Some(&i) = self.attribute_index.get(&key) {
+            return i;
+        }
+        let i = self.scene.attributes.len() as u32;
+        self.scene.attributes.push(a);
+        self.attribute_index.insert(key, i);
+        i
+    }
+}
+
+/// Every field of `a` as words, floats by their bits: equal keys are
+/// identical entries (the renderer cannot tell them apart).
+pub(super) fn attributes_key(a: &Attributes) -> Vec<u32> {
+    let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    let mut key = match a.surface {
+        Surface::Plastic {
+            ka,
+            kd,
+            ks,
+            roughness,
+            specular_color: c,
+        } => [vec![0], bits(&[ka, kd, ks, roughness]), bits(&c)].concat(),
+        Surface::Matte { ka, kd } => [vec![1], bits(&[ka, kd])].concat(),
+        Surface::Constant => vec![2],
+        Surface::DefaultSurface => vec![3],
+    };
+    key.extend(bits(&a.color));
+    key.extend(bits(&a.opacity));
+    key.push(a.shading_rate.to_bits());
+    key.push(a.lights.len() as u32);
+    key.extend(&a.lights);
+    for shader in [a.surface_shader, a.displacement] {
+        key.extend(match shader {
+            Some(i) => [1, i],
+            None => [0, 0],
+        });
+    }
+    key.push(a.displacement_bound.to_bits());
+    key.extend(a.object_to_camera.iter().flat_map(|c| bits(c)));
+    key
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn attribute_entries_differing_in_any_field_are_kept_apart() {
+        let base = Attributes::default();
+        let variants = [
+            Attributes {
+                surface: Surface::PLASTIC,
+                ..base.clone()
+            },
+            Attributes {
+                color: [1.0, 1.0, 0.5],
+                ..base.clone()
+            },
+            Attributes {
+                lights: vec![0],
+                ..base.clone()
+            },
+            Attributes {
+                surface_shader: Some(0),
+                ..base.clone()
+            },
+            Attributes {
+                displacement: Some(0),
+                ..base.clone()
+            },
+            Attributes {
+                // -0 == 0 as floats, but not as bits.
+                displacement_bound: -0.0,
+                ..base.clone()
+            },
+        ];
+        let mut out = Output::default();
+        assert_eq!(out.attributes_index(base.clone()), 0);
+        for (i, v) in variants.into_iter().enumerate() {
+            assert_eq!(out.attributes_index(v.clone()), i as u32 + 1);
+            assert_eq!(out.attributes_index(v), i as u32 + 1, "deduplicated");
+        }
+        assert_eq!(out.attributes_index(base), 0);
+    }
+}
