@@ -117,11 +117,7 @@ fn write_bundle(dir: &Path, files: &[&str]) {
         .iter()
         .map(|f| shading_dir().join(f).display().to_string())
         .collect();
-    let compiled = rslc::backend::bundle::compile(
-        &files,
-        &rslc::pp::PpOptions::default(),
-        &rslc::pp::FsLoader,
-    );
+    let compiled = rslc::compile(&files, &rslc::Options::default(), &rslc::FsLoader);
     let bundle = compiled
         .bundle
         .unwrap_or_else(|| panic!("{}", compiled.diagnostics));
@@ -160,7 +156,7 @@ fn a_bundle_from_another_compiler_version_falls_back() {
     let b = dir.join("probe.bundle");
     write_bundle(&b, &["shaders/probe.sl"]);
     let manifest = std::fs::read_to_string(b.join("manifest.json")).expect("manifest");
-    let ours = rslc::backend::manifest::compiler_version();
+    let ours = rslc::compiler_version();
     std::fs::write(
         b.join("manifest.json"),
         manifest.replace(&format!("\"{ours}\""), "\"rslc 0.0.1\""),

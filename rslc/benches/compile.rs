@@ -3,8 +3,7 @@
 //! (without writing files). `cargo bench -p rslc`; target: the whole
 //! library in under 200 ms.
 
-use rslc::backend::bundle::compile;
-use rslc::pp::{FsLoader, PpOptions};
+use rslc::{compile, FsLoader, Options};
 use std::time::{Duration, Instant};
 
 fn best_of(runs: usize, f: &mut dyn FnMut()) -> Duration {
@@ -30,7 +29,7 @@ fn main() {
         .filter(|p| p.ends_with(".sl"))
         .collect();
     files.sort();
-    let opts = PpOptions::default();
+    let opts = Options::default();
     // Warm-up (the runtime library's validation prelude is built once).
     let c = compile(&files, &opts, &FsLoader);
     assert!(!c.failed, "{}", c.diagnostics);

@@ -11,7 +11,7 @@
 
 use crate::diag::Diagnostics;
 use crate::frontend::parse_file;
-use crate::pp::{FsLoader, PpOptions};
+use crate::pp::{FsLoader, Options};
 use crate::source::SourceMap;
 use std::path::PathBuf;
 
@@ -37,7 +37,7 @@ Exit status: 0 compiled (warnings allowed), 1 an error in a shader,
 pub struct Args {
     /// `--help` or `--version`: print this and exit 0.
     pub info: Option<String>,
-    pub pp: PpOptions,
+    pub pp: Options,
     pub output: Option<PathBuf>,
     pub dump_ast: bool,
     pub files: Vec<String>,

@@ -11,17 +11,16 @@
 //!
 //! It is rendered here (over codespan-reporting's [`Files`] abstraction, which
 //! [`SourceMap`] implements) because codespan's own "rich" layout puts the
-//! location on a second line. [`Diagnostic::to_codespan`] still converts to
-//! codespan's type for tools that prefer that layout.
+//! location on a second line.
 
 use crate::source::{floor_char_boundary, SourceMap};
 use crate::span::{FileId, Span};
+#[cfg(test)]
 use codespan_reporting::diagnostic as cs;
 use std::fmt::Write as _;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Severity {
-    Note,
     Warning,
     Error,
 }
@@ -29,7 +28,6 @@ pub enum Severity {
 impl Severity {
     fn as_str(self) -> &'static str {
         match self {
-            Severity::Note => "note",
             Severity::Warning => "warning",
             Severity::Error => "error",
         }
@@ -86,10 +84,11 @@ impl Diagnostic {
         self
     }
 
-    /// Converts to codespan-reporting's diagnostic for its rich renderer.
+    /// Converts to codespan-reporting's diagnostic for its rich renderer
+    /// (the tests check that both renderings agree on locations).
+    #[cfg(test)]
     pub fn to_codespan(&self) -> cs::Diagnostic<FileId> {
         let sev = match self.severity {
-            Severity::Note => cs::Severity::Note,
             Severity::Warning => cs::Severity::Warning,
             Severity::Error => cs::Severity::Error,
         };
@@ -226,20 +225,13 @@ impl Diagnostics {
         self.push(Diagnostic::error(span, message));
     }
 
-    pub fn warning(&mut self, span: Span, message: impl Into<String>) {
-        self.push(Diagnostic::warning(span, message));
-    }
-
     pub fn extend(&mut self, other: Diagnostics) {
         self.items.extend(other.items);
     }
 
+    #[cfg(test)]
     pub fn iter(&self) -> impl Iterator<Item = &Diagnostic> {
         self.items.iter()
-    }
-
-    pub fn len(&self) -> usize {
-        self.items.len()
     }
 
     pub fn is_empty(&self) -> bool {
@@ -382,7 +374,7 @@ mod tests {
         let (sm, f) = map("x\n");
         let mut ds = Diagnostics::new();
         ds.error(Span::new(f, 0, 1), "e1");
-        ds.warning(Span::new(f, 0, 1), "w1");
+        ds.push(Diagnostic::warning(Span::new(f, 0, 1), "w1"));
         ds.error(Span::new(f, 0, 1), "e2");
         assert!(ds
             .render(&sm)

@@ -3,7 +3,7 @@
 use crate::ast::TranslationUnit;
 use crate::diag::Diagnostics;
 use crate::parser;
-use crate::pp::{self, FileLoader, PpOptions, PpOutput};
+use crate::pp::{self, Loader, Options};
 use crate::source::SourceMap;
 use crate::span::{FileId, Span};
 
@@ -12,7 +12,6 @@ use crate::span::{FileId, Span};
 pub struct Parsed {
     pub file: FileId,
     pub unit: TranslationUnit,
-    pub pp: PpOutput,
 }
 
 /// Preprocesses and parses `text`, registered in `sources` as `name`.
@@ -20,8 +19,8 @@ pub struct Parsed {
 pub fn parse_source(
     name: &str,
     text: &str,
-    opts: &PpOptions,
-    loader: &dyn FileLoader,
+    opts: &Options,
+    loader: &dyn Loader,
     sources: &mut SourceMap,
     diags: &mut Diagnostics,
 ) -> Parsed {
@@ -37,19 +36,15 @@ pub fn parse_source(
     }
     local.sort();
     diags.extend(local);
-    Parsed {
-        file,
-        unit,
-        pp: pp_out,
-    }
+    Parsed { file, unit }
 }
 
 /// Reads `path` through `loader` and runs [`parse_source`]; `None` (with
 /// an error reported) when the file cannot be read.
 pub fn parse_file(
     path: &str,
-    opts: &PpOptions,
-    loader: &dyn FileLoader,
+    opts: &Options,
+    loader: &dyn Loader,
     sources: &mut SourceMap,
     diags: &mut Diagnostics,
 ) -> Option<Parsed> {

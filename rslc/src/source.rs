@@ -86,10 +86,6 @@ impl SourceMap {
         self.files.len()
     }
 
-    pub fn is_empty(&self) -> bool {
-        self.files.is_empty()
-    }
-
     /// 0-based index of the line containing `byte`.
     pub fn line_index_of(&self, id: FileId, byte: usize) -> usize {
         let Some(f) = self.get(id) else { return 0 };

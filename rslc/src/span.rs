@@ -61,12 +61,9 @@ impl Span {
         }
     }
 
+    #[cfg(test)]
     pub fn range(self) -> std::ops::Range<usize> {
         self.start as usize..self.end as usize
-    }
-
-    pub fn is_empty(self) -> bool {
-        self.start == self.end
     }
 }
 

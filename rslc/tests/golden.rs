@@ -10,9 +10,7 @@
 mod common;
 
 use common::{front, golden, sl_files};
-use rslc::ast_dump::dump;
-use rslc::backend::bundle::compile;
-use rslc::pp::{FsLoader, PpOptions};
+use rslc::{compile, FsLoader, Options, Stages};
 use std::path::Path;
 
 fn ast_goldens(dir: &str, prefix: &str) -> usize {
@@ -20,20 +18,15 @@ fn ast_goldens(dir: &str, prefix: &str) -> usize {
     let mut errors = Vec::new();
     let files = sl_files(dir);
     for path in &files {
-        let (sources, parsed, mut diags) = front(path, &["tests/in/include"]);
-        rslc::sema::check(&parsed.unit, &mut diags);
-        if !diags.is_empty() {
-            errors.push(diags.render(&sources));
+        let analysis = front(path, &["tests/in/include"], Stages::Check);
+        if !analysis.is_clean() {
+            errors.push(analysis.diagnostics());
         }
         let stem = path.file_stem().unwrap_or_default().to_string_lossy();
         let out = Path::new("tests/out").join(format!("{prefix}{stem}.ast"));
-        golden(
-            &out,
-            &dump(&parsed.unit, &sources, parsed.file),
-            &mut mismatches,
-        );
+        golden(&out, &analysis.ast(), &mut mismatches);
         let file = path.display().to_string();
-        let opts = PpOptions {
+        let opts = Options {
             include_dirs: vec!["tests/in/include".into()],
             defines: Vec::new(),
         };
@@ -87,21 +80,16 @@ fn diagnostics() {
     let mut silent = Vec::new();
     let files = sl_files("tests/diag");
     for path in &files {
-        let (sources, parsed, mut diags) = front(path, &["tests/diag/include"]);
-        // The checker runs even after syntax errors (error nodes are
-        // poison), as the CLI does, so its recovery is tested too.
-        let checked = rslc::sema::check(&parsed.unit, &mut diags);
-        // The back end's diagnostics (unsupported shader types, run-time
-        // string operations, ...) once the front end is satisfied.
-        if !diags.has_errors() {
-            rslc::backend::compile_unit(&parsed.unit, &checked, &mut diags);
-        }
-        if diags.is_empty() {
+        // The checker runs even after syntax errors, as the CLI does; the
+        // back end's diagnostics (unsupported shader types, run-time
+        // string operations, ...) come once the front end is satisfied.
+        let analysis = front(path, &["tests/diag/include"], Stages::Lower);
+        if analysis.is_clean() {
             silent.push(path.display().to_string());
         }
         golden(
             &path.with_extension("err"),
-            &diags.render(&sources),
+            &analysis.diagnostics(),
             &mut mismatches,
         );
     }

@@ -7,7 +7,7 @@
 mod common;
 
 use common::{front_text, sl_files};
-use rslc::pp::FsLoader;
+use rslc::{FsLoader, Stages};
 
 fn all_inputs() -> Vec<(String, String)> {
     [
@@ -54,6 +54,7 @@ fn truncated_prefixes_do_not_panic() {
                 &text[..cut],
                 &["tests/in/include", "tests/diag/include"],
                 &FsLoader,
+                Stages::Parse,
             );
         }
     }
@@ -69,11 +70,12 @@ fn removed_spans_do_not_panic() {
                 let mut mutated = bytes[..start].to_vec();
                 mutated.extend_from_slice(&bytes[end..]);
                 let s = String::from_utf8_lossy(&mutated);
-                let (_, parsed, mut diags) = front_text(name, &s, &["tests/in/include"], &FsLoader);
-                let checked = rslc::sema::check(&parsed.unit, &mut diags);
-                if !diags.has_errors() && start % 5 == 0 {
-                    rslc::backend::compile_unit(&parsed.unit, &checked, &mut diags);
-                }
+                let stages = if start % 5 == 0 {
+                    Stages::Lower
+                } else {
+                    Stages::Check
+                };
+                let _ = front_text(name, &s, &["tests/in/include"], &FsLoader, stages);
             }
         }
     }
@@ -103,12 +105,8 @@ fn hostile_inputs_do_not_panic() {
         "surface s() { ".to_string() + &"if (1) Ci = 1; else ".repeat(20_000) + "Ci = 1; }",
     ];
     for text in &cases {
-        let (sources, parsed, mut diags) = front_text("hostile.sl", text, &[], &FsLoader);
-        let checked = rslc::sema::check(&parsed.unit, &mut diags);
-        if !diags.has_errors() {
-            rslc::backend::compile_unit(&parsed.unit, &checked, &mut diags);
-        }
-        let _ = rslc::ast_dump::dump(&parsed.unit, &sources, parsed.file);
-        let _ = diags.render(&sources);
+        let analysis = front_text("hostile.sl", text, &[], &FsLoader, Stages::Lower);
+        let _ = analysis.ast();
+        let _ = analysis.diagnostics();
     }
 }

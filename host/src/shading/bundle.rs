@@ -3,8 +3,8 @@
 //! in-process compiler or read from a directory the `rslc` CLI wrote or the
 //! disk cache holds.
 
-use rslc::backend::bundle::Bundle;
-use rslc::backend::manifest::{self, Manifest, ShaderEntry};
+use rslc::Bundle;
+use rslc::{Manifest, ShaderEntry, ABI_VERSION};
 use std::collections::HashMap;
 use std::path::Path;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -101,11 +101,10 @@ impl LoadedBundle {
 
 /// What this host can call: ABI version 1 with FNV-1a 32 strings.
 pub fn check_manifest(m: &Manifest) -> Result<(), String> {
-    if m.abi_version != manifest::ABI_VERSION {
+    if m.abi_version != ABI_VERSION {
         return Err(format!(
             "ABI version {} (this renderer calls version {})",
-            m.abi_version,
-            manifest::ABI_VERSION
+            m.abi_version, ABI_VERSION
         ));
     }
     if m.string_hash != "fnv1a32" {

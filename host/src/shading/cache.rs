@@ -17,8 +17,8 @@
 use super::bundle::LoadedBundle;
 use super::loader::ShaderFiles;
 use reyes_shaderlibs::hash::fnv1a64;
-use rslc::backend::manifest::compiler_version;
-use rslc::pp::{FileLoader, PpOptions};
+use rslc::compiler_version;
+use rslc::{Loader, Options};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -127,12 +127,12 @@ impl ShaderCache {
             }
         }
         self.compiles.fetch_add(1, Ordering::Relaxed);
-        let opts = PpOptions {
+        let opts = Options {
             include_dirs: include_dirs.to_vec(),
             defines: Vec::new(),
         };
         let loader = MainFirst { label, text };
-        let compiled = rslc::backend::bundle::compile(&[label.to_string()], &opts, &loader);
+        let compiled = rslc::compile(&[label.to_string()], &opts, &loader);
         let Some(bundle) = compiled.bundle else {
             return Err(compiled.diagnostics);
         };
@@ -187,7 +187,7 @@ struct MainFirst<'a> {
     text: &'a str,
 }
 
-impl FileLoader for MainFirst<'_> {
+impl Loader for MainFirst<'_> {
     fn load(&self, path: &Path) -> Option<String> {
         if path == Path::new(self.label) {
             return Some(self.text.to_string());

@@ -2,7 +2,7 @@
 
 use super::bundle::LoadedBundle;
 use reyes_pipeline::{ParamSlot, ParamSpace, ParamType, ShaderCode, ShaderKind};
-use rslc::backend::manifest::ShaderEntry;
+use rslc::ShaderEntry;
 
 /// The pipeline type of a manifest parameter type (`"float"`, `"color"`, ...).
 pub fn param_type(ty: &str) -> Option<ParamType> {

@@ -2,13 +2,13 @@
 //! embedded standard library, anything else from the file system.
 
 use super::stdlib;
-use rslc::pp::{FileLoader, FsLoader};
+use rslc::{FsLoader, Loader};
 use std::path::Path;
 
-/// [`FileLoader`] for shader sources and their includes.
+/// [`Loader`] for shader sources and their includes.
 pub struct ShaderFiles;
 
-impl FileLoader for ShaderFiles {
+impl Loader for ShaderFiles {
     fn load(&self, path: &Path) -> Option<String> {
         let text = path.to_str().unwrap_or_default();
         if text.starts_with(stdlib::PREFIX) {

@@ -15,7 +15,7 @@ use crate::rib::params::Declarations;
 use crate::rib::{DeclSource, Param, ParamList, Type, Values};
 use glam::{DMat3, DMat4, DVec3};
 use reyes_pipeline::{string_hash, ParamType};
-use rslc::backend::manifest::{ParamEntry, ShaderEntry};
+use rslc::{ParamEntry, ShaderEntry};
 use std::collections::HashMap;
 
 /// The coordinate systems values may be written in, as matrices to camera

@@ -10,15 +10,13 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use rslc::diag::Diagnostics;
-use rslc::pp::{FileLoader, PpOptions};
-use rslc::source::SourceMap;
+use rslc::{analyze, Loader, Options, Stages};
 use std::path::Path;
 
 /// Every `#include` sees the same small header.
 struct OneHeader;
 
-impl FileLoader for OneHeader {
+impl Loader for OneHeader {
     fn load(&self, _path: &Path) -> Option<String> {
         Some("#define HALF 0.5\nfloat half(float x) { return x * HALF; }\n".into())
     }
@@ -26,18 +24,13 @@ impl FileLoader for OneHeader {
 
 fuzz_target!(|data: &[u8]| {
     let text = String::from_utf8_lossy(data);
-    let opts = PpOptions {
+    let opts = Options {
         include_dirs: vec!["inc".into()],
         defines: vec![("FUZZ".into(), None)],
     };
-    let mut sources = SourceMap::new();
-    let mut diags = Diagnostics::new();
-    let parsed = rslc::frontend::parse_source("fuzz.sl", &text, &opts, &OneHeader, &mut sources, &mut diags);
-    let checked = rslc::sema::check(&parsed.unit, &mut diags);
-    if !diags.has_errors() {
-        rslc::backend::compile_unit(&parsed.unit, &checked, &mut diags);
-        if let Some(d) = diags.iter().find(|d| d.message.starts_with("internal compiler error")) {
-            panic!("the checker accepted a unit the lowering cannot emit:\n{text}\n{}", d.message);
-        }
+    let analysis = analyze("fuzz.sl", &text, &opts, &OneHeader, Stages::Lower);
+    let diagnostics = analysis.diagnostics();
+    if let Some(line) = diagnostics.lines().find(|l| l.contains("internal compiler error")) {
+        panic!("the checker accepted a unit the lowering cannot emit:\n{text}\n{line}");
     }
 });

@@ -8,7 +8,7 @@ use super::manifest::{self, Manifest, SourceEntry};
 use super::{compile_unit, runtime, ShaderOut};
 use crate::diag::{Diagnostic, Diagnostics};
 use crate::frontend::parse_file;
-use crate::pp::{FileLoader, PpOptions};
+use crate::pp::{Loader, Options};
 use crate::source::SourceMap;
 use std::collections::HashMap;
 use std::path::Path;
@@ -31,7 +31,7 @@ pub struct Compiled {
 }
 
 /// Compiles `files` (each its own namespace) into one bundle.
-pub fn compile(files: &[String], opts: &PpOptions, loader: &dyn FileLoader) -> Compiled {
+pub fn compile(files: &[String], opts: &Options, loader: &dyn Loader) -> Compiled {
     let mut sources = Vec::new();
     let mut entries = Vec::new();
     let mut shaders: Vec<ShaderOut> = Vec::new();

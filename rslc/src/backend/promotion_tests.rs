@@ -4,7 +4,7 @@
 //! lowering agree on conversions, so no shader the checker accepts can
 //! reach an internal compiler error this way.
 
-use crate::pp::{FileLoader, PpOptions};
+use crate::pp::{Loader, Options};
 use crate::sema::builtins::{self, Builtin};
 use crate::sema::types::Base;
 use std::path::Path;
@@ -12,7 +12,7 @@ use std::path::Path;
 /// The shader text, whatever path is asked for.
 struct OneFile(String);
 
-impl FileLoader for OneFile {
+impl Loader for OneFile {
     fn load(&self, _path: &Path) -> Option<String> {
         Some(self.0.clone())
     }
@@ -73,7 +73,7 @@ fn calls(name: &str, b: &Builtin) -> Option<Vec<String>> {
 fn compile(text: &str) -> String {
     super::bundle::compile(
         &["gen.sl".to_string()],
-        &PpOptions::default(),
+        &Options::default(),
         &OneFile(text.to_string()),
     )
     .diagnostics

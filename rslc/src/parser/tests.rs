@@ -4,7 +4,7 @@
 use crate::ast::*;
 use crate::diag::Diagnostics;
 use crate::frontend::parse_source;
-use crate::pp::{FsLoader, PpOptions};
+use crate::pp::{FsLoader, Options};
 use crate::source::SourceMap;
 
 fn parse(src: &str) -> (TranslationUnit, SourceMap, Diagnostics) {
@@ -13,7 +13,7 @@ fn parse(src: &str) -> (TranslationUnit, SourceMap, Diagnostics) {
     let p = parse_source(
         "t.sl",
         src,
-        &PpOptions::default(),
+        &Options::default(),
         &FsLoader,
         &mut sm,
         &mut diags,

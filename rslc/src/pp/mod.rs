@@ -35,7 +35,7 @@ const MAX_EXPANDED_TOKENS: usize = 1_000_000;
 
 /// Options of one preprocessor run.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
-pub struct PpOptions {
+pub struct Options {
     /// `-I` directories, searched in order.
     pub include_dirs: Vec<PathBuf>,
     /// `-D name[=value]`; a `None` value defines the name as `1`.
@@ -44,14 +44,14 @@ pub struct PpOptions {
 
 /// Where the preprocessor reads included files from; tests supply an
 /// in-memory implementation.
-pub trait FileLoader {
+pub trait Loader {
     fn load(&self, path: &Path) -> Option<String>;
 }
 
 /// Reads from the file system.
 pub struct FsLoader;
 
-impl FileLoader for FsLoader {
+impl Loader for FsLoader {
     fn load(&self, path: &Path) -> Option<String> {
         if !path.is_file() {
             return None;
@@ -68,8 +68,6 @@ pub struct Expansion {
     pub name: Sym,
     /// The macro name in its `#define`.
     pub def_span: Span,
-    /// The invocation (name through closing parenthesis).
-    pub call_site: Span,
 }
 
 /// The preprocessed token stream.
@@ -94,8 +92,8 @@ impl PpOutput {
 pub fn preprocess(
     sources: &mut SourceMap,
     root: FileId,
-    opts: &PpOptions,
-    loader: &dyn FileLoader,
+    opts: &Options,
+    loader: &dyn Loader,
     diags: &mut Diagnostics,
 ) -> PpOutput {
     let mut pp = Preprocessor {
@@ -175,7 +173,7 @@ struct Cond {
 
 struct Preprocessor<'a> {
     sources: &'a mut SourceMap,
-    loader: &'a dyn FileLoader,
+    loader: &'a dyn Loader,
     include_dirs: &'a [PathBuf],
     macros: HashMap<Sym, Rc<Macro>>,
     /// Include stack; the last reader is the current file.
@@ -333,7 +331,6 @@ impl Preprocessor<'_> {
             self.expansions.push(Expansion {
                 name: m.name.clone(),
                 def_span: m.def_span,
-                call_site,
             });
             let out = macros::substitute(&m, &args, call_site, &t.hide, expn, self);
             self.produced += out.len();

@@ -5,7 +5,7 @@ use std::collections::HashMap;
 
 struct MemFs(HashMap<String, String>);
 
-impl FileLoader for MemFs {
+impl Loader for MemFs {
     fn load(&self, path: &Path) -> Option<String> {
         self.0.get(path.to_str()?).cloned()
     }
@@ -13,7 +13,7 @@ impl FileLoader for MemFs {
 
 /// Preprocesses `files[0]`; returns the token spellings joined by spaces
 /// and the rendered diagnostics.
-fn run_with(files: &[(&str, &str)], opts: &PpOptions) -> (String, String, SourceMap, PpOutput) {
+fn run_with(files: &[(&str, &str)], opts: &Options) -> (String, String, SourceMap, PpOutput) {
     let fs = MemFs(
         files
             .iter()
@@ -35,7 +35,7 @@ fn run_with(files: &[(&str, &str)], opts: &PpOptions) -> (String, String, Source
 }
 
 fn run(src: &str) -> (String, String) {
-    let (t, d, _, _) = run_with(&[("main.sl", src)], &PpOptions::default());
+    let (t, d, _, _) = run_with(&[("main.sl", src)], &Options::default());
     (t, d)
 }
 
@@ -205,7 +205,7 @@ fn includes_keep_locations() {
         ("dir/main.sl", "#include \"inc.h\"\nA\n"),
         ("dir/inc.h", "#define A from_inc\nfloat q;\n"),
     ];
-    let (t, d, sm, out) = run_with(&files, &PpOptions::default());
+    let (t, d, sm, out) = run_with(&files, &Options::default());
     assert_eq!(d, "");
     assert_eq!(t, "float q ; from_inc");
     let q = &out.tokens[1];
@@ -221,7 +221,7 @@ fn includes_keep_locations() {
 #[test]
 fn angle_includes_use_search_path() {
     let files = [("main.sl", "#include <lib/x.h>\n"), ("sys/lib/x.h", "ok")];
-    let opts = PpOptions {
+    let opts = Options {
         include_dirs: vec!["sys".into()],
         ..Default::default()
     };
@@ -243,20 +243,20 @@ fn include_errors() {
     assert!(d.contains("missing '>' in #include"), "{d}");
     // A file including itself stops at the depth limit instead of looping.
     let files = [("main.sl", "#include \"main.sl\"\n")];
-    let (_, d, _, _) = run_with(&files, &PpOptions::default());
+    let (_, d, _, _) = run_with(&files, &Options::default());
     assert!(d.contains("#include nested too deeply"), "{d}");
 }
 
 #[test]
 fn errors_in_includes_show_chain() {
     let files = [("main.sl", "#include \"a.h\"\n"), ("a.h", "\n@\n")];
-    let (_, d, _, _) = run_with(&files, &PpOptions::default());
+    let (_, d, _, _) = run_with(&files, &Options::default());
     assert_eq!(d, "In file included from main.sl:1:\na.h:2:1: error: unexpected character\n    2 | @\n      | ^\n1 error generated.\n");
 }
 
 #[test]
 fn command_line_defines() {
-    let opts = PpOptions {
+    let opts = Options {
         defines: vec![("A".into(), Some("4".into())), ("B".into(), None)],
         ..Default::default()
     };
@@ -285,7 +285,7 @@ fn keywords_can_be_macros() {
 
 #[test]
 fn explain_adds_expansion_note() {
-    let (_, _, sm, out) = run_with(&[("main.sl", "#define BAD @x\nBAD")], &PpOptions::default());
+    let (_, _, sm, out) = run_with(&[("main.sl", "#define BAD @x\nBAD")], &Options::default());
     let t = out.tokens.last().unwrap();
     let d = out.explain(Diagnostic::error(t.span, "boom"), t.expn);
     let r = d.render(&sm);

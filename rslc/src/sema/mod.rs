@@ -28,6 +28,7 @@ pub mod types;
 
 use crate::ast::{ExprId, TranslationUnit};
 use crate::diag::Diagnostics;
+#[cfg(test)]
 use crate::span::Span;
 use types::{Type, Var};
 
@@ -37,7 +38,8 @@ pub struct Checked {
     /// Type and storage class of every expression, by [`ExprId`] (index 0,
     /// "not numbered", stays empty). Built from the final, stable pass.
     pub expr_types: Vec<Option<(Type, Var)>>,
-    /// The same facts with spans, in visiting order (for tests and tools).
+    /// The same facts with spans, in visiting order (for the tests).
+    #[cfg(test)]
     pub by_span: Vec<(Span, Type, Var)>,
     /// For each call of a built-in, the parameter types of the overload
     /// the checker chose.
@@ -73,6 +75,7 @@ pub fn check(unit: &TranslationUnit, diags: &mut Diagnostics) -> Checked {
     }
     Checked {
         expr_types,
+        #[cfg(test)]
         by_span: facts.into_iter().map(|(_, s, t, v)| (s, t, v)).collect(),
         call_params: calls.into_iter().collect(),
     }

@@ -4,7 +4,7 @@
 use super::types::{Base, Var};
 use crate::diag::Diagnostics;
 use crate::frontend::parse_source;
-use crate::pp::{FsLoader, PpOptions};
+use crate::pp::{FsLoader, Options};
 use crate::source::SourceMap;
 
 /// Checks `src` and returns (diagnostic messages, lookup of the type and
@@ -15,7 +15,7 @@ fn check(src: &str) -> (Vec<String>, impl Fn(&str) -> (Base, Var)) {
     let p = parse_source(
         "t.sl",
         src,
-        &PpOptions::default(),
+        &Options::default(),
         &FsLoader,
         &mut sm,
         &mut diags,
@@ -118,7 +118,7 @@ fn types_are_indexed_by_expression_id() {
     let p = parse_source(
         "t.sl",
         src,
-        &PpOptions::default(),
+        &Options::default(),
         &FsLoader,
         &mut sm,
         &mut diags,

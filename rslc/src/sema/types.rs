@@ -117,13 +117,6 @@ impl Var {
     pub fn join(self, other: Var) -> Var {
         self.max(other)
     }
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Var::Uniform => "uniform",
-            Var::Varying => "varying",
-        }
-    }
 }
 
 impl From<Detail> for Var {

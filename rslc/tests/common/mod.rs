@@ -1,10 +1,7 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
-use rslc::diag::Diagnostics;
-use rslc::frontend::{parse_source, Parsed};
-use rslc::pp::{FileLoader, FsLoader, PpOptions};
-use rslc::source::SourceMap;
+use rslc::{analyze, Analysis, FsLoader, Loader, Options, Stages};
 use std::path::{Path, PathBuf};
 
 /// `.sl` files of a directory, sorted for deterministic output.
@@ -18,28 +15,32 @@ pub fn sl_files(dir: &str) -> Vec<PathBuf> {
     v
 }
 
-/// Runs the front end on a file; names in diagnostics are the path as given
+/// Runs `stages` on a file; names in diagnostics are the path as given
 /// (relative to the crate root, where cargo runs integration tests).
-pub fn front(path: &Path, include_dirs: &[&str]) -> (SourceMap, Parsed, Diagnostics) {
+pub fn front(path: &Path, include_dirs: &[&str], stages: Stages) -> Analysis {
     let text =
         std::fs::read_to_string(path).unwrap_or_else(|e| panic!("reading {}: {e}", path.display()));
-    front_text(&path.to_string_lossy(), &text, include_dirs, &FsLoader)
+    front_text(
+        &path.to_string_lossy(),
+        &text,
+        include_dirs,
+        &FsLoader,
+        stages,
+    )
 }
 
 pub fn front_text(
     name: &str,
     text: &str,
     include_dirs: &[&str],
-    loader: &dyn FileLoader,
-) -> (SourceMap, Parsed, Diagnostics) {
-    let opts = PpOptions {
+    loader: &dyn Loader,
+    stages: Stages,
+) -> Analysis {
+    let opts = Options {
         include_dirs: include_dirs.iter().map(PathBuf::from).collect(),
         defines: Vec::new(),
     };
-    let mut sources = SourceMap::new();
-    let mut diags = Diagnostics::new();
-    let parsed = parse_source(name, text, &opts, loader, &mut sources, &mut diags);
-    (sources, parsed, diags)
+    analyze(name, text, &opts, loader, stages)
 }
 
 /// Naga-style golden check: the expected file is always rewritten with the

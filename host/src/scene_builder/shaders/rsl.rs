@@ -19,7 +19,7 @@ use crate::shading::{
 };
 use glam::DMat4;
 use reyes_pipeline::{string_hash, ShaderInstance, ShaderKind};
-use rslc::backend::manifest::{compiler_version, ShaderEntry};
+use rslc::{compiler_version, ShaderEntry};
 use std::collections::{BTreeSet, HashMap};
 use std::path::{Path, PathBuf};
 
