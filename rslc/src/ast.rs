@@ -8,6 +8,7 @@
 
 use crate::span::Span;
 use crate::token::Sym;
+use crate::visit::{walk_expr_mut, walk_item_mut, VisitMut};
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Ident {
@@ -455,141 +456,17 @@ fn take_stmt_children(kind: &mut StmtKind, out: &mut Vec<Stmt>) {
 pub fn number_exprs(unit: &mut TranslationUnit) -> u32 {
     let mut n = Numberer(0);
     for item in &mut unit.items {
-        match item {
-            Item::Shader(s) => {
-                n.params(&mut s.params);
-                n.block(&mut s.body);
-            }
-            Item::Function(f) => n.function(f),
-        }
+        walk_item_mut(&mut n, item);
     }
     n.0
 }
 
 struct Numberer(u32);
 
-impl Numberer {
-    fn function(&mut self, f: &mut Function) {
-        self.params(&mut f.params);
-        self.block(&mut f.body);
-    }
-
-    fn params(&mut self, params: &mut [Param]) {
-        for p in params {
-            if let Some(d) = &mut p.default {
-                self.expr(d);
-            }
-        }
-    }
-
-    fn block(&mut self, b: &mut Block) {
-        for s in &mut b.stmts {
-            self.stmt(s);
-        }
-    }
-
-    fn opt(&mut self, e: &mut Option<Expr>) {
-        if let Some(e) = e {
-            self.expr(e);
-        }
-    }
-
-    fn stmt(&mut self, s: &mut Stmt) {
-        // As deep as the input; see the Drop impls above.
-        stacker::maybe_grow(64 * 1024, 1024 * 1024, || match &mut s.kind {
-            StmtKind::Decl(d) => {
-                for v in &mut d.vars {
-                    self.opt(&mut v.init);
-                }
-            }
-            StmtKind::Expr(e) => self.expr(e),
-            StmtKind::Block(b) => self.block(b),
-            StmtKind::If {
-                cond,
-                then,
-                otherwise,
-            } => {
-                self.expr(cond);
-                self.stmt(then);
-                if let Some(o) = otherwise {
-                    self.stmt(o);
-                }
-            }
-            StmtKind::While { cond, body } => {
-                self.expr(cond);
-                self.stmt(body);
-            }
-            StmtKind::For {
-                init,
-                cond,
-                step,
-                body,
-            } => {
-                self.opt(init);
-                self.opt(cond);
-                self.opt(step);
-                self.stmt(body);
-            }
-            StmtKind::Illuminance { args, body }
-            | StmtKind::Illuminate { args, body }
-            | StmtKind::Solar { args, body } => {
-                for a in args {
-                    self.expr(a);
-                }
-                self.stmt(body);
-            }
-            StmtKind::Return(e) => self.opt(e),
-            StmtKind::Function(f) => self.function(f),
-            StmtKind::Break(_) | StmtKind::Continue(_) | StmtKind::Empty | StmtKind::Error => {}
-        })
-    }
-
-    fn expr(&mut self, e: &mut Expr) {
+impl VisitMut<'_> for Numberer {
+    fn visit_expr(&mut self, e: &mut Expr) {
         self.0 = self.0.saturating_add(1);
         e.id = ExprId(self.0);
-        stacker::maybe_grow(64 * 1024, 1024 * 1024, || match &mut e.kind {
-            ExprKind::Index { base, index } => {
-                self.expr(base);
-                self.expr(index);
-            }
-            ExprKind::Call { args, .. } | ExprKind::Tuple(args) | ExprKind::Array(args) => {
-                for a in args {
-                    self.expr(a);
-                }
-            }
-            ExprKind::Texture {
-                name,
-                channel,
-                args,
-                ..
-            } => {
-                self.expr(name);
-                if let Some(c) = channel {
-                    self.expr(c);
-                }
-                for a in args {
-                    self.expr(a);
-                }
-            }
-            ExprKind::Cast { expr, .. } | ExprKind::Unary { expr, .. } => self.expr(expr),
-            ExprKind::Binary { lhs, rhs, .. } => {
-                self.expr(lhs);
-                self.expr(rhs);
-            }
-            ExprKind::Ternary {
-                cond,
-                then,
-                otherwise,
-            } => {
-                self.expr(cond);
-                self.expr(then);
-                self.expr(otherwise);
-            }
-            ExprKind::Assign { target, value, .. } => {
-                self.expr(target);
-                self.expr(value);
-            }
-            ExprKind::Number(_) | ExprKind::Str(_) | ExprKind::Ident(_) | ExprKind::Error => {}
-        })
+        walk_expr_mut(self, e);
     }
 }

@@ -41,6 +41,7 @@ pub(crate) mod sema;
 pub(crate) mod source;
 pub(crate) mod span;
 pub(crate) mod token;
+pub(crate) mod visit;
 
 pub use analysis::{analyze, Analysis, Stages};
 pub use backend::bundle::{compile, Bundle, Compiled};

@@ -21,6 +21,7 @@ use crate::sema::types::{Base, Type};
 use crate::sema::Checked;
 use crate::span::Span;
 use crate::token::Sym;
+use crate::visit::{grow, walk_expr, walk_stmt, Visit};
 use std::collections::{BTreeSet, HashMap};
 
 /// One parameter of a shader's parameter block.
@@ -222,65 +223,47 @@ fn ctx_field(name: &str) -> bool {
     )
 }
 
+/// Whether a `return` comes anywhere but as the block's last statement
+/// (nested functions aside: they are inlined on their own).
 fn has_nonfinal_return(b: &Block) -> bool {
-    fn any_return(s: &Stmt) -> bool {
-        stacker::maybe_grow(64 * 1024, 1024 * 1024, || any_return_inner(s))
-    }
-    fn any_return_inner(s: &Stmt) -> bool {
-        match &s.kind {
-            StmtKind::Return(_) => true,
-            StmtKind::Block(b) => b.stmts.iter().any(any_return),
-            StmtKind::If {
-                then, otherwise, ..
-            } => any_return(then) || otherwise.as_deref().is_some_and(any_return),
-            StmtKind::While { body, .. }
-            | StmtKind::For { body, .. }
-            | StmtKind::Illuminance { body, .. }
-            | StmtKind::Illuminate { body, .. }
-            | StmtKind::Solar { body, .. } => any_return(body),
-            _ => false,
+    struct Returns(bool);
+    impl Visit<'_> for Returns {
+        fn visit_stmt(&mut self, s: &Stmt) {
+            self.0 |= matches!(s.kind, StmtKind::Return(_));
+            walk_stmt(self, s);
         }
+        fn visit_expr(&mut self, _: &Expr) {}
+        fn visit_function(&mut self, _: &Function) {}
     }
     let n = b.stmts.len();
     b.stmts.iter().enumerate().any(|(i, s)| {
         if i + 1 == n && matches!(s.kind, StmtKind::Return(_)) {
             false
         } else {
-            any_return(s)
+            let mut r = Returns(false);
+            r.visit_stmt(s);
+            r.0
         }
     })
 }
 
+/// Whether the block (nested functions aside) has `illuminate` (`.0`) and
+/// `solar` (`.1`) statements.
 fn light_constructs(b: &Block, found: &mut (bool, bool)) {
-    fn stmt(s: &Stmt, found: &mut (bool, bool)) {
-        stacker::maybe_grow(64 * 1024, 1024 * 1024, || stmt_inner(s, found))
-    }
-    fn stmt_inner(s: &Stmt, found: &mut (bool, bool)) {
-        match &s.kind {
-            StmtKind::Illuminate { body, .. } => {
-                found.0 = true;
-                stmt(body, found);
+    struct Lights<'f>(&'f mut (bool, bool));
+    impl Visit<'_> for Lights<'_> {
+        fn visit_stmt(&mut self, s: &Stmt) {
+            match s.kind {
+                StmtKind::Illuminate { .. } => self.0 .0 = true,
+                StmtKind::Solar { .. } => self.0 .1 = true,
+                _ => {}
             }
-            StmtKind::Solar { body, .. } => {
-                found.1 = true;
-                stmt(body, found);
-            }
-            StmtKind::Block(b) => b.stmts.iter().for_each(|s| stmt(s, found)),
-            StmtKind::If {
-                then, otherwise, ..
-            } => {
-                stmt(then, found);
-                if let Some(o) = otherwise {
-                    stmt(o, found);
-                }
-            }
-            StmtKind::While { body, .. }
-            | StmtKind::For { body, .. }
-            | StmtKind::Illuminance { body, .. } => stmt(body, found),
-            _ => {}
+            walk_stmt(self, s);
         }
+        fn visit_expr(&mut self, _: &Expr) {}
+        fn visit_function(&mut self, _: &Function) {}
     }
-    b.stmts.iter().for_each(|s| stmt(s, found));
+    Lights(found).visit_block(b);
 }
 
 pub struct Lower<'a> {
@@ -2372,122 +2355,47 @@ fn assigned_names(
     sh: &Shader,
     file_fns: &HashMap<Sym, Vec<&Function>>,
 ) -> std::collections::HashSet<Sym> {
-    fn expr(e: &Expr, out: &mut std::collections::HashSet<Sym>) {
-        stacker::maybe_grow(64 * 1024, 1024 * 1024, || expr_inner(e, out))
-    }
-    fn expr_inner(e: &Expr, out: &mut std::collections::HashSet<Sym>) {
-        match &e.kind {
-            ExprKind::Assign { target, value, .. } => {
-                let mut t: &Expr = target;
-                while let ExprKind::Index { base, index } = &t.kind {
-                    expr(index, out);
-                    t = base;
-                }
-                if let ExprKind::Ident(n) = &t.kind {
-                    out.insert(n.clone());
-                }
-                expr(value, out);
-            }
-            ExprKind::Call { name, args } => {
-                let pure = matches!(&*name.name, "concat" | "format" | "match" | "printf");
-                for a in args {
-                    if let (ExprKind::Ident(n), false) = (&a.kind, pure) {
-                        out.insert(n.clone());
+    /// The names assignments and calls (output arguments, conservatively
+    /// every plain name passed to a call but the pure string functions)
+    /// may write.
+    struct Assigned(std::collections::HashSet<Sym>);
+    impl Visit<'_> for Assigned {
+        fn visit_expr(&mut self, e: &Expr) {
+            grow(|| match &e.kind {
+                ExprKind::Assign { target, value, .. } => {
+                    let mut t: &Expr = target;
+                    while let ExprKind::Index { base, index } = &t.kind {
+                        self.visit_expr(index);
+                        t = base;
                     }
-                    expr(a, out);
+                    if let ExprKind::Ident(n) = &t.kind {
+                        self.0.insert(n.clone());
+                    }
+                    self.visit_expr(value);
                 }
-            }
-            ExprKind::Index { base, index } => {
-                expr(base, out);
-                expr(index, out);
-            }
-            ExprKind::Texture {
-                name,
-                channel,
-                args,
-                ..
-            } => {
-                expr(name, out);
-                if let Some(c) = channel {
-                    expr(c, out);
+                ExprKind::Call { name, args } => {
+                    let pure = matches!(&*name.name, "concat" | "format" | "match" | "printf");
+                    for a in args {
+                        if let (ExprKind::Ident(n), false) = (&a.kind, pure) {
+                            self.0.insert(n.clone());
+                        }
+                        self.visit_expr(a);
+                    }
                 }
-                args.iter().for_each(|a| expr(a, out));
-            }
-            ExprKind::Tuple(items) | ExprKind::Array(items) => {
-                items.iter().for_each(|a| expr(a, out))
-            }
-            ExprKind::Cast { expr: x, .. } | ExprKind::Unary { expr: x, .. } => expr(x, out),
-            ExprKind::Binary { lhs, rhs, .. } => {
-                expr(lhs, out);
-                expr(rhs, out);
-            }
-            ExprKind::Ternary {
-                cond,
-                then,
-                otherwise,
-            } => {
-                expr(cond, out);
-                expr(then, out);
-                expr(otherwise, out);
-            }
-            _ => {}
+                _ => walk_expr(self, e),
+            })
+        }
+        // A nested function's parameter defaults write nothing.
+        fn visit_function(&mut self, f: &Function) {
+            self.visit_block(&f.body);
         }
     }
-    fn stmt(s: &Stmt, out: &mut std::collections::HashSet<Sym>) {
-        stacker::maybe_grow(64 * 1024, 1024 * 1024, || stmt_inner(s, out))
-    }
-    fn stmt_inner(s: &Stmt, out: &mut std::collections::HashSet<Sym>) {
-        match &s.kind {
-            StmtKind::Decl(d) => d
-                .vars
-                .iter()
-                .filter_map(|v| v.init.as_ref())
-                .for_each(|e| expr(e, out)),
-            StmtKind::Expr(e) => expr(e, out),
-            StmtKind::Block(b) => b.stmts.iter().for_each(|s| stmt(s, out)),
-            StmtKind::If {
-                cond,
-                then,
-                otherwise,
-            } => {
-                expr(cond, out);
-                stmt(then, out);
-                if let Some(o) = otherwise {
-                    stmt(o, out);
-                }
-            }
-            StmtKind::While { cond, body } => {
-                expr(cond, out);
-                stmt(body, out);
-            }
-            StmtKind::For {
-                init,
-                cond,
-                step,
-                body,
-            } => {
-                for e in [init, cond, step].into_iter().flatten() {
-                    expr(e, out);
-                }
-                stmt(body, out);
-            }
-            StmtKind::Illuminance { args, body }
-            | StmtKind::Illuminate { args, body }
-            | StmtKind::Solar { args, body } => {
-                args.iter().for_each(|a| expr(a, out));
-                stmt(body, out);
-            }
-            StmtKind::Return(Some(e)) => expr(e, out),
-            StmtKind::Function(f) => f.body.stmts.iter().for_each(|s| stmt(s, out)),
-            _ => {}
-        }
-    }
-    let mut out = std::collections::HashSet::new();
-    sh.body.stmts.iter().for_each(|s| stmt(s, &mut out));
+    let mut out = Assigned(std::collections::HashSet::new());
+    out.visit_block(&sh.body);
     for f in file_fns.values().flatten() {
-        f.body.stmts.iter().for_each(|s| stmt(s, &mut out));
+        out.visit_block(&f.body);
     }
-    out
+    out.0
 }
 
 /// Converts a folded default to the parameter's type (floats promote).
