@@ -16,8 +16,12 @@ pub struct Ident {
     pub span: Span,
 }
 
+/// A base type. The parser writes the first eight; `Bool` is the result
+/// of relations (RSL has no boolean variables, only conditions) and
+/// `Error` the poison type of an expression that already failed, accepted
+/// everywhere so one mistake produces one message: both are the checker's.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum BaseType {
+pub enum Base {
     Float,
     String,
     Color,
@@ -26,35 +30,61 @@ pub enum BaseType {
     Normal,
     Matrix,
     Void,
+    Bool,
+    Error,
 }
 
-impl BaseType {
+impl Base {
     pub fn name(self) -> &'static str {
         match self {
-            BaseType::Float => "float",
-            BaseType::String => "string",
-            BaseType::Color => "color",
-            BaseType::Point => "point",
-            BaseType::Vector => "vector",
-            BaseType::Normal => "normal",
-            BaseType::Matrix => "matrix",
-            BaseType::Void => "void",
+            Base::Float => "float",
+            Base::String => "string",
+            Base::Color => "color",
+            Base::Point => "point",
+            Base::Vector => "vector",
+            Base::Normal => "normal",
+            Base::Matrix => "matrix",
+            Base::Void => "void",
+            Base::Bool => "relation",
+            Base::Error => "<error>",
         }
+    }
+
+    /// point, vector and normal: the three spatial triples, freely
+    /// interchangeable in RSL.
+    pub fn is_spatial(self) -> bool {
+        matches!(self, Base::Point | Base::Vector | Base::Normal)
+    }
+
+    pub fn is_triple(self) -> bool {
+        self.is_spatial() || self == Base::Color
+    }
+
+    pub fn is_numeric(self) -> bool {
+        self == Base::Float || self.is_triple() || self == Base::Matrix
     }
 }
 
-/// Storage class as written; `None` means the context decides (parameters
-/// of shaders default to uniform, locals are inferred).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Detail {
+/// Storage class: uniform values are the same over the whole grid,
+/// varying ones differ per point. `Uniform < Varying`: combining takes the
+/// maximum. In a [`TypeSpec`], `None` means the context decides
+/// (parameters of shaders default to uniform, locals are inferred).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Var {
     Uniform,
     Varying,
 }
 
+impl Var {
+    pub fn join(self, other: Var) -> Var {
+        self.max(other)
+    }
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct TypeSpec {
-    pub detail: Option<Detail>,
-    pub base: BaseType,
+    pub detail: Option<Var>,
+    pub base: Base,
     pub span: Span,
 }
 
@@ -338,7 +368,7 @@ pub enum ExprKind {
     Array(Vec<Expr>),
     /// `type ["space"] expr`.
     Cast {
-        ty: BaseType,
+        ty: Base,
         space: Option<(Sym, Span)>,
         expr: Box<Expr>,
     },

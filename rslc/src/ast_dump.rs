@@ -41,8 +41,8 @@ struct Dumper<'a> {
 
 fn type_spec(t: &TypeSpec) -> String {
     match t.detail {
-        Some(Detail::Uniform) => format!("uniform {}", t.base.name()),
-        Some(Detail::Varying) => format!("varying {}", t.base.name()),
+        Some(Var::Uniform) => format!("uniform {}", t.base.name()),
+        Some(Var::Varying) => format!("varying {}", t.base.name()),
         None => t.base.name().to_string(),
     }
 }

@@ -2,7 +2,7 @@
 //! carries) and the string functions (`concat`, `format`, `match`), which
 //! can only run on constants because strings are hashes at run time.
 
-use crate::ast::{BaseType, BinaryOp, Expr, ExprKind, UnaryOp};
+use crate::ast::{Base, BinaryOp, Expr, ExprKind, UnaryOp};
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum Value {
@@ -55,7 +55,7 @@ pub fn eval(e: &Expr) -> Option<Const> {
             let space = match space {
                 Some((s, _)) => {
                     let s = s.to_string();
-                    if *ty == BaseType::Color {
+                    if *ty == Base::Color {
                         // Colour spaces are folded here; coordinate systems
                         // are left to whoever knows the matrices.
                         return Some(Const {
@@ -76,21 +76,19 @@ pub fn eval(e: &Expr) -> Option<Const> {
     }
 }
 
-fn convert(v: Value, to: BaseType) -> Option<Value> {
+fn convert(v: Value, to: Base) -> Option<Value> {
     Some(match (to, v) {
-        (BaseType::Float, v @ Value::Float(_)) => v,
-        (BaseType::String, v @ Value::Str(_)) => v,
-        (BaseType::Matrix, Value::Float(f)) => {
+        (Base::Float, v @ Value::Float(_)) => v,
+        (Base::String, v @ Value::Str(_)) => v,
+        (Base::Matrix, Value::Float(f)) => {
             let mut m = [0.0; 16];
             for i in 0..4 {
                 m[i * 5] = f;
             }
             Value::Matrix(m)
         }
-        (BaseType::Matrix, v @ Value::Matrix(_)) => v,
-        (BaseType::Color | BaseType::Point | BaseType::Vector | BaseType::Normal, v) => {
-            Value::Triple(v.triple()?)
-        }
+        (Base::Matrix, v @ Value::Matrix(_)) => v,
+        (Base::Color | Base::Point | Base::Vector | Base::Normal, v) => Value::Triple(v.triple()?),
         _ => return None,
     })
 }

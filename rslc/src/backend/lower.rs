@@ -619,7 +619,7 @@ impl<'a> Lower<'a> {
                 space,
                 expr,
             } => {
-                let to_t = Type::scalar((*to).into());
+                let to_t = Type::scalar(*to);
                 let v = self.expr(expr);
                 let code = self.coerce(&v, to_t);
                 match space {
@@ -827,12 +827,12 @@ impl<'a> Lower<'a> {
                     let mut cost = 0;
                     for (p, a) in f.params.iter().zip(&arg_types) {
                         let pt = crate::sema::types::Type {
-                            base: p.ty.base.into(),
+                            base: p.ty.base,
                             array: p.array.as_ref().map(|d| d.len.unwrap_or(0)),
                         };
                         cost += crate::sema::types::conversion_cost(*a, pt)?;
                     }
-                    let rt = f.ret.as_ref().map_or(VOID, |t| Type::scalar(t.base.into()));
+                    let rt = f.ret.as_ref().map_or(VOID, |t| Type::scalar(t.base));
                     Some((cost, u32::from(rt != ty), *f))
                 })
                 .min_by_key(|(c, r, _)| (*c, *r));
@@ -862,7 +862,7 @@ impl<'a> Lower<'a> {
         let mut binds = Vec::new();
         for (p, a) in f.params.iter().zip(args) {
             let declared = Type {
-                base: p.ty.base.into(),
+                base: p.ty.base,
                 array: p.array.as_ref().map(|d| d.len.unwrap_or(0)),
             };
             let at = self.ty(a);
@@ -899,7 +899,7 @@ impl<'a> Lower<'a> {
                 ));
             }
         }
-        let ret_t = f.ret.as_ref().map_or(VOID, |t| Type::scalar(t.base.into()));
+        let ret_t = f.ret.as_ref().map_or(VOID, |t| Type::scalar(t.base));
         let ret = if ret_t.base == Base::Void {
             None
         } else {
@@ -1756,7 +1756,7 @@ impl<'a> Lower<'a> {
     fn decl(&mut self, d: &'a VarDecl) {
         for v in &d.vars {
             let ty = Type {
-                base: d.ty.base.into(),
+                base: d.ty.base,
                 array: v.array.as_ref().map(|a| a.len.unwrap_or(0)),
             };
             if d.is_extern {
@@ -2196,7 +2196,7 @@ pub fn lower_shader<'a>(
     l.push_scope(true);
     for p in &sh.params {
         let ty = Type {
-            base: p.ty.base.into(),
+            base: p.ty.base,
             array: p.array.as_ref().map(|a| a.len.unwrap_or(0)),
         };
         if ty.array == Some(0) {
@@ -2273,7 +2273,7 @@ pub fn lower_shader<'a>(
             name: p.name.name.to_string(),
             ty,
             storage: match p.ty.detail {
-                Some(Detail::Varying) => "varying",
+                Some(Var::Varying) => "varying",
                 _ => "uniform",
             },
             default,

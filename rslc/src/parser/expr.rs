@@ -13,16 +13,16 @@ use crate::ast::*;
 use crate::token::Tok;
 use chumsky::prelude::*;
 
-pub(super) fn base_type<'a>() -> impl Parser<'a, In<'a>, BaseType, Extra<'a>> + Clone {
+pub(super) fn base_type<'a>() -> impl Parser<'a, In<'a>, Base, Extra<'a>> + Clone {
     select! {
-        Tok::Float => BaseType::Float,
-        Tok::String => BaseType::String,
-        Tok::Color => BaseType::Color,
-        Tok::Point => BaseType::Point,
-        Tok::Vector => BaseType::Vector,
-        Tok::Normal => BaseType::Normal,
-        Tok::Matrix => BaseType::Matrix,
-        Tok::Void => BaseType::Void,
+        Tok::Float => Base::Float,
+        Tok::String => Base::String,
+        Tok::Color => Base::Color,
+        Tok::Point => Base::Point,
+        Tok::Vector => Base::Vector,
+        Tok::Normal => Base::Normal,
+        Tok::Matrix => Base::Matrix,
+        Tok::Void => Base::Void,
     }
     .labelled("type")
 }

@@ -12,7 +12,7 @@ use crate::token::Tok;
 use chumsky::prelude::*;
 
 fn type_spec<'a>(sp: Spans<'a>) -> impl Parser<'a, In<'a>, TypeSpec, Extra<'a>> + Clone {
-    select! { Tok::Uniform => Detail::Uniform, Tok::Varying => Detail::Varying }
+    select! { Tok::Uniform => Var::Uniform, Tok::Varying => Var::Varying }
         .or_not()
         .then(base_type())
         .map_with(move |(detail, base), e| TypeSpec {

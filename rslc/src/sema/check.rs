@@ -44,7 +44,7 @@ pub struct Checker {
 
 pub(super) fn type_of(ts: &TypeSpec, array: &Option<ArrayDim>) -> Type {
     Type {
-        base: ts.base.into(),
+        base: ts.base,
         array: array.as_ref().map(|a| a.len.unwrap_or(0)),
     }
 }
@@ -170,7 +170,7 @@ impl Checker {
                 .ret
                 .as_ref()
                 .map_or(Type::scalar(Base::Void), |t| type_of(t, &None)),
-            ret_detail: f.ret.as_ref().and_then(|t| t.detail).map(Var::from),
+            ret_detail: f.ret.as_ref().and_then(|t| t.detail),
             params: f
                 .params
                 .iter()
@@ -224,7 +224,7 @@ impl Checker {
             }
             let info = VarInfo {
                 ty,
-                detail: Some(p.ty.detail.map_or(Var::Uniform, Var::from)),
+                detail: Some(p.ty.detail.unwrap_or(Var::Uniform)),
                 kind: VarKind::ShaderParam,
                 writable: true,
                 decl: p.name.span,
@@ -245,7 +245,7 @@ impl Checker {
             }
             let info = VarInfo {
                 ty: type_of(&p.ty, &p.array),
-                detail: p.ty.detail.map(Var::from),
+                detail: p.ty.detail,
                 kind: VarKind::FuncParam,
                 writable: p.output,
                 decl: p.name.span,
@@ -499,7 +499,7 @@ impl Checker {
             }
             let info = VarInfo {
                 ty,
-                detail: d.ty.detail.map(Var::from),
+                detail: d.ty.detail,
                 kind: VarKind::Local,
                 writable: true,
                 decl: v.name.span,

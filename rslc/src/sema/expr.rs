@@ -197,7 +197,7 @@ impl Checker {
                 (Type::ERROR, Var::Uniform)
             }
             ExprKind::Cast { ty, space, expr } => {
-                let to: Base = (*ty).into();
+                let to: Base = *ty;
                 if let Some((s, sp)) = space {
                     if !(to.is_triple() || to == Base::Matrix) {
                         self.error(

@@ -1,72 +1,8 @@
 //! The RSL type system: base types, arrays, storage class, and the
 //! implicit conversions the language allows.
 
-use crate::ast::{BaseType, Detail};
+pub use crate::ast::{Base, Var};
 use std::fmt;
-
-/// A base type as the checker sees it. `Bool` is the result of relations
-/// (RSL has no boolean variables, only conditions); `Error` is the poison
-/// type of an expression that already failed, accepted everywhere so one
-/// mistake produces one message.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Base {
-    Float,
-    String,
-    Color,
-    Point,
-    Vector,
-    Normal,
-    Matrix,
-    Void,
-    Bool,
-    Error,
-}
-
-impl Base {
-    pub fn name(self) -> &'static str {
-        match self {
-            Base::Float => "float",
-            Base::String => "string",
-            Base::Color => "color",
-            Base::Point => "point",
-            Base::Vector => "vector",
-            Base::Normal => "normal",
-            Base::Matrix => "matrix",
-            Base::Void => "void",
-            Base::Bool => "relation",
-            Base::Error => "<error>",
-        }
-    }
-
-    /// point, vector and normal: the three spatial triples, freely
-    /// interchangeable in RSL.
-    pub fn is_spatial(self) -> bool {
-        matches!(self, Base::Point | Base::Vector | Base::Normal)
-    }
-
-    pub fn is_triple(self) -> bool {
-        self.is_spatial() || self == Base::Color
-    }
-
-    pub fn is_numeric(self) -> bool {
-        self == Base::Float || self.is_triple() || self == Base::Matrix
-    }
-}
-
-impl From<BaseType> for Base {
-    fn from(b: BaseType) -> Base {
-        match b {
-            BaseType::Float => Base::Float,
-            BaseType::String => Base::String,
-            BaseType::Color => Base::Color,
-            BaseType::Point => Base::Point,
-            BaseType::Vector => Base::Vector,
-            BaseType::Normal => Base::Normal,
-            BaseType::Matrix => Base::Matrix,
-            BaseType::Void => Base::Void,
-        }
-    }
-}
 
 /// A full type: base plus array-ness (`Some(0)` is an unsized array
 /// parameter, `Some(n)` a fixed array).
@@ -101,29 +37,6 @@ impl fmt::Display for Type {
             None => f.write_str(self.base.name()),
             Some(0) => write!(f, "{}[]", self.base.name()),
             Some(n) => write!(f, "{}[{n}]", self.base.name()),
-        }
-    }
-}
-
-/// Uniform values are the same over the whole grid; varying ones differ
-/// per point. `Uniform < Varying`: combining takes the maximum.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Var {
-    Uniform,
-    Varying,
-}
-
-impl Var {
-    pub fn join(self, other: Var) -> Var {
-        self.max(other)
-    }
-}
-
-impl From<Detail> for Var {
-    fn from(d: Detail) -> Var {
-        match d {
-            Detail::Uniform => Var::Uniform,
-            Detail::Varying => Var::Varying,
         }
     }
 }
