@@ -32,10 +32,11 @@ pub enum ParamType {
 
 impl ParamType {
     pub fn words(self) -> u32 {
+        use reyes_shaderlibs::abi;
         match self {
-            ParamType::Float | ParamType::String => 1,
-            ParamType::Triple => 3,
-            ParamType::Matrix => 16,
+            ParamType::Float | ParamType::String => abi::SCALAR_WORDS,
+            ParamType::Triple => abi::TRIPLE_WORDS,
+            ParamType::Matrix => abi::MATRIX_WORDS,
         }
     }
 }

@@ -15,6 +15,7 @@
 //! `shaders/texture.wgsl`.
 
 use crate::shading::{ParamSlot, ParamSpace, ParamType, ShaderKind, ShaderLibrary};
+use reyes_shaderlibs::abi::{OPTIONAL_GLOBALS, STANDARD_SPACES};
 use std::fmt::Write;
 
 /// How shader code joins the pipeline.
@@ -27,15 +28,6 @@ pub enum LinkMode {
     Inline,
 }
 
-/// The globals the fill code may skip when no shader of the scene reads
-/// them (name in the manifest, WGSL constant).
-const OPTIONAL_GLOBALS: [(&str, &str); 4] = [
-    ("dPdu", "RSL_READS_DPDU"),
-    ("dPdv", "RSL_READS_DPDV"),
-    ("du", "RSL_READS_DU"),
-    ("dv", "RSL_READS_DV"),
-];
-
 /// The runtime library the pipeline was built with, used when a scene
 /// brings none (the same files rslc concatenates into `runtime.wgsl`).
 pub fn builtin_runtime() -> String {
@@ -44,18 +36,6 @@ pub fn builtin_runtime() -> String {
 
 /// Texture lookups (`rsl_texture`, `rsl_environment`, `rsl_shadow`).
 const TEXTURE_WGSL: &str = include_str!("../../shaders/texture.wgsl");
-
-/// The spaces `rsl_space_matrix` knows by name.
-const SPACE_NAMES: [(&str, &str); 8] = [
-    ("world", "RSL_HASH_WORLD"),
-    ("screen", "RSL_HASH_SCREEN"),
-    ("NDC", "RSL_HASH_NDC"),
-    ("raster", "RSL_HASH_RASTER"),
-    ("shader", "RSL_HASH_SHADER"),
-    ("object", "RSL_HASH_OBJECT"),
-    ("camera", "RSL_HASH_CAMERA"),
-    ("current", "RSL_HASH_CURRENT"),
-];
 
 /// Everything the stage modules get in RSL mode: the runtime library, the
 /// pipeline's glue and texture lookups, and the generated dispatch.
@@ -67,7 +47,7 @@ pub fn chunk(library: &ShaderLibrary, mode: LinkMode) -> String {
         out.push_str(&library.runtime);
     }
     out.push_str("\n// ---- space names\n");
-    for (name, constant) in SPACE_NAMES {
+    for (name, constant) in STANDARD_SPACES {
         let _ = writeln!(
             out,
             "const {constant}: u32 = {:#010x}u;",

@@ -22,6 +22,7 @@ use crate::sema::Checked;
 use crate::span::Span;
 use crate::token::Sym;
 use crate::visit::{grow, walk_expr, walk_stmt, Visit};
+use reyes_shaderlibs::abi;
 use std::collections::{BTreeSet, HashMap};
 
 /// One parameter of a shader's parameter block.
@@ -142,9 +143,9 @@ pub fn wgsl_type(t: Type) -> String {
 /// Words one value of `t` takes in a parameter block.
 pub fn words(t: Type) -> u32 {
     let e = match t.base {
-        Base::Matrix => 16,
-        b if b.is_triple() => 3,
-        _ => 1,
+        Base::Matrix => abi::MATRIX_WORDS,
+        b if b.is_triple() => abi::TRIPLE_WORDS,
+        _ => abi::SCALAR_WORDS,
     };
     e * t.array.unwrap_or(1).max(1)
 }
@@ -194,33 +195,7 @@ fn zero(t: Type) -> String {
 
 /// Globals that live in the shading context, by RSL name.
 fn ctx_field(name: &str) -> bool {
-    matches!(
-        name,
-        "P" | "N"
-            | "Ng"
-            | "I"
-            | "E"
-            | "dPdu"
-            | "dPdv"
-            | "dPdtime"
-            | "Cs"
-            | "Os"
-            | "Ci"
-            | "Oi"
-            | "Ps"
-            | "L"
-            | "Cl"
-            | "Ol"
-            | "u"
-            | "v"
-            | "du"
-            | "dv"
-            | "s"
-            | "t"
-            | "time"
-            | "dtime"
-            | "ncomps"
-    )
+    abi::CONTEXT_GLOBALS.contains(&name)
 }
 
 /// Whether a `return` comes anywhere but as the block's last statement

@@ -7,7 +7,7 @@ use super::consts::Value;
 use super::lower::{ParamInfo, ShaderOut};
 use serde::{Deserialize, Serialize};
 
-pub const ABI_VERSION: u32 = 1;
+pub use reyes_shaderlibs::abi::ABI_VERSION;
 
 /// The `compiler` field of the manifests this build writes: `rslc <version>`.
 pub fn compiler_version() -> String {
