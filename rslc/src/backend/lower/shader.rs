@@ -1,0 +1,284 @@
+//! One shader: its parameter block and accessors, the body under the
+//! entry function, what the manifest says of it.
+
+use super::*;
+
+/// Lowers one shader. `file_fns` are the file's top-level functions.
+pub fn lower_shader<'a>(
+    sh: &'a Shader,
+    file_fns: &'a HashMap<Sym, Vec<&'a Function>>,
+    checked: &'a Checked,
+) -> Result<(ShaderOut, Vec<Diagnostic>), Vec<Diagnostic>> {
+    if matches!(sh.kind, ShaderKind::Volume | ShaderKind::Imager) {
+        return Err(vec![Diagnostic::error(
+            sh.name.span,
+            format!(
+                "{} shaders are not supported: rslc compiles surface, displacement and light shaders",
+                sh.kind.name()
+            ),
+        )]);
+    }
+    let entry = format!("{NAMESPACE}_{}", sh.name.name);
+    let mut l = Lower {
+        checked,
+        kind: sh.kind,
+        file_fns,
+        out: String::new(),
+        indent: 1,
+        names: HashMap::new(),
+        scopes: Vec::new(),
+        masks: Vec::new(),
+        frames: Vec::new(),
+        light_loops: Vec::new(),
+        inlining: Vec::new(),
+        barriers: 0,
+        barriers_allowed: sh.kind != ShaderKind::Light,
+        diags: Vec::new(),
+        info: ShaderInfo::default(),
+        span: sh.name.span,
+        assigned: assigned_names(sh, file_fns),
+        depth: 0,
+        too_deep: false,
+    };
+    // Parameter block layout and accessors.
+    let mut accessors = String::new();
+    let mut offset = 0u32;
+    l.push_scope(true);
+    for p in &sh.params {
+        let ty = Type {
+            base: p.ty.base,
+            array: p.array.as_ref().map(|a| a.len.unwrap_or(0)),
+        };
+        if ty.array == Some(0) {
+            l.error(
+                p.name.span,
+                "shader parameters must have a fixed array size",
+            );
+            continue;
+        }
+        let default = match p.default.as_ref().and_then(consts::eval) {
+            Some(c) => normalize_default(c, ty),
+            None => None,
+        };
+        let default = default.unwrap_or_else(|| {
+            let span = p.default.as_ref().map_or(p.name.span, |d| d.span);
+            l.error(
+                span,
+                format!(
+                    "the default value of parameter '{}' must be a constant expression",
+                    p.name.name
+                ),
+            );
+            // Carry on (the shader is not emitted) so later uses resolve.
+            consts::Const {
+                value: consts::Value::Float(0.0),
+                space: None,
+            }
+        });
+        let w = words(ty);
+        let acc = format!("{entry}__p_{}", p.name.name);
+        let et = ty.element();
+        let read = |at: &str| match et.base {
+            Base::Float => format!("rsl_param_f32({at})"),
+            Base::String => format!("rsl_params[{at}]"),
+            Base::Matrix => format!("rsl_param_mat4({at})"),
+            _ => format!("rsl_param_vec3({at})"),
+        };
+        let local = l.fresh(&format!("p_{}", p.name.name));
+        match ty.array {
+            Some(n) => {
+                let ew = words(et);
+                accessors.push_str(&format!(
+                    "fn {acc}(params: u32, i: u32) -> {} {{\n    return {};\n}}\n\n",
+                    wgsl_type(et),
+                    read(&format!("params + {offset}u + i * {ew}u"))
+                ));
+                let items: Vec<String> = (0..n).map(|i| format!("{acc}(params, {i}u)")).collect();
+                l.line(format!(
+                    "var {local}: {} = {}({});",
+                    wgsl_type(ty),
+                    wgsl_type(ty),
+                    items.join(", ")
+                ));
+            }
+            None => {
+                accessors.push_str(&format!(
+                    "fn {acc}(params: u32) -> {} {{\n    return {};\n}}\n\n",
+                    wgsl_type(ty),
+                    read(&format!("params + {offset}u"))
+                ));
+                l.line(format!("var {local}: {} = {acc}(params);", wgsl_type(ty)));
+            }
+        }
+        if p.name.name.as_ref() == "__category" {
+            if let consts::Value::Str(s) = &default.value {
+                l.info.light_categories = s
+                    .split(',')
+                    .map(|c| c.trim().to_string())
+                    .filter(|c| !c.is_empty())
+                    .collect();
+            }
+        }
+        l.info.params.push(ParamInfo {
+            name: p.name.name.to_string(),
+            ty,
+            storage: match p.ty.detail {
+                Some(Var::Varying) => "varying",
+                _ => "uniform",
+            },
+            default,
+            output: p.output,
+            offset,
+            words: w,
+            accessor: acc,
+        });
+        l.bind(
+            &p.name.name,
+            Binding {
+                code: local,
+                ty,
+                param: Some(p.name.name.to_string()),
+                konst: None,
+            },
+        );
+        offset += w;
+    }
+    l.info.param_words = offset;
+    if sh.kind == ShaderKind::Light {
+        let mut found = (false, false);
+        light_constructs(&sh.body, &mut found);
+        l.info.light_type = Some(match found {
+            (false, false) => "ambient",
+            (true, false) => "illuminate",
+            (false, true) => "solar",
+            (true, true) => "mixed",
+        });
+    }
+    let needs_live = has_nonfinal_return(&sh.body);
+    if needs_live {
+        let live = l.fresh("live");
+        l.line(format!("var {live} = (*ctx).is_active;"));
+        l.masks.push(Mask {
+            var: live,
+            kind: MaskKind::Live,
+        });
+    }
+    l.frames.push(FnFrame {
+        ret: None,
+        needs_live,
+    });
+    for s in &sh.body.stmts {
+        l.stmt(s);
+    }
+    let _ = l.span;
+    if l.diags
+        .iter()
+        .any(|d| d.severity == crate::diag::Severity::Error)
+    {
+        return Err(l.diags);
+    }
+    let mut wgsl = String::new();
+    wgsl.push_str(&format!(
+        "// {} shader '{}'\n\n",
+        sh.kind.name(),
+        sh.name.name
+    ));
+    wgsl.push_str(&accessors);
+    wgsl.push_str(&format!(
+        "fn {entry}(ctx: ptr<function, ShadingContext>, params: u32) {{\n"
+    ));
+    wgsl.push_str(&l.out);
+    wgsl.push_str("}\n");
+    let out = ShaderOut {
+        name: sh.name.name.to_string(),
+        kind: sh.kind,
+        entry,
+        wgsl,
+        info: l.info,
+    };
+    Ok((out, l.diags))
+}
+
+/// Every name assigned or passed to a function anywhere in the shader or
+/// the file's functions (a conservative "may be written" set).
+pub(super) fn assigned_names(
+    sh: &Shader,
+    file_fns: &HashMap<Sym, Vec<&Function>>,
+) -> std::collections::HashSet<Sym> {
+    /// The names assignments and calls (output arguments, conservatively
+    /// every plain name passed to a call but the pure string functions)
+    /// may write.
+    struct Assigned(std::collections::HashSet<Sym>);
+    impl Visit<'_> for Assigned {
+        fn visit_expr(&mut self, e: &Expr) {
+            grow(|| match &e.kind {
+                ExprKind::Assign { target, value, .. } => {
+                    let mut t: &Expr = target;
+                    while let ExprKind::Index { base, index } = &t.kind {
+                        self.visit_expr(index);
+                        t = base;
+                    }
+                    if let ExprKind::Ident(n) = &t.kind {
+                        self.0.insert(n.clone());
+                    }
+                    self.visit_expr(value);
+                }
+                ExprKind::Call { name, args } => {
+                    let pure = matches!(&*name.name, "concat" | "format" | "match" | "printf");
+                    for a in args {
+                        if let (ExprKind::Ident(n), false) = (&a.kind, pure) {
+                            self.0.insert(n.clone());
+                        }
+                        self.visit_expr(a);
+                    }
+                }
+                _ => walk_expr(self, e),
+            })
+        }
+        // A nested function's parameter defaults write nothing.
+        fn visit_function(&mut self, f: &Function) {
+            self.visit_block(&f.body);
+        }
+    }
+    let mut out = Assigned(std::collections::HashSet::new());
+    out.visit_block(&sh.body);
+    for f in file_fns.values().flatten() {
+        out.visit_block(&f.body);
+    }
+    out.0
+}
+
+/// Converts a folded default to the parameter's type (floats promote).
+pub(super) fn normalize_default(c: consts::Const, ty: Type) -> Option<consts::Const> {
+    use consts::Value;
+    let conv = |v: Value, base: Base| -> Option<Value> {
+        Some(match (base, v) {
+            (Base::Float, v @ Value::Float(_)) => v,
+            (Base::String, v @ Value::Str(_)) => v,
+            (Base::Matrix, Value::Float(f)) => {
+                let mut m = [0.0; 16];
+                for i in 0..4 {
+                    m[i * 5] = f;
+                }
+                Value::Matrix(m)
+            }
+            (Base::Matrix, v @ Value::Matrix(_)) => v,
+            (b, v) if b.is_triple() => Value::Triple(v.triple()?),
+            _ => return None,
+        })
+    };
+    let value = match (ty.array, c.value) {
+        (Some(n), Value::Array(items)) if items.len() as u32 == n => Value::Array(
+            items
+                .into_iter()
+                .map(|v| conv(v, ty.base))
+                .collect::<Option<_>>()?,
+        ),
+        (Some(_), _) => return None,
+        (None, v) => conv(v, ty.base)?,
+    };
+    Some(consts::Const {
+        value,
+        space: c.space,
+    })
+}
