@@ -507,3 +507,19 @@ fn exposure_quantize_and_options_are_kept() {
         Some(2)
     );
 }
+
+#[test]
+fn shading_interpolation_is_an_attribute_smooth_until_given() {
+    let s = job(&format!(
+        "WorldBegin\n{UNIT}\nAttributeBegin\nShadingInterpolation \"constant\"\n{UNIT}\nAttributeEnd\n{UNIT}\nWorldEnd\n"
+    ));
+    let constant: Vec<bool> = s
+        .scene
+        .patches
+        .iter()
+        .map(|p| s.scene.attributes[p.attributes as usize].constant_shading)
+        .collect();
+    assert_eq!(constant, [false, true, false]);
+    // The first and last patch share one attributes entry.
+    assert_eq!(s.scene.patches[0].attributes, s.scene.patches[2].attributes);
+}

@@ -167,7 +167,8 @@ struct Material {
     surface: u32,
     light_start: u32,
     light_count: u32,
-    pad0: u32,
+    // MATERIAL_* bits
+    flags: u32,
     // RSL shader instances (INSTANCE_NONE: none / the built-in surface)
     surface_instance: u32,
     displacement_instance: u32,
@@ -176,6 +177,9 @@ struct Material {
     // camera-space distance displacement may move a point
     displacement_bound: f32,
 }
+
+// ShadingInterpolation "constant": one colour per micropolygon
+const MATERIAL_CONSTANT_SHADING: u32 = 1u;
 
 const SURFACE_PLASTIC: u32 = 0u;
 const SURFACE_MATTE: u32 = 1u;

@@ -151,6 +151,12 @@ fn dice_batch(lid: u32, q: u32, first: u32, count: u32) -> u32 {
         var c1 = wg_colour[lid + 1u];
         var c2 = wg_colour[lid + nu + 1u];
         var c3 = wg_colour[lid + nu];
+        if (mat.flags & MATERIAL_CONSTANT_SHADING) != 0u {
+            // the micropolygon's first grid point shades all of it
+            c1 = c0;
+            c2 = c0;
+            c3 = c0;
+        }
         if frame.aov == AOV_DICE_SIZE || frame.aov == AOV_MICROPOLYGON_SIZE {
             let c = vec4<f32>(debug_colour(q, p0, p1, p2, p3), 1.0);
             c0 = c;

@@ -89,7 +89,8 @@ pub struct GpuMaterial {
     pub surface: u32,
     pub light_start: u32,
     pub light_count: u32,
-    pub pad: u32,
+    /// `MATERIAL_*` bits.
+    pub flags: u32,
     pub surface_instance: u32,
     pub displacement_instance: u32,
     pub object_space: u32,
@@ -108,6 +109,10 @@ pub struct GpuShaderInstance {
     pub kind: u32,
     pub pad: [u32; 2],
 }
+
+/// `GpuMaterial::flags`: `ShadingInterpolation "constant"` (common.wgsl's
+/// `MATERIAL_CONSTANT_SHADING`).
+pub const MATERIAL_CONSTANT_SHADING: u32 = 1;
 
 /// No RSL instance (rsl_glue.wgsl's `INSTANCE_NONE`).
 pub const INSTANCE_NONE: u32 = u32::MAX;

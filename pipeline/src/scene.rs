@@ -139,6 +139,10 @@ pub struct Attributes {
     pub displacement_bound: f32,
     /// Object space to camera space (column-vector convention, `m * p`).
     pub object_to_camera: [[f32; 4]; 4],
+    /// `ShadingInterpolation "constant"`: every micropolygon has the colour
+    /// of its first grid point (`false`: "smooth", interpolated from its
+    /// four corners).
+    pub constant_shading: bool,
 }
 
 impl Default for Attributes {
@@ -153,6 +157,7 @@ impl Default for Attributes {
             displacement: None,
             displacement_bound: 0.0,
             object_to_camera: crate::shading::IDENTITY,
+            constant_shading: false,
         }
     }
 }

@@ -8,7 +8,8 @@
 use super::lexer::{Lexer, Token, TokenKind};
 use super::params::{self, Class, DeclSource, Declarations, Param, ParamList, Type, Values};
 use super::target::{
-    ArrayArg, BasisArg, LightHandle, Orientation, PatchType, RiTarget, SubdivArgs, Wrap,
+    ArrayArg, BasisArg, LightHandle, Orientation, PatchType, RiTarget, ShadingInterpolation,
+    SubdivArgs, Wrap,
 };
 use crate::basis;
 use crate::diag::{Diagnostic, Location, RiResult};
@@ -323,6 +324,18 @@ impl<'a, T: RiTarget + ?Sized> Parser<'a, '_, T> {
                 self.target.orientation(&at, o)
             }
             "ReverseOrientation" => self.target.reverse_orientation(&at),
+            "ShadingInterpolation" => {
+                let kind = match self.keyword(
+                    "a shading interpolation",
+                    "shading interpolation",
+                    &["constant", "smooth"],
+                    &[],
+                )? {
+                    "constant" => ShadingInterpolation::Constant,
+                    _ => ShadingInterpolation::Smooth,
+                };
+                self.target.shading_interpolation(&at, kind)
+            }
             "Basis" => {
                 let u = self.basis()?;
                 let ustep = self.int("a u step")?;

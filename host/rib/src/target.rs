@@ -42,6 +42,16 @@ pub enum Wrap {
     Nonperiodic,
 }
 
+/// `ShadingInterpolation`: how colours go between the shaded points of a
+/// micropolygon.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ShadingInterpolation {
+    /// One colour for the whole micropolygon ("flat" or faceted).
+    Constant,
+    /// Interpolated from its corners (Gouraud).
+    Smooth,
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Orientation {
     Outside,
@@ -168,6 +178,7 @@ pub trait RiTarget {
     fn sides(&mut self, at: &Location, sides: i32) -> RiResult;
     fn orientation(&mut self, at: &Location, orientation: Orientation) -> RiResult;
     fn reverse_orientation(&mut self, at: &Location) -> RiResult;
+    fn shading_interpolation(&mut self, at: &Location, kind: ShadingInterpolation) -> RiResult;
     fn basis(
         &mut self,
         at: &Location,

@@ -2,7 +2,9 @@
 //! typed arguments, for the request-trace tests and for debugging a RIB.
 
 use super::params::{Decl, ParamList};
-use super::target::{BasisArg, LightHandle, Orientation, PatchType, RiTarget, SubdivArgs, Wrap};
+use super::target::{
+    BasisArg, LightHandle, Orientation, PatchType, RiTarget, ShadingInterpolation, SubdivArgs, Wrap,
+};
 use crate::diag::{Diagnostic, Location, RiResult};
 use std::fmt::Write;
 
@@ -201,6 +203,9 @@ impl RiTarget for Trace {
     }
     fn reverse_orientation(&mut self, at: &Location) -> RiResult {
         self.line(at, "ReverseOrientation")
+    }
+    fn shading_interpolation(&mut self, at: &Location, kind: ShadingInterpolation) -> RiResult {
+        self.line(at, format!("ShadingInterpolation {kind:?}"))
     }
     fn basis(&mut self, at: &Location, u: &BasisArg, us: i32, v: &BasisArg, vs: i32) -> RiResult {
         self.line(at, format!("Basis {} {us} {} {vs}", basis(u), basis(v)))

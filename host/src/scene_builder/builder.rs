@@ -12,7 +12,8 @@ use super::state::GraphicsState;
 use super::{Overrides, RenderJob};
 use crate::diag::{Diagnostic, Location, RiResult};
 use crate::rib::{
-    BasisArg, Decl, LightHandle, Orientation, ParamList, PatchType, RiTarget, SubdivArgs, Wrap,
+    BasisArg, Decl, LightHandle, Orientation, ParamList, PatchType, RiTarget, ShadingInterpolation,
+    SubdivArgs, Wrap,
 };
 use crate::shading::{ShaderEnv, Strict};
 use glam::DMat4;
@@ -273,6 +274,10 @@ impl RiTarget for SceneBuilder {
     }
     fn reverse_orientation(&mut self, _at: &Location) -> RiResult {
         self.state.reverse_orientation()
+    }
+    fn shading_interpolation(&mut self, _at: &Location, kind: ShadingInterpolation) -> RiResult {
+        self.state.shading_interpolation = kind;
+        Ok(())
     }
     fn basis(
         &mut self,

@@ -76,6 +76,7 @@ pub(super) fn attributes_key(a: &Attributes) -> Vec<u32> {
     }
     key.push(a.displacement_bound.to_bits());
     key.extend(a.object_to_camera.iter().flat_map(|c| bits(c)));
+    key.push(u32::from(a.constant_shading));
     key
 }
 
@@ -105,6 +106,10 @@ mod tests {
             },
             Attributes {
                 displacement: Some(0),
+                ..base.clone()
+            },
+            Attributes {
+                constant_shading: true,
                 ..base.clone()
             },
             Attributes {

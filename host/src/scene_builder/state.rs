@@ -1,11 +1,12 @@
 //! The graphics state (RISpec "attributes" plus the current transform)
 //! and the requests that set it: transforms, `Color`, `Opacity`,
-//! `ShadingRate`, `Sides`, `Orientation`, `Basis`, `Attribute`,
+//! `ShadingRate`, `ShadingInterpolation`, `Sides`, `Orientation`, `Basis`,
+//! `Attribute`,
 //! `GeometricApproximation`. (Shader attributes are the shaders' part's.)
 
 use crate::basis::{self, Matrix4};
 use crate::diag::{Diagnostic, Location, RiResult};
-use crate::rib::{BasisArg, Orientation, ParamList};
+use crate::rib::{BasisArg, Orientation, ParamList, ShadingInterpolation};
 use glam::{DMat4, DVec4};
 use reyes_pipeline::Surface;
 
@@ -26,6 +27,8 @@ pub(super) struct GraphicsState {
     pub vstep: u32,
     pub sides: i32,
     pub orientation: Orientation,
+    /// `ShadingInterpolation`; "smooth" until given, as Aqsis renders.
+    pub shading_interpolation: ShadingInterpolation,
     /// `GeometricApproximation` type → value (stored, not used yet).
     pub approximation: Vec<(String, f64)>,
     /// `Attribute` requests merged by name (stored, not used yet).
@@ -55,6 +58,7 @@ impl Default for GraphicsState {
             vstep: 3,
             sides: 2,
             orientation: Orientation::Outside,
+            shading_interpolation: ShadingInterpolation::Smooth,
             approximation: Vec::new(),
             user: Vec::new(),
             surface_shader: None,

@@ -198,7 +198,11 @@ pub fn scene_data_cached(
             surface,
             light_start: light_indices.len() as u32,
             light_count: a.lights.len() as u32,
-            pad: 0,
+            flags: if a.constant_shading {
+                MATERIAL_CONSTANT_SHADING
+            } else {
+                0
+            },
             surface_instance: instance("attributes", i, a.surface_shader)?,
             displacement_instance: instance("attributes", i, a.displacement)?,
             object_space: shading.object_spaces[i],

@@ -13,7 +13,7 @@ use super::output::Output;
 use super::shaders::{displacement_bound, Shaders};
 use super::state::GraphicsState;
 use crate::diag::{Diagnostic, Location, RiResult};
-use crate::rib::{Class, DeclSource, ParamList};
+use crate::rib::{Class, DeclSource, ParamList, ShadingInterpolation};
 use glam::DMat4;
 use reyes_pipeline::Attributes;
 
@@ -75,6 +75,7 @@ impl Primitive<'_> {
                 object_to_camera,
             ),
             object_to_camera: matrix_f32(object_to_camera),
+            constant_shading: state.shading_interpolation == ShadingInterpolation::Constant,
         };
         Ok(self.out.attributes_index(a))
     }
