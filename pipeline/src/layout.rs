@@ -298,6 +298,7 @@ mod tests {
                 surface,
                 light_start,
                 light_count,
+                flags,
                 surface_instance,
                 displacement_instance,
                 object_space,
