@@ -411,6 +411,30 @@ impl<'a, T: RiTarget + ?Sized> Parser<'a, '_, T> {
                 };
                 self.target.subdivision_mesh(&at, &args, &params)
             }
+            "Polygon" => {
+                let params = self.params()?;
+                self.target.polygon(&at, &params)
+            }
+            "GeneralPolygon" => {
+                let nvertices = self.int_array("an array of loop vertex counts (nvertices)")?;
+                let params = self.params()?;
+                self.target.general_polygon(&at, &nvertices, &params)
+            }
+            "PointsPolygons" => {
+                let nvertices = self.int_array("an array of polygon vertex counts (nvertices)")?;
+                let vertices = self.int_array("an array of vertex indices (vertices)")?;
+                let params = self.params()?;
+                self.target
+                    .points_polygons(&at, &nvertices, &vertices, &params)
+            }
+            "PointsGeneralPolygons" => {
+                let nloops = self.int_array("an array of loop counts (nloops)")?;
+                let nvertices = self.int_array("an array of loop vertex counts (nvertices)")?;
+                let vertices = self.int_array("an array of vertex indices (vertices)")?;
+                let params = self.params()?;
+                self.target
+                    .points_general_polygons(&at, &nloops, &nvertices, &vertices, &params)
+            }
             "ObjectBegin" => self.skip_object_definition(),
             "ObjectEnd" => Err(Diagnostic::error(
                 &at,

@@ -206,4 +206,33 @@ pub trait RiTarget {
         mesh: &SubdivArgs,
         params: &ParamList,
     ) -> RiResult;
+    /// `Polygon`: one convex polygon, as many vertices as `P` has points.
+    fn polygon(&mut self, at: &Location, params: &ParamList) -> RiResult;
+    /// `GeneralPolygon [nvertices]`: the first loop is the outline, the
+    /// others are holes.
+    fn general_polygon(
+        &mut self,
+        at: &Location,
+        nvertices: &ArrayArg<i32>,
+        params: &ParamList,
+    ) -> RiResult;
+    /// `PointsPolygons [nvertices] [vertices]`: convex polygons sharing
+    /// vertices.
+    fn points_polygons(
+        &mut self,
+        at: &Location,
+        nvertices: &ArrayArg<i32>,
+        vertices: &ArrayArg<i32>,
+        params: &ParamList,
+    ) -> RiResult;
+    /// `PointsGeneralPolygons [nloops] [nvertices] [vertices]`: general
+    /// polygons (outline and holes) sharing vertices.
+    fn points_general_polygons(
+        &mut self,
+        at: &Location,
+        nloops: &ArrayArg<i32>,
+        nvertices: &ArrayArg<i32>,
+        vertices: &ArrayArg<i32>,
+        params: &ParamList,
+    ) -> RiResult;
 }

@@ -3,7 +3,8 @@
 
 use super::params::{Decl, ParamList};
 use super::target::{
-    BasisArg, LightHandle, Orientation, PatchType, RiTarget, ShadingInterpolation, SubdivArgs, Wrap,
+    ArrayArg, BasisArg, LightHandle, Orientation, PatchType, RiTarget, ShadingInterpolation,
+    SubdivArgs, Wrap,
 };
 use crate::diag::{Diagnostic, Location, RiResult};
 use std::fmt::Write;
@@ -230,12 +231,6 @@ impl RiTarget for Trace {
         )
     }
     fn subdivision_mesh(&mut self, at: &Location, m: &SubdivArgs, params: &ParamList) -> RiResult {
-        let ints = |v: &[i32]| {
-            v.iter()
-                .map(|x| x.to_string())
-                .collect::<Vec<_>>()
-                .join(" ")
-        };
         let strs = |v: &[String]| {
             v.iter()
                 .map(|x| format!("{x:?}"))
@@ -257,6 +252,51 @@ impl RiTarget for Trace {
         }
         self.with_params(at, head, params)
     }
+    fn polygon(&mut self, at: &Location, params: &ParamList) -> RiResult {
+        self.with_params(at, "Polygon".into(), params)
+    }
+    fn general_polygon(
+        &mut self,
+        at: &Location,
+        n: &ArrayArg<i32>,
+        params: &ParamList,
+    ) -> RiResult {
+        self.with_params(at, format!("GeneralPolygon [{}]", ints(&n.values)), params)
+    }
+    fn points_polygons(
+        &mut self,
+        at: &Location,
+        n: &ArrayArg<i32>,
+        v: &ArrayArg<i32>,
+        params: &ParamList,
+    ) -> RiResult {
+        let head = format!("PointsPolygons [{}] [{}]", ints(&n.values), ints(&v.values));
+        self.with_params(at, head, params)
+    }
+    fn points_general_polygons(
+        &mut self,
+        at: &Location,
+        loops: &ArrayArg<i32>,
+        n: &ArrayArg<i32>,
+        v: &ArrayArg<i32>,
+        params: &ParamList,
+    ) -> RiResult {
+        let head = format!(
+            "PointsGeneralPolygons [{}] [{}] [{}]",
+            ints(&loops.values),
+            ints(&n.values),
+            ints(&v.values)
+        );
+        self.with_params(at, head, params)
+    }
+}
+
+/// Integers separated by spaces.
+fn ints(v: &[i32]) -> String {
+    v.iter()
+        .map(|x| x.to_string())
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 /// The trace of `src`, ending with the rendered error if parsing failed.

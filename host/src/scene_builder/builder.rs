@@ -12,8 +12,8 @@ use super::state::GraphicsState;
 use super::{Overrides, RenderJob};
 use crate::diag::{Diagnostic, Location, RiResult};
 use crate::rib::{
-    BasisArg, Decl, LightHandle, Orientation, ParamList, PatchType, RiTarget, ShadingInterpolation,
-    SubdivArgs, Wrap,
+    ArrayArg, BasisArg, Decl, LightHandle, Orientation, ParamList, PatchType, RiTarget,
+    ShadingInterpolation, SubdivArgs, Wrap,
 };
 use crate::shading::{ShaderEnv, Strict};
 use glam::DMat4;
@@ -355,5 +355,40 @@ impl RiTarget for SceneBuilder {
     ) -> RiResult {
         self.primitive(at)
             .map_or(Ok(()), |mut p| p.subdivision_mesh(mesh, params))
+    }
+    fn polygon(&mut self, at: &Location, params: &ParamList) -> RiResult {
+        self.primitive(at).map_or(Ok(()), |mut p| p.polygon(params))
+    }
+    fn general_polygon(
+        &mut self,
+        at: &Location,
+        nvertices: &ArrayArg<i32>,
+        params: &ParamList,
+    ) -> RiResult {
+        self.primitive(at)
+            .map_or(Ok(()), |mut p| p.general_polygon(nvertices, params))
+    }
+    fn points_polygons(
+        &mut self,
+        at: &Location,
+        nvertices: &ArrayArg<i32>,
+        vertices: &ArrayArg<i32>,
+        params: &ParamList,
+    ) -> RiResult {
+        self.primitive(at).map_or(Ok(()), |mut p| {
+            p.points_polygons(nvertices, vertices, params)
+        })
+    }
+    fn points_general_polygons(
+        &mut self,
+        at: &Location,
+        nloops: &ArrayArg<i32>,
+        nvertices: &ArrayArg<i32>,
+        vertices: &ArrayArg<i32>,
+        params: &ParamList,
+    ) -> RiResult {
+        self.primitive(at).map_or(Ok(()), |mut p| {
+            p.points_general_polygons(nloops, nvertices, vertices, params)
+        })
     }
 }

@@ -5,6 +5,7 @@
 //! primitive variables).
 
 mod patches;
+mod polygons;
 mod subdiv;
 
 use super::frame::Frame;

@@ -170,7 +170,7 @@ fn type_name(kind: PatchType) -> &'static str {
 
 /// Exact degree elevation of a bilinear patch (corners `c[v][u]`) to
 /// bicubic Bezier: the control points sit at thirds of the bilinear map.
-fn elevate<const N: usize>(c: [[[f64; N]; 2]; 2]) -> [[f64; N]; 16] {
+pub(super) fn elevate<const N: usize>(c: [[[f64; N]; 2]; 2]) -> [[f64; N]; 16] {
     let mut out = [[0.0; N]; 16];
     for j in 0..4 {
         for i in 0..4 {
@@ -529,7 +529,11 @@ fn sub_patch(
     }
 }
 
-fn to_camera(at: &Location, m: &DMat4, control: &[[f64; 3]; 16]) -> RiResult<[[f32; 3]; 16]> {
+pub(super) fn to_camera(
+    at: &Location,
+    m: &DMat4,
+    control: &[[f64; 3]; 16],
+) -> RiResult<[[f32; 3]; 16]> {
     let mut out = [[0.0f32; 3]; 16];
     for (o, p) in out.iter_mut().zip(control) {
         *o = m
