@@ -170,3 +170,19 @@ fn a_triangles_centre_carries_the_mean_of_its_corners() {
         }
     }
 }
+
+#[test]
+fn normals_reach_the_corners_by_the_inverse_transpose() {
+    // Scale x by 2: a normal (1, 0, 1) becomes (1/2, 0, 1) (inverse
+    // transpose), not (2, 0, 1).
+    let j = job("Scale 2 1 1\nPolygon \"P\" [0 0 0  3 0 0  0 3 0] \"N\" [1 0 1  1 0 1  1 0 1]");
+    for p in &j.scene.patches {
+        for n in p.n.expect("N reaches the patches") {
+            let (x, z) = (f64::from(n[0]), f64::from(n[2]));
+            assert!((x / z - 0.5).abs() < 1e-6, "{n:?}");
+        }
+    }
+    // without N: the geometric normal (no corner normals)
+    let j = job("Polygon \"P\" [0 0 0  3 0 0  0 3 0]");
+    assert!(j.scene.patches.iter().all(|p| p.n.is_none()));
+}

@@ -109,7 +109,9 @@ fn patch_color(cs: array<vec4<f32>, 4>, u: f32, v: f32) -> vec3<f32> {
 }
 
 struct Patch {
-    // 16 control points in camera space, u fastest; w unused
+    // 16 control points in camera space, u fastest; with PATCH_FLAG_NORMALS
+    // the w of cp[3k .. 3k + 2] is the shading normal at corner k (u0 v0,
+    // u1 v0, u0 v1, u1 v1), else w is unused
     cp: array<vec4<f32>, 16>,
     // the patch's (u0, u1, v0, v1) within its primitive
     uv: vec4<f32>,
@@ -130,8 +132,22 @@ struct Patch {
     rotation: u32,
     ring: u32,
     config: u32,
-    pad0: u32,
+    // PATCH_FLAG_* bits
+    flags: u32,
     pad1: u32,
+}
+
+// the patch has shading normals at its corners (see `cp`)
+const PATCH_FLAG_NORMALS: u32 = 1u;
+
+// The patch's shading normal at its own (u, v): its corner normals
+// interpolated bilinearly (PATCH_FLAG_NORMALS patches only).
+fn patch_normal(pi: u32, u: f32, v: f32) -> vec3<f32> {
+    var n: array<vec3<f32>, 4>;
+    for (var k = 0u; k < 4u; k++) {
+        n[k] = vec3<f32>(patches[pi].cp[3u * k].w, patches[pi].cp[3u * k + 1u].w, patches[pi].cp[3u * k + 2u].w);
+    }
+    return mix(mix(n[0], n[1], u), mix(n[2], n[3], u), v);
 }
 
 const PATCH_BEZIER: u32 = 0u;

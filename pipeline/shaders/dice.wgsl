@@ -60,7 +60,10 @@ fn dice_batch(lid: u32, q: u32, first: u32, count: u32) -> u32 {
     var u = 0.0;
     var v = 0.0;
     var sp: SurfacePoint;
-    var normal = vec3<f32>(0.0, 0.0, 1.0);
+    // the geometric normal (Ng) and the shading normal (N): the patch's
+    // own normals where it has them
+    var ng = vec3<f32>(0.0, 0.0, 1.0);
+    var normal = ng;
     if live {
         let fi = f32(i) / f32(nu - 1u);
         let fk = f32(k) / f32(nv - 1u);
@@ -71,10 +74,14 @@ fn dice_batch(lid: u32, q: u32, first: u32, count: u32) -> u32 {
             let t = evaluate_table(it.patch_index, nu, i, k);
             sp = t.sp;
             iterations += t.cost;
-            normal = cross(sp.dpdu, sp.dpdv);
+            ng = cross(sp.dpdu, sp.dpdv);
         } else {
             sp = evaluate_patch(it.patch_index, u, v);
-            normal = grid_normal(it.patch_index, u, v, sp);
+            ng = grid_normal(it.patch_index, u, v, sp);
+        }
+        normal = ng;
+        if (patches[it.patch_index].flags & PATCH_FLAG_NORMALS) != 0u {
+            normal = patch_normal(it.patch_index, u, v);
         }
     }
     let pi = it.patch_index;
@@ -85,7 +92,7 @@ fn dice_batch(lid: u32, q: u32, first: u32, count: u32) -> u32 {
     var builtin = true;
 #ifdef RSL
     // Every invocation takes part: shaders exchange grid neighbours.
-    let shaded = shade_grid_rsl(lid, live, rsl_context(lid, live, j * points, nu, nv, i, k, it, u, v, sp, normal), pi);
+    let shaded = shade_grid_rsl(lid, live, rsl_context(lid, live, j * points, nu, nv, i, k, it, u, v, sp, normal, ng), pi);
     iterations += shaded.iterations;
     if mat.surface_instance != INSTANCE_NONE || mat.displacement_instance != INSTANCE_NONE {
         position = shaded.P;

@@ -183,7 +183,7 @@ fn run_instances(lid: u32, ctx: ShadingContext, mine: u32) -> ShadingContext {
 }
 
 // The shading context of one grid point before any shader runs.
-fn rsl_context(lid: u32, live: bool, grid_base: u32, nu: u32, nv: u32, i: u32, k: u32, it: WorkItem, u: f32, v: f32, sp: SurfacePoint, normal: vec3<f32>) -> ShadingContext {
+fn rsl_context(lid: u32, live: bool, grid_base: u32, nu: u32, nv: u32, i: u32, k: u32, it: WorkItem, u: f32, v: f32, sp: SurfacePoint, normal: vec3<f32>, ng: vec3<f32>) -> ShadingContext {
     var c: ShadingContext;
     c.lane = lid;
     c.grid_base = grid_base;
@@ -205,7 +205,7 @@ fn rsl_context(lid: u32, live: bool, grid_base: u32, nu: u32, nv: u32, i: u32, k
     let span = vec2<f32>(pa.uv.y - pa.uv.x, pa.uv.w - pa.uv.z);
     c.P = sp.p;
     c.N = normal;
-    c.Ng = normal;
+    c.Ng = ng;
     if frame.perspective != 0u {
         c.I = sp.p;
     } else {

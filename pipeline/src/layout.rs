@@ -65,7 +65,9 @@ pub struct GpuPatch {
     pub rotation: u32,
     pub ring: u32,
     pub config: u32,
-    pub pad: [u32; 2],
+    /// `PATCH_FLAG_*` bits.
+    pub flags: u32,
+    pub pad: u32,
 }
 
 /// `Patch.kind` ids (common.wgsl's `PATCH_*`).
@@ -109,6 +111,10 @@ pub struct GpuShaderInstance {
     pub kind: u32,
     pub pad: [u32; 2],
 }
+
+/// `GpuPatch::flags`: the patch has shading normals at its corners, in
+/// the `w` of `cp[0..12]` (common.wgsl's `PATCH_FLAG_NORMALS`).
+pub const PATCH_FLAG_NORMALS: u32 = 1;
 
 /// `GpuMaterial::flags`: `ShadingInterpolation "constant"` (common.wgsl's
 /// `MATERIAL_CONSTANT_SHADING`).
@@ -278,7 +284,7 @@ mod tests {
             m,
             GpuPatch,
             "Patch",
-            [cp, uv, st, cs, attributes, kind, source, rotation, ring, config]
+            [cp, uv, st, cs, attributes, kind, source, rotation, ring, config, flags]
         );
         check!(
             m,

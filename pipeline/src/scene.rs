@@ -83,6 +83,11 @@ pub struct BezierPatch {
     /// Colour (Cs) at the same corners, from the primitive's varying `Cs`;
     /// `None`: the attributes' `Color`.
     pub cs: Option<[[f32; 3]; 4]>,
+    /// Shading normals (N) at the same corners, in camera space, from the
+    /// primitive's `N` (a polygon mesh's smooth normals); interpolated
+    /// over the patch, not necessarily of unit length. `None`: N is the
+    /// surface's geometric normal.
+    pub n: Option<[[f32; 3]; 4]>,
 }
 
 /// The built-in surface shaders (RSL shaders arrive with the shading issue;

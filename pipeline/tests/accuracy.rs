@@ -37,6 +37,7 @@ fn scene() -> Scene {
             uv: [0.0, 1.0, 0.0, 1.0],
             st: None,
             cs: None,
+            n: None,
         });
     }
     Scene {

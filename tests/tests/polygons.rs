@@ -128,3 +128,85 @@ fn polygons_cover_what_they_enclose() {
     );
     assert!(overlap >= 0.98, "IoU {overlap}");
 }
+
+/// The mean red of the pixels of a `W` x `H` image inside x0..x1, y0..y1
+/// (pixels).
+fn mean_red(image: &reyes_pipeline::Image, x: [u32; 2], y: [u32; 2]) -> f64 {
+    let mut sum = 0.0;
+    for py in y[0]..y[1] {
+        for px in x[0]..x[1] {
+            sum += f64::from(image.pixel(px, py)[0]);
+        }
+    }
+    sum / f64::from((x[1] - x[0]) * (y[1] - y[0]))
+}
+
+/// Polygon normals shade: a square facing the camera (wound so that its
+/// geometric normal faces it too, as the normals given), lit along the
+/// view direction by a distant light, with `matte` (Kd N.L). With `N` tilted by
+/// 60 degrees it must be half as bright as with the geometric normal;
+/// with vertex normals splayed left and right, brighter in the middle
+/// than at the edges, and symmetric.
+#[test]
+fn polygon_normals_shade_smoothly() {
+    let scene = |n: &str| {
+        let src = format!(
+            "Format 96 72 1\nPixelSamples 2 2\nProjection \"orthographic\"\nScreenWindow -2 2 -1.5 1.5\n\
+             Clipping 0.1 100\nWorldBegin\nLightSource \"distantlight\" 1 \"from\" [0 0 0] \"to\" [0 0 1]\n\
+             Surface \"matte\" \"Ka\" 0 \"Kd\" 1\n\
+             Polygon \"P\" [-1.5 -1 5  -1.5 1 5  1.5 1 5  1.5 -1 5] {n}\nWorldEnd\n"
+        );
+        build(
+            &[RibSource::new("normals.rib", &src)],
+            &BuildOptions::default(),
+        )
+        .map(|b| b.job.scene)
+        .unwrap_or_else(|e| panic!("{}", e.render(Some(&src))))
+    };
+    let (s, c) = (60f64.to_radians().sin(), 60f64.to_radians().cos());
+    let flat = scene("");
+    let tilted = scene(&format!(
+        "\"N\" [{s} 0 {} {s} 0 {} {s} 0 {} {s} 0 {}]",
+        -c, -c, -c, -c
+    ));
+    // vertices: left bottom, left top, right top, right bottom
+    let splayed = scene(&format!(
+        "\"N\" [{} 0 {} {} 0 {} {s} 0 {} {s} 0 {}]",
+        -s, -c, -s, -c, -c, -c
+    ));
+    for shading in [
+        reyes_pipeline::Shading::Builtin,
+        reyes_pipeline::Shading::Link,
+    ] {
+        let settings = RenderSettings {
+            shading,
+            ..Default::default()
+        };
+        let lit = |scene| render("polygon normals", scene, &settings).image;
+        let (a, b, d) = (lit(&flat), lit(&tilted), lit(&splayed));
+        // the square spans pixels 12..84 x 12..60
+        let inner = |img| mean_red(img, [20, 76], [20, 52]);
+        let ratio = inner(&b) / inner(&a);
+        println!(
+            "{shading:?}: flat {:.4}, tilted {:.4} (ratio {ratio:.4})",
+            inner(&a),
+            inner(&b)
+        );
+        assert!(inner(&a) > 0.5, "{shading:?}: the lit square is dark");
+        assert!((ratio - 0.5).abs() < 0.03, "{shading:?}: ratio {ratio}");
+        let (left, middle, right) = (
+            mean_red(&d, [14, 20], [20, 52]),
+            mean_red(&d, [45, 51], [20, 52]),
+            mean_red(&d, [76, 82], [20, 52]),
+        );
+        println!("{shading:?}: splayed {left:.4} {middle:.4} {right:.4}");
+        assert!(
+            middle > left + 0.1 && middle > right + 0.1,
+            "{shading:?}: {left} {middle} {right}"
+        );
+        assert!(
+            (left - right).abs() < 0.02,
+            "{shading:?}: {left} vs {right}"
+        );
+    }
+}

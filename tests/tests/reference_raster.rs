@@ -26,6 +26,7 @@ fn dragonhead(rib: &str) -> Scene {
             uv: [0.0, 1.0, 0.0, 1.0],
             st: None,
             cs: None,
+            n: None,
         });
     }
     Scene {

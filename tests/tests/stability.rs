@@ -71,6 +71,7 @@ fn patch(points: [[f32; 3]; 16]) -> BezierPatch {
         uv: [0.0, 1.0, 0.0, 1.0],
         st: None,
         cs: None,
+        n: None,
     }
 }
 

@@ -119,6 +119,14 @@ impl WorldScene {
                 .filter_map(|(inst, _)| *inst)
                 .collect();
             scene.shaders.move_camera(relative, &fixed);
+            // shading normals go by the inverse transpose
+            let normals = relative.inverse().transpose();
+            for n in scene.patches.iter_mut().filter_map(|p| p.n.as_mut()) {
+                for c in n.iter_mut() {
+                    let t = normals.transform_vector3(DVec3::from(c.map(f64::from)));
+                    *c = t.to_array().map(|x| x as f32);
+                }
+            }
             for a in &mut scene.attributes {
                 a.object_to_camera = reyes_pipeline::apply(relative, a.object_to_camera);
             }

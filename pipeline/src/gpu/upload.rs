@@ -106,6 +106,15 @@ pub fn scene_data_cached(
         }
         let cs =
             p.cs.unwrap_or([scene.attributes[p.attributes as usize].color; 4]);
+        if p.n.is_some_and(|n| !finite(n.as_flattened())) {
+            return bad(format!("patch {i} has a NaN or infinite normal"));
+        }
+        if let Some(n) = p.n {
+            // corner k's normal in the w of control points 3k .. 3k + 2
+            for (d, x) in cp.iter_mut().zip(n.as_flattened()) {
+                d[3] = *x;
+            }
+        }
         patches.push(GpuPatch {
             cp,
             uv: p.uv,
@@ -120,7 +129,8 @@ pub fn scene_data_cached(
             rotation: 0,
             ring: u32::MAX,
             config: u32::MAX,
-            pad: [0; 2],
+            flags: if p.n.is_some() { PATCH_FLAG_NORMALS } else { 0 },
+            pad: 0,
         });
     }
     for a in subdiv
@@ -454,6 +464,7 @@ mod tests {
                 uv: [0.0, 1.0, 0.0, 1.0],
                 st: None,
                 cs: None,
+                n: None,
             }],
             attributes: vec![Attributes::default()],
             ..Default::default()

@@ -285,6 +285,7 @@ impl Primitive<'_> {
                     uv: uv.map(|x| x as f32),
                     st: st.as_ref().map(|st| st.corners(&shape, pu, pv)),
                     cs: PrimColor::corners(&cs, pu, pv),
+                    n: None,
                 });
             }
         }

@@ -15,9 +15,9 @@
 //! Every point a quad is made of is an affine combination of the
 //! polygon's corners, and so is each corner's data (`Cs`, `st`): it varies
 //! linearly along every edge, and neighbouring quads and polygons agree on
-//! their shared edges. `N` is not supported yet (the normals are the
-//! geometric ones). Each quad's (u, v) runs 0 to 1; without `st` the
-//! shaders' `s`, `t` are those.
+//! their shared edges. So is `N`: a mesh's normals shade it smoothly
+//! (`N` of the shaders; `Ng` stays the geometric normal). Each quad's
+//! (u, v) runs 0 to 1; without `st` the shaders' `s`, `t` are those.
 
 use super::patches::{elevate, to_camera};
 use super::Primitive;
@@ -27,7 +27,7 @@ use glam::{DVec2, DVec3};
 use reyes_pipeline::BezierPatch;
 
 /// The primitive variables polygons understand; others warn once.
-const SUPPORTED: [&str; 6] = ["P", "Cs", "Os", "st", "s", "t"];
+const SUPPORTED: [&str; 7] = ["P", "N", "Cs", "Os", "st", "s", "t"];
 
 /// One corner of a polygon loop: its vertex (index into `P` and the
 /// vertex and varying variables) and its face-vertex (index into the
@@ -315,7 +315,10 @@ impl Primitive<'_> {
             );
         }
         let st = self.corner_st(params)?;
+        let normals = self.corner_normals(params)?;
         let m = self.object_to_camera("a polygon")?;
+        // normals go by the inverse transpose
+        let normal_matrix = m.inverse().transpose();
         let (color, opacity) = (self.state.color, self.state.opacity);
         let uniform = |c: &Option<PerCorner>| c.as_ref().is_some_and(|c| c.class == Class::Uniform);
         let mut shared = None;
@@ -377,12 +380,22 @@ impl Primitive<'_> {
                         [channel(s) as f32, channel(t) as f32]
                     })
                 });
+                let n_corners = normals.as_ref().map(|c| {
+                    order.map(|mix| {
+                        let n = DVec3::from(std::array::from_fn(|k| c.mix(fi, &corners, mix, k)));
+                        normal_matrix
+                            .transform_vector3(n)
+                            .to_array()
+                            .map(|x| x as f32)
+                    })
+                });
                 self.out.scene.patches.push(BezierPatch {
                     points: cp,
                     attributes,
                     uv: [0.0, 1.0, 0.0, 1.0],
                     st: st_corners,
                     cs: cs_corners,
+                    n: n_corners,
                 });
             }
         }
@@ -414,6 +427,29 @@ impl Primitive<'_> {
             None => Err(err(
                 &p.loc,
                 format!("{name:?} must be a color, not `{}`", p.decl),
+            )),
+        }
+    }
+
+    /// `N` per corner, if given (a normal of any class).
+    fn corner_normals<'p>(&self, params: &'p ParamList) -> RiResult<Option<PerCorner<'p>>> {
+        let Some(p) = params.get("N").filter(|p| p.source != DeclSource::Inferred) else {
+            return Ok(None);
+        };
+        match p
+            .floats()
+            .filter(|_| p.decl.ty == Type::Normal && p.decl.array == 1)
+        {
+            Some(values) if values.iter().all(|x| x.is_finite()) => Ok(Some(PerCorner {
+                values,
+                width: 3,
+                class: p.decl.class,
+                param: p,
+            })),
+            Some(_) => Err(err(&p.loc, "\"N\" has a value that is not finite")),
+            None => Err(err(
+                &p.loc,
+                format!("\"N\" must be a normal, not `{}`", p.decl),
             )),
         }
     }

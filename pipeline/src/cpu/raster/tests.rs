@@ -27,6 +27,7 @@ fn patch(x: [f32; 2], y: [f32; 2], z: impl Fn(usize, usize) -> f32) -> BezierPat
         uv: [0.0, 1.0, 0.0, 1.0],
         st: None,
         cs: None,
+        n: None,
     }
 }
 
