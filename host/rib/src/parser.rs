@@ -8,8 +8,8 @@
 use super::lexer::{Lexer, Token, TokenKind};
 use super::params::{self, Class, DeclSource, Declarations, Param, ParamList, Type, Values};
 use super::target::{
-    ArrayArg, BasisArg, LightHandle, Orientation, PatchType, RiTarget, ShadingInterpolation,
-    SubdivArgs, Wrap,
+    ArrayArg, BasisArg, LightHandle, NuDirection, Orientation, PatchType, RiTarget,
+    ShadingInterpolation, SubdivArgs, Wrap,
 };
 use crate::basis;
 use crate::diag::{Diagnostic, Location, RiResult};
@@ -411,6 +411,12 @@ impl<'a, T: RiTarget + ?Sized> Parser<'a, '_, T> {
                 };
                 self.target.subdivision_mesh(&at, &args, &params)
             }
+            "NuPatch" => {
+                let u = self.nu_direction('u')?;
+                let v = self.nu_direction('v')?;
+                let params = self.params()?;
+                self.target.nu_patch(&at, &u, &v, &params)
+            }
             "Polygon" => {
                 let params = self.params()?;
                 self.target.polygon(&at, &params)
@@ -581,6 +587,28 @@ impl<'a, T: RiTarget + ?Sized> Parser<'a, '_, T> {
 
     /// Numbers; `inf` and `infinity` (any case, optionally signed `+`) are
     /// infinity here, as RenderMan writes infinitely sharp creases.
+    /// `n order [knots] min max` of one `NuPatch` direction.
+    fn nu_direction(&mut self, d: char) -> RiResult<NuDirection> {
+        let n_at = self.peek_loc()?;
+        let n = self.int(&format!("a {d} control point count (n{d})"))?;
+        let order_at = self.peek_loc()?;
+        let order = self.int(&format!("a {d} order ({d}order)"))?;
+        let knots = self.float_array(&format!("an array of {d} knots ({d}knot)"))?;
+        let range_at = self.peek_loc()?;
+        let min = self.number(&format!("the lowest {d} drawn ({d}min)"))?;
+        let max = self.number(&format!("the highest {d} drawn ({d}max)"))?;
+        Ok(NuDirection {
+            n,
+            n_at,
+            order,
+            order_at,
+            knots,
+            min,
+            max,
+            range_at,
+        })
+    }
+
     fn float_array(&mut self, what: &str) -> RiResult<ArrayArg<f64>> {
         self.typed_array(what, |kind, loc| match kind {
             TokenKind::Number { value, .. } => Ok(Ok(value)),

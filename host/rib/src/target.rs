@@ -94,6 +94,22 @@ pub struct SubdivArgs {
     pub stringargs: Option<ArrayArg<String>>,
 }
 
+/// One parametric direction of a `NuPatch`: `n order [knots] min max`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NuDirection {
+    /// Control points in this direction.
+    pub n: i32,
+    pub n_at: Location,
+    pub order: i32,
+    pub order_at: Location,
+    /// `n + order` non-decreasing values.
+    pub knots: ArrayArg<f64>,
+    /// The parameter range drawn.
+    pub min: f64,
+    pub max: f64,
+    pub range_at: Location,
+}
+
 /// Receives the requests of a RIB stream in order. An `Err` stops parsing.
 /// The target is also the warning sink, so that the parser's warnings and
 /// its own come out in source order.
@@ -204,6 +220,14 @@ pub trait RiTarget {
         &mut self,
         at: &Location,
         mesh: &SubdivArgs,
+        params: &ParamList,
+    ) -> RiResult;
+    /// `NuPatch nu uorder [uknot] umin umax nv vorder [vknot] vmin vmax`.
+    fn nu_patch(
+        &mut self,
+        at: &Location,
+        u: &NuDirection,
+        v: &NuDirection,
         params: &ParamList,
     ) -> RiResult;
     /// `Polygon`: one convex polygon, as many vertices as `P` has points.

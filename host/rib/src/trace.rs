@@ -3,8 +3,8 @@
 
 use super::params::{Decl, ParamList};
 use super::target::{
-    ArrayArg, BasisArg, LightHandle, Orientation, PatchType, RiTarget, ShadingInterpolation,
-    SubdivArgs, Wrap,
+    ArrayArg, BasisArg, LightHandle, NuDirection, Orientation, PatchType, RiTarget,
+    ShadingInterpolation, SubdivArgs, Wrap,
 };
 use crate::diag::{Diagnostic, Location, RiResult};
 use std::fmt::Write;
@@ -251,6 +251,25 @@ impl RiTarget for Trace {
             head.push_str(&format!(" [{}]", strs(&s.values)));
         }
         self.with_params(at, head, params)
+    }
+    fn nu_patch(
+        &mut self,
+        at: &Location,
+        u: &NuDirection,
+        v: &NuDirection,
+        params: &ParamList,
+    ) -> RiResult {
+        let d = |x: &NuDirection| {
+            format!(
+                "{} {} [{}] {} {}",
+                x.n,
+                x.order,
+                nums(&x.knots.values),
+                x.min,
+                x.max
+            )
+        };
+        self.with_params(at, format!("NuPatch {} {}", d(u), d(v)), params)
     }
     fn polygon(&mut self, at: &Location, params: &ParamList) -> RiResult {
         self.with_params(at, "Polygon".into(), params)

@@ -12,8 +12,8 @@ use super::state::GraphicsState;
 use super::{Overrides, RenderJob};
 use crate::diag::{Diagnostic, Location, RiResult};
 use crate::rib::{
-    ArrayArg, BasisArg, Decl, LightHandle, Orientation, ParamList, PatchType, RiTarget,
-    ShadingInterpolation, SubdivArgs, Wrap,
+    ArrayArg, BasisArg, Decl, LightHandle, NuDirection, Orientation, ParamList, PatchType,
+    RiTarget, ShadingInterpolation, SubdivArgs, Wrap,
 };
 use crate::shading::{ShaderEnv, Strict};
 use glam::DMat4;
@@ -355,6 +355,16 @@ impl RiTarget for SceneBuilder {
     ) -> RiResult {
         self.primitive(at)
             .map_or(Ok(()), |mut p| p.subdivision_mesh(mesh, params))
+    }
+    fn nu_patch(
+        &mut self,
+        at: &Location,
+        u: &NuDirection,
+        v: &NuDirection,
+        params: &ParamList,
+    ) -> RiResult {
+        self.primitive(at)
+            .map_or(Ok(()), |mut p| p.nu_patch(u, v, params))
     }
     fn polygon(&mut self, at: &Location, params: &ParamList) -> RiResult {
         self.primitive(at).map_or(Ok(()), |mut p| p.polygon(params))

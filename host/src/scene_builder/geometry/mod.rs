@@ -4,6 +4,7 @@
 //! attribute entries and their default surface, the checks shared by all
 //! primitive variables).
 
+mod nupatch;
 mod patches;
 mod polygons;
 mod subdiv;

@@ -1,0 +1,410 @@
+//! `NuPatch`: a non-uniform B-spline surface becomes one bicubic Bezier
+//! patch per knot span (in both directions) inside umin..umax, vmin..vmax,
+//! exactly: each span's Bezier control points are blossoms of the spline
+//! (de Boor's algorithm with a parameter per level), and orders 2 and 3
+//! are degree-elevated to 4, which is exact too.
+//!
+//! Patches run over their spans' knot values (u, v as the RISpec gives
+//! them to shaders). Not yet: rational surfaces (`Pw` with a weight other
+//! than 1: the GPU patches are polynomial), orders above 4, `TrimCurve`;
+//! the first two skip the surface with a warning.
+
+use super::patches::to_camera;
+use super::Primitive;
+use crate::diag::{Diagnostic, RiResult};
+use crate::rib::{Class, DeclSource, NuDirection, ParamList, Type};
+use reyes_pipeline::BezierPatch;
+
+const WHAT: &str = "`NuPatch`";
+
+/// The variables a NuPatch understands; others are warned about once.
+const SUPPORTED: [&str; 7] = ["P", "Pw", "Cs", "Os", "st", "s", "t"];
+
+/// One direction, checked.
+struct Direction {
+    n: usize,
+    /// Degree (order - 1).
+    degree: usize,
+    knots: Vec<f64>,
+    min: f64,
+    max: f64,
+}
+
+impl Direction {
+    fn check(d: &NuDirection, name: char) -> RiResult<Option<Direction>> {
+        if d.n < 2 {
+            return Err(Diagnostic::error(
+                &d.n_at,
+                format!("{WHAT}: n{name} must be at least 2, got {}", d.n),
+            ));
+        }
+        if d.order < 2 || d.order > d.n {
+            return Err(Diagnostic::error(
+                &d.order_at,
+                format!(
+                    "{WHAT}: {name}order must be 2 to n{name} ({}), got {}",
+                    d.n, d.order
+                ),
+            ));
+        }
+        let (n, order) = (d.n as usize, d.order as usize);
+        let knots = &d.knots.values;
+        if knots.len() != n + order {
+            return Err(Diagnostic::error(
+                &d.knots.at,
+                format!(
+                    "{WHAT} needs n{name} + {name}order = {} {name} knots, got {}",
+                    n + order,
+                    knots.len()
+                ),
+            ));
+        }
+        for i in 1..knots.len() {
+            if knots[i] < knots[i - 1] || !knots[i].is_finite() {
+                return Err(Diagnostic::error(
+                    d.knots.item_at(i),
+                    format!(
+                        "{WHAT}: the {name} knots must not decrease ({} after {})",
+                        knots[i],
+                        knots[i - 1]
+                    ),
+                ));
+            }
+        }
+        let (lo, hi) = (knots[order - 1], knots[n]);
+        let (min, max) = (d.min.max(lo), d.max.min(hi));
+        if min >= max {
+            return Err(Diagnostic::error(
+                &d.range_at,
+                format!(
+                    "{WHAT}: {name}min .. {name}max ({} .. {}) leaves nothing of the surface's {lo} .. {hi}",
+                    d.min, d.max
+                ),
+            ));
+        }
+        if order > 4 {
+            return Ok(None);
+        }
+        Ok(Some(Direction {
+            n,
+            degree: order - 1,
+            knots: knots.clone(),
+            min,
+            max,
+        }))
+    }
+
+    /// The spans drawn: (segment index, a, b) with the span's knot interval
+    /// clipped to min .. max.
+    fn spans(&self) -> Vec<(usize, f64, f64)> {
+        (self.degree..self.n)
+            .filter_map(|m| {
+                let (a, b) = (self.knots[m].max(self.min), self.knots[m + 1].min(self.max));
+                (a < b).then_some((m - self.degree, a, b))
+            })
+            .collect()
+    }
+
+    /// The blossom of the spline with control points `points` (this
+    /// direction's) in span `m` at `ts` (one per degree).
+    fn blossom(&self, points: &[[f64; 3]], m: usize, ts: &[f64]) -> [f64; 3] {
+        let p = self.degree;
+        let mut d: Vec<[f64; 3]> = points[m - p..=m].to_vec();
+        for (r, &t) in ts.iter().enumerate() {
+            let r = r + 1;
+            for j in (r..=p).rev() {
+                let i = m - p + j;
+                let (u0, u1) = (self.knots[i], self.knots[i + p + 1 - r]);
+                let a = if u1 > u0 { (t - u0) / (u1 - u0) } else { 0.0 };
+                let (prev, cur) = (d[j - 1], d[j]);
+                d[j] = std::array::from_fn(|c| (1.0 - a) * prev[c] + a * cur[c]);
+            }
+        }
+        d[p]
+    }
+
+    /// The cubic Bezier control points of span `m` over a .. b.
+    fn bezier(&self, points: &[[f64; 3]], m: usize, a: f64, b: f64) -> [[f64; 3]; 4] {
+        let p = self.degree;
+        let mut b_pts: Vec<[f64; 3]> = (0..=p)
+            .map(|j| {
+                let ts: Vec<f64> = (0..p).map(|k| if k < p - j { a } else { b }).collect();
+                self.blossom(points, m, &ts)
+            })
+            .collect();
+        // degree elevation to 3: exact
+        while b_pts.len() < 4 {
+            let q = b_pts.len(); // degree + 1 before
+            let mut e = Vec::with_capacity(q + 1);
+            e.push(b_pts[0]);
+            for i in 1..q {
+                let w = i as f64 / q as f64;
+                e.push(std::array::from_fn(|c| {
+                    w * b_pts[i - 1][c] + (1.0 - w) * b_pts[i][c]
+                }));
+            }
+            e.push(b_pts[q - 1]);
+            b_pts = e;
+        }
+        [b_pts[0], b_pts[1], b_pts[2], b_pts[3]]
+    }
+}
+
+impl Primitive<'_> {
+    /// `NuPatch nu uorder uknot umin umax nv vorder vknot vmin vmax`.
+    pub fn nu_patch(&mut self, u: &NuDirection, v: &NuDirection, params: &ParamList) -> RiResult {
+        let at = self.at;
+        self.require_world(WHAT)?;
+        let (du, dv) = (Direction::check(u, 'u')?, Direction::check(v, 'v')?);
+        let (nu, nv) = (u.n as usize, v.n as usize);
+        let (su, sv) = (nu - u.order as usize + 1, nv - v.order as usize + 1);
+        let expected = |class: Class| match class {
+            Class::Constant => (1, "one for the surface"),
+            Class::Uniform => (su * sv, "one per segment"),
+            Class::Varying => ((su + 1) * (sv + 1), "one per segment corner"),
+            Class::Vertex | Class::FaceVarying | Class::FaceVertex => {
+                (nu * nv, "one per control point")
+            }
+        };
+        self.check_primvar_counts(WHAT, params, expected, |n| SUPPORTED.contains(&n))?;
+        let (Some(du), Some(dv)) = (du, dv) else {
+            self.out.warn_once(
+                "NuPatch order".into(),
+                at,
+                format!("{WHAT} of order above 4 is not supported yet; skipped (reported once)"),
+            );
+            return Ok(());
+        };
+        let Some(points) = self.nu_points(params, nu * nv)? else {
+            return Ok(());
+        };
+        let colour = |name: &str| -> RiResult<Option<(Class, Vec<[f64; 3]>)>> {
+            let Some(p) = params
+                .get(name)
+                .filter(|p| p.source != DeclSource::Inferred)
+            else {
+                return Ok(None);
+            };
+            match p
+                .floats()
+                .filter(|_| p.decl.ty == Type::Color && p.decl.array == 1)
+            {
+                Some(v) => Ok(Some((
+                    p.decl.class,
+                    v.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect(),
+                ))),
+                None => Err(Diagnostic::error(
+                    &p.loc,
+                    format!("{name:?} must be a color, not `{}`", p.decl),
+                )),
+            }
+        };
+        let (cs, os) = (colour("Cs")?, colour("Os")?);
+        for (name, c) in [("Cs", &cs), ("Os", &os)] {
+            let ok = match c {
+                None | Some((Class::Constant | Class::Uniform, _)) => true,
+                Some((Class::Varying, _)) => name == "Cs",
+                Some(_) => false,
+            };
+            if !ok {
+                let p = params.get(name).expect("given");
+                self.out.warn_once(
+                    format!("nupatch {name}"),
+                    &p.loc,
+                    format!(
+                        "`{}` {name:?} is not supported on a NuPatch yet: using the attribute {} (reported once)",
+                        p.decl,
+                        if name == "Cs" { "Color" } else { "Opacity" }
+                    ),
+                );
+            }
+        }
+        let st = self.nu_st(params)?;
+        let m = self.object_to_camera("a NuPatch")?;
+        let (color, opacity) = (self.state.color, self.state.opacity);
+        let per_patch = |c: &Option<(Class, Vec<[f64; 3]>)>, seg: usize, default: [f64; 3]| match c
+        {
+            Some((Class::Constant, v)) => v[0],
+            Some((Class::Uniform, v)) => v[seg],
+            _ => default,
+        };
+        let uniform = |c: &Option<(Class, Vec<[f64; 3]>)>| matches!(c, Some((Class::Uniform, _)));
+        let shared = !uniform(&cs) && !uniform(&os);
+        let mut shared_index = None;
+        let (uspans, vspans) = (du.spans(), dv.spans());
+        // the u Bezier points of every row, per u span
+        let rows: Vec<Vec<[[f64; 3]; 4]>> = uspans
+            .iter()
+            .map(|&(seg, a, b)| {
+                (0..nv)
+                    .map(|r| du.bezier(&points[r * nu..(r + 1) * nu], seg + du.degree, a, b))
+                    .collect()
+            })
+            .collect();
+        for &(vseg, c, d) in &vspans {
+            for (k, &(useg, a, b)) in uspans.iter().enumerate() {
+                let mut control = [[0.0; 3]; 16];
+                for i in 0..4 {
+                    let column: Vec<[f64; 3]> = rows[k].iter().map(|row| row[i]).collect();
+                    let col = dv.bezier(&column, vseg + dv.degree, c, d);
+                    for (j, p) in col.iter().enumerate() {
+                        control[j * 4 + i] = *p;
+                    }
+                }
+                let cp = to_camera(at, &m, &control)?;
+                if let Some(world) = &mut self.out.world {
+                    world.push_patch(&self.state.ctm, &control);
+                }
+                let seg = vseg * su + useg;
+                let attributes = match shared_index {
+                    Some(i) => i,
+                    None => {
+                        let i = self.attributes(
+                            per_patch(&cs, seg, color),
+                            per_patch(&os, seg, opacity),
+                            &m,
+                        )?;
+                        if shared {
+                            shared_index = Some(i);
+                        }
+                        i
+                    }
+                };
+                // varying data at the segment corners, linear across a
+                // clipped segment
+                let corner = |values: &[f64], width: usize, comp: usize, uu: f64, vv: f64| {
+                    let fu = (uu - du.knots[useg + du.degree])
+                        / (du.knots[useg + du.degree + 1] - du.knots[useg + du.degree]);
+                    let fv = (vv - dv.knots[vseg + dv.degree])
+                        / (dv.knots[vseg + dv.degree + 1] - dv.knots[vseg + dv.degree]);
+                    let at = |i: usize, j: usize| {
+                        values[((vseg + j) * (su + 1) + useg + i) * width + comp]
+                    };
+                    (1.0 - fv) * ((1.0 - fu) * at(0, 0) + fu * at(1, 0))
+                        + fv * ((1.0 - fu) * at(0, 1) + fu * at(1, 1))
+                };
+                let corners = [(a, c), (b, c), (a, d), (b, d)];
+                let cs_corners = match &cs {
+                    Some((Class::Varying, v)) => {
+                        let flat: Vec<f64> = v.iter().flatten().copied().collect();
+                        Some(corners.map(|(uu, vv)| {
+                            std::array::from_fn(|k| corner(&flat, 3, k, uu, vv) as f32)
+                        }))
+                    }
+                    _ => None,
+                };
+                let st_corners = st.as_ref().map(|(class, values, width, comps)| {
+                    corners.map(|(uu, vv)| {
+                        comps.map(|k| match (class, k) {
+                            (_, None) => 0.0,
+                            (Class::Constant, Some(k)) => values[k] as f32,
+                            (_, Some(k)) => corner(values, *width, k, uu, vv) as f32,
+                        })
+                    })
+                });
+                self.out.scene.patches.push(BezierPatch {
+                    points: cp,
+                    attributes,
+                    uv: [a as f32, b as f32, c as f32, d as f32],
+                    st: st_corners,
+                    cs: cs_corners,
+                    n: None,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// The control points from `P` or `Pw` (`None`, warned: a rational
+    /// surface, not supported yet).
+    fn nu_points(&mut self, params: &ParamList, count: usize) -> RiResult<Option<Vec<[f64; 3]>>> {
+        let get = |name: &str| {
+            params
+                .get(name)
+                .filter(|p| p.source != DeclSource::Inferred)
+        };
+        if let Some(p) = get("Pw") {
+            let values = p
+                .floats()
+                .filter(|_| p.decl.ty == Type::HPoint && p.decl.array == 1)
+                .ok_or_else(|| {
+                    Diagnostic::error(
+                        &p.loc,
+                        format!("\"Pw\" must be an hpoint, not `{}`", p.decl),
+                    )
+                })?;
+            if values.chunks_exact(4).any(|c| (c[3] - 1.0).abs() > 1e-9) {
+                self.out.warn_once(
+                    "rational NuPatch".into(),
+                    &p.loc,
+                    format!("a rational {WHAT} (\"Pw\" weights other than 1) is not supported yet; skipped (reported once)"),
+                );
+                return Ok(None);
+            }
+            return Ok(Some(
+                values.chunks_exact(4).map(|c| [c[0], c[1], c[2]]).collect(),
+            ));
+        }
+        let p = get("P")
+            .ok_or_else(|| Diagnostic::error(self.at, format!("{WHAT} needs \"P\" or \"Pw\"")))?;
+        let values = p
+            .floats()
+            .filter(|_| p.decl.ty == Type::Point && p.decl.array == 1)
+            .ok_or_else(|| {
+                Diagnostic::error(&p.loc, format!("\"P\" must be a point, not `{}`", p.decl))
+            })?;
+        let points: Vec<[f64; 3]> = values.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
+        debug_assert_eq!(points.len(), count);
+        Ok(Some(points))
+    }
+
+    /// "st" (`float[2]`) or "s"/"t", constant or varying: (class, values,
+    /// floats per element, the component of s and of t).
+    #[allow(clippy::type_complexity)]
+    fn nu_st(
+        &self,
+        params: &ParamList,
+    ) -> RiResult<Option<(Class, Vec<f64>, usize, [Option<usize>; 2])>> {
+        let get = |name: &str| {
+            params
+                .get(name)
+                .filter(|p| p.source != DeclSource::Inferred)
+        };
+        let read = |name: &str, width: usize| -> RiResult<Option<(Class, Vec<f64>)>> {
+            let Some(p) = get(name) else { return Ok(None) };
+            let ok = p.decl.ty == Type::Float
+                && p.decl.array == width
+                && matches!(p.decl.class, Class::Constant | Class::Varying);
+            match p.floats().filter(|_| ok) {
+                Some(v) => Ok(Some((p.decl.class, v))),
+                None => Err(Diagnostic::error(
+                    &p.loc,
+                    format!(
+                        "{name:?} on a {WHAT} must be a constant or varying float{}, not `{}`",
+                        if width == 2 { "[2]" } else { "" },
+                        p.decl
+                    ),
+                )),
+            }
+        };
+        if let Some((class, v)) = read("st", 2)? {
+            return Ok(Some((class, v, 2, [Some(0), Some(1)])));
+        }
+        // s and t apart: interleave them (a missing one is 0)
+        let (s, t) = (read("s", 1)?, read("t", 1)?);
+        let class = match (&s, &t) {
+            (None, None) => return Ok(None),
+            (Some((a, _)), Some((b, _))) if a != b => {
+                return Err(Diagnostic::error(
+                    &get("t").expect("given").loc,
+                    "\"s\" and \"t\" on a NuPatch must have the same class",
+                ))
+            }
+            (Some((c, _)), _) | (_, Some((c, _))) => *c,
+        };
+        let n = s.as_ref().or(t.as_ref()).map_or(0, |(_, v)| v.len());
+        let value = |c: &Option<(Class, Vec<f64>)>, i: usize| c.as_ref().map_or(0.0, |(_, v)| v[i]);
+        let values = (0..n).flat_map(|i| [value(&s, i), value(&t, i)]).collect();
+        Ok(Some((class, values, 2, [Some(0), Some(1)])))
+    }
+}

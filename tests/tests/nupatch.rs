@@ -1,0 +1,128 @@
+//! NuPatch on the GPU. A one-span cubic NuPatch is the Bezier patch of its
+//! control points, so it must render exactly as `Patch "bicubic"` with the
+//! Bezier basis (same surface, same (u, v) = (s, t)). A flat NuPatch of
+//! several non-uniform spans in each direction (control points irregularly
+//! spaced in its plane) must cover its square outline exactly, with no
+//! crack along the span boundaries the converter cuts it at. Both
+//! executors agree. (The surface and its (u, v) against Cox-de Boor:
+//! `host/tests/nupatch.rs`.)
+
+use reyes::scene_builder::{build, BuildOptions, RibSource};
+use reyes_pipeline::cpu::metrics::alpha_mask;
+use reyes_pipeline::{Exec, Image, RenderSettings, Scene};
+use reyes_tests::render;
+
+const W: u32 = 64;
+const H: u32 = 64;
+
+fn scene(world: &str) -> Scene {
+    let src = format!(
+        "Format {W} {H} 1\nPixelSamples 2 2\nPixelFilter \"box\" 1 1\nProjection \"orthographic\"\n\
+         ScreenWindow -2 2 -2 2\nClipping 0.1 100\nWorldBegin\n{world}\nWorldEnd\n"
+    );
+    let built = build(
+        &[RibSource::new("nupatch.rib", &src)],
+        &BuildOptions::default(),
+    )
+    .unwrap_or_else(|e| panic!("{}", e.render(Some(&src))));
+    assert!(built.job.warnings.is_empty(), "{:?}", built.job.warnings);
+    built.job.scene
+}
+
+/// Renders with both executors, which must agree exactly.
+fn both(what: &str, scene: &Scene) -> Image {
+    let images: Vec<Image> = [Exec::Megakernel, Exec::Multipass]
+        .into_iter()
+        .map(|exec| {
+            let settings = RenderSettings {
+                exec,
+                ..Default::default()
+            };
+            render(what, scene, &settings).image
+        })
+        .collect();
+    assert_eq!(images[0], images[1], "{what}: the executors differ");
+    images.into_iter().next().unwrap()
+}
+
+/// 16 control points of a curved patch facing the camera at z around 5.
+fn bumpy_points() -> String {
+    let mut s = String::new();
+    for j in 0..4 {
+        for i in 0..4 {
+            let (x, y) = (-1.5 + i as f64, -1.5 + j as f64);
+            let z = 5.0
+                + if (1..3).contains(&i) && (1..3).contains(&j) {
+                    -1.0
+                } else {
+                    0.3 * x
+                };
+            s += &format!("{x} {y} {z}  ");
+        }
+    }
+    s
+}
+
+#[test]
+fn one_span_nupatch_is_its_bezier_patch() {
+    let p = bumpy_points();
+    let surface = "LightSource \"distantlight\" 1 \"from\" [0 0 0] \"to\" [0.3 -0.4 1]\n\
+                   Surface \"plastic\"\nColor [0.9 0.6 0.3]\n";
+    let nurbs = scene(&format!(
+        "{surface}NuPatch 4 4 [0 0 0 0 1 1 1 1] 0 1 4 4 [0 0 0 0 1 1 1 1] 0 1 \"P\" [{p}]"
+    ));
+    let bezier = scene(&format!(
+        "{surface}Basis \"bezier\" 3 \"bezier\" 3\nPatch \"bicubic\" \"P\" [{p}]"
+    ));
+    let (a, b) = (both("nupatch", &nurbs), both("bezier patch", &bezier));
+    let lit = (0..H)
+        .flat_map(|y| (0..W).map(move |x| (x, y)))
+        .filter(|&(x, y)| a.pixel(x, y)[0] > 0.05)
+        .count();
+    assert!(lit > (W * H / 3) as usize, "only {lit} pixels are lit");
+    assert_eq!(a, b, "the one-span NuPatch differs from its Bezier patch");
+}
+
+#[test]
+fn many_span_nupatch_covers_its_outline_without_cracks() {
+    // 6 x 5 control points; x and y irregular but increasing, so the flat
+    // surface spans exactly [-1.5, 1.5] x [-1.2, 1.2]
+    let xs = [-1.5, -1.1, -0.2, 0.1, 0.9, 1.5];
+    let ys = [-1.2, -0.3, 0.0, 0.8, 1.2];
+    let mut p = String::new();
+    for y in ys {
+        for x in xs {
+            p += &format!("{x} {y} 5  ");
+        }
+    }
+    // order 4 in u (3 spans, knots 0..3 uneven), order 3 in v (3 spans)
+    let world = format!(
+        "Surface \"constant\"\nNuPatch 6 4 [0 0 0 0 0.4 2 3 3 3 3] 0 3 5 3 [0 0 0 1 1.5 2 2 2] 0 2 \"P\" [{p}]"
+    );
+    let s = scene(&world);
+    assert_eq!(s.patches.len(), 9, "3 x 3 spans");
+    let image = both("nupatch spans", &s);
+    let covered = alpha_mask(&image, 0.5);
+    let mut wrong = Vec::new();
+    for py in 0..H {
+        for px in 0..W {
+            let x = -2.0 + (f64::from(px) + 0.5) * 4.0 / f64::from(W);
+            let y = 2.0 - (f64::from(py) + 0.5) * 4.0 / f64::from(H);
+            // pixels whose centre is clearly in or out (half a pixel away)
+            let margin = 2.0 / f64::from(W);
+            let inside = x.abs() < 1.5 - margin && y.abs() < 1.2 - margin;
+            let outside = x.abs() > 1.5 + margin || y.abs() > 1.2 + margin;
+            let c = covered[(py * W + px) as usize];
+            let alpha = image.pixel(px, py)[3];
+            if (inside && alpha < 0.999) || (outside && c) {
+                wrong.push((px, py, alpha));
+            }
+        }
+    }
+    assert!(
+        wrong.is_empty(),
+        "{} pixels wrong: {:?}",
+        wrong.len(),
+        &wrong[..wrong.len().min(10)]
+    );
+}
