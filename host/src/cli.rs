@@ -488,7 +488,10 @@ pub fn render(args: &RenderArgs) -> ExitCode {
         eprintln!("reyes: {e}");
         return ExitCode::from(1);
     }
-    if job.scene.patches.is_empty() && job.scene.subdivision_meshes.is_empty() {
+    if job.scene.patches.is_empty()
+        && job.scene.subdivision_meshes.is_empty()
+        && job.scene.quadrics.is_empty()
+    {
         eprintln!(
             "reyes: warning: the scene has no primitive this renderer draws; writing an empty image"
         );
@@ -529,8 +532,12 @@ pub fn check(args: &CheckArgs) -> ExitCode {
                 .iter()
                 .map(|p| p.display().to_string())
                 .collect();
+            let quadrics = match job.scene.quadrics.len() {
+                0 => String::new(),
+                n => format!(", {n} quadrics"),
+            };
             println!(
-                "{}: {} patches, {} lights, {} attribute sets, {}x{}, {:?}, {} warnings",
+                "{}: {} patches{quadrics}, {} lights, {} attribute sets, {}x{}, {:?}, {} warnings",
                 names.join(" "),
                 job.scene.patches.len(),
                 job.scene.lights.len(),

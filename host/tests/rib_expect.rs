@@ -132,8 +132,12 @@ fn warnings() {
     {
         Ok(job) => {
             let s = &job.scene;
+            let quadrics = match s.quadrics.len() {
+                0 => String::new(),
+                n => format!(", {n} quadrics"),
+            };
             format!(
-                "{}ok: {} patches, {} lights, {} attribute sets\n",
+                "{}ok: {} patches{quadrics}, {} lights, {} attribute sets\n",
                 render_all(&job.warnings, Some(src)),
                 s.patches.len(),
                 s.lights.len(),

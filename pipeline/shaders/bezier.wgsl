@@ -16,8 +16,16 @@ struct SurfacePoint {
     dpdv: vec3<f32>,
 }
 
-// Position and partial derivatives of patch `pi` at its own (u, v) in [0, 1].
+// Position and partial derivatives of patch `pi` (Bezier or quadric) at
+// its own (u, v) in [0, 1].
 fn evaluate_patch(pi: u32, u: f32, v: f32) -> SurfacePoint {
+    if patches[pi].kind == PATCH_QUADRIC {
+        return evaluate_quadric(pi, u, v);
+    }
+    return evaluate_bezier(pi, u, v);
+}
+
+fn evaluate_bezier(pi: u32, u: f32, v: f32) -> SurfacePoint {
     let bu = bernstein(u);
     let bv = bernstein(v);
     let du = bernstein_derivative(u);

@@ -121,13 +121,28 @@ fn bound_item(it: WorkItem) -> u32 {
     // Attribute "displacementbound": cull and clip against where displaced
     // points may be, not where the patch is.
     let db = materials[pa.attributes].displacement_bound;
+    // c contains the piece (control points or box corners), hull also
+    // where displacement may move it; grid is laid out as control points
+    // (u fastest) for lengths and depth ranges: the control points, or a
+    // quadric's surface points
+    let quadric = pa.kind == PATCH_QUADRIC;
     var c: array<vec3<f32>, 16>;
     var hull: array<vec3<f32>, 16>;
+    var grid: array<vec3<f32>, 16>;
     if table {
         c = table_hull(pa, 0.0);
         hull = table_hull(pa, db);
+    } else if quadric {
+        let qb = quadric_bound(it);
+        c = qb.hull;
+        grid = qb.grid;
+        hull = c;
+        if db > 0.0 {
+            hull = widened_box(c, db);
+        }
     } else {
         c = sub_patch(it);
+        grid = c;
         hull = c;
         if db > 0.0 {
             hull = widened_box(c, db);
@@ -168,7 +183,14 @@ fn bound_item(it: WorkItem) -> u32 {
         if table {
             return BOUND_SPLIT4 | BOUND_EYE_SPLIT;
         }
-        return split_direction(depth_ranges(c)) | BOUND_EYE_SPLIT;
+        // A quadric piece wrapping around the eye (a sphere around the
+        // camera) may change depth only along v: its sweep is split first,
+        // to eighths of a turn, which one side plane culls beside and
+        // behind the eye.
+        if quadric && abs(pa.cp[4].w * (it.u1 - it.u0)) > 0.7853982 {
+            return BOUND_SPLIT_U | BOUND_EYE_SPLIT;
+        }
+        return split_direction(depth_ranges(grid)) | BOUND_EYE_SPLIT;
     }
     var r: array<vec3<f32>, 16>;
     var lo = vec2<f32>(3.0e38);
@@ -192,6 +214,14 @@ fn bound_item(it: WorkItem) -> u32 {
     var l: vec2<f32>;
     if table {
         l = table_lengths(pa);
+    } else if quadric {
+        var rg: array<vec3<f32>, 16>;
+        for (var i = 0u; i < 16u; i++) {
+            rg[i] = project(grid[i]);
+        }
+        // chords of arcs: at most a third of a turn each, whose arc is
+        // up to 1.21 times longer (2 pi / 3 against sqrt 3)
+        l = polygon_lengths(rg, true) * 1.21;
     } else {
         l = polygon_lengths(r, true);
     }

@@ -157,10 +157,12 @@ const PATCH_SUBDIV_BEZIER: u32 = 1u;
 const PATCH_TABLE_REGULAR: u32 = 2u;
 const PATCH_TABLE_IRREGULAR: u32 = 3u;
 const PATCH_TABLE_BORDER: u32 = 4u;
+// a quadric evaluated exactly (quadric.wgsl)
+const PATCH_QUADRIC: u32 = 5u;
 const NO_SOURCE: u32 = 0xffffffffu;
 
 fn is_table(kind: u32) -> bool {
-    return kind >= PATCH_TABLE_REGULAR;
+    return kind >= PATCH_TABLE_REGULAR && kind <= PATCH_TABLE_BORDER;
 }
 
 // A surface's seed for stochastic choices: the same for every piece of one

@@ -78,6 +78,10 @@ pub const PATCH_SUBDIV_BEZIER: u32 = 1;
 pub const PATCH_TABLE_REGULAR: u32 = 2;
 pub const PATCH_TABLE_IRREGULAR: u32 = 3;
 pub const PATCH_TABLE_BORDER: u32 = 4;
+/// A quadric evaluated analytically (`quadric.wgsl`): `cp[0..3]` hold the
+/// rows of its object-to-camera matrix, `cp[3]` and `cp[4].xyz` its shape
+/// numbers, `cp[4].w` thetamax in radians, `config` its `QUADRIC_*` shape.
+pub const PATCH_QUADRIC: u32 = 5;
 /// `Patch.source` of a patch not made from a subdivision mesh.
 pub const NO_SOURCE: u32 = u32::MAX;
 
@@ -348,5 +352,44 @@ mod tests {
             "ShaderInstanceRecord",
             [code, params, space, categories, category_count, kind]
         );
+    }
+
+    /// The u32 value of WGSL constant `name`, if the module has it.
+    fn wgsl_u32(module: &naga::Module, name: &str) -> Option<u32> {
+        let (_, c) = module
+            .constants
+            .iter()
+            .find(|(_, c)| c.name.as_deref() == Some(name))?;
+        match module.global_expressions[c.init] {
+            naga::Expression::Literal(naga::Literal::U32(v)) => Some(v),
+            _ => None,
+        }
+    }
+
+    /// The ids and flag bits the WGSL and the Rust side must agree on.
+    #[test]
+    fn rust_constants_match_the_wgsl() {
+        use crate::quadric::*;
+        let module = validate(ModuleKind::Megakernel, Variant::default()).unwrap();
+        let pairs = [
+            ("PATCH_BEZIER", PATCH_BEZIER),
+            ("PATCH_SUBDIV_BEZIER", PATCH_SUBDIV_BEZIER),
+            ("PATCH_TABLE_REGULAR", PATCH_TABLE_REGULAR),
+            ("PATCH_TABLE_IRREGULAR", PATCH_TABLE_IRREGULAR),
+            ("PATCH_TABLE_BORDER", PATCH_TABLE_BORDER),
+            ("PATCH_QUADRIC", PATCH_QUADRIC),
+            ("PATCH_FLAG_NORMALS", PATCH_FLAG_NORMALS),
+            ("MATERIAL_CONSTANT_SHADING", MATERIAL_CONSTANT_SHADING),
+            ("QUADRIC_SPHERE", QUADRIC_SPHERE),
+            ("QUADRIC_CONE", QUADRIC_CONE),
+            ("QUADRIC_CYLINDER", QUADRIC_CYLINDER),
+            ("QUADRIC_HYPERBOLOID", QUADRIC_HYPERBOLOID),
+            ("QUADRIC_PARABOLOID", QUADRIC_PARABOLOID),
+            ("QUADRIC_DISK", QUADRIC_DISK),
+            ("QUADRIC_TORUS", QUADRIC_TORUS),
+        ];
+        for (name, rust) in pairs {
+            assert_eq!(wgsl_u32(&module, name), Some(rust), "{name}");
+        }
     }
 }

@@ -8,6 +8,7 @@ pub mod cpu;
 pub mod image;
 pub mod layout;
 pub mod progress;
+pub mod quadric;
 pub mod scene;
 pub mod settings;
 pub mod shading;
@@ -16,6 +17,7 @@ pub mod texture;
 
 pub use image::Image;
 pub use progress::{Progress, ProgressSink};
+pub use quadric::{Quadric, QuadricShape};
 pub use scene::*;
 pub use settings::*;
 pub use shading::*;

@@ -192,6 +192,9 @@ pub enum Light {
 pub struct Scene {
     pub camera: Camera,
     pub patches: Vec<BezierPatch>,
+    /// Spheres, cones, cylinders, hyperboloids, paraboloids, disks and
+    /// tori, evaluated exactly on the GPU (see [`crate::quadric`]).
+    pub quadrics: Vec<crate::Quadric>,
     pub attributes: Vec<Attributes>,
     pub lights: Vec<Light>,
     /// Catmull-Clark subdivision meshes (see [`crate::subdiv_mesh`]).

@@ -8,7 +8,7 @@
 use super::lexer::{Lexer, Token, TokenKind};
 use super::params::{self, Class, DeclSource, Declarations, Param, ParamList, Type, Values};
 use super::target::{
-    ArrayArg, BasisArg, LightHandle, NuDirection, Orientation, PatchType, RiTarget,
+    ArrayArg, BasisArg, LightHandle, NuDirection, Orientation, PatchType, Quadric, RiTarget,
     ShadingInterpolation, SubdivArgs, Wrap,
 };
 use crate::basis;
@@ -416,6 +416,74 @@ impl<'a, T: RiTarget + ?Sized> Parser<'a, '_, T> {
                 let v = self.nu_direction('v')?;
                 let params = self.params()?;
                 self.target.nu_patch(&at, &u, &v, &params)
+            }
+            "Sphere" | "Cylinder" | "Paraboloid" => {
+                let [r, zmin, zmax, thetamax] =
+                    self.fixed::<4>("radius, zmin, zmax and thetamax")?;
+                let q = match name {
+                    "Sphere" => Quadric::Sphere {
+                        radius: r,
+                        zmin,
+                        zmax,
+                        thetamax,
+                    },
+                    "Cylinder" => Quadric::Cylinder {
+                        radius: r,
+                        zmin,
+                        zmax,
+                        thetamax,
+                    },
+                    _ => Quadric::Paraboloid {
+                        rmax: r,
+                        zmin,
+                        zmax,
+                        thetamax,
+                    },
+                };
+                let params = self.params()?;
+                self.target.quadric(&at, &q, &params)
+            }
+            "Cone" | "Disk" => {
+                let [height, radius, thetamax] = self.fixed::<3>("height, radius and thetamax")?;
+                let q = if name == "Cone" {
+                    Quadric::Cone {
+                        height,
+                        radius,
+                        thetamax,
+                    }
+                } else {
+                    Quadric::Disk {
+                        height,
+                        radius,
+                        thetamax,
+                    }
+                };
+                let params = self.params()?;
+                self.target.quadric(&at, &q, &params)
+            }
+            "Hyperboloid" => {
+                let [x1, y1, z1, x2, y2, z2, thetamax] =
+                    self.fixed::<7>("point1, point2 and thetamax (7 numbers)")?;
+                let q = Quadric::Hyperboloid {
+                    point1: [x1, y1, z1],
+                    point2: [x2, y2, z2],
+                    thetamax,
+                };
+                let params = self.params()?;
+                self.target.quadric(&at, &q, &params)
+            }
+            "Torus" => {
+                let [major_radius, minor_radius, phimin, phimax, thetamax] =
+                    self.fixed::<5>("majorradius, minorradius, phimin, phimax and thetamax")?;
+                let q = Quadric::Torus {
+                    major_radius,
+                    minor_radius,
+                    phimin,
+                    phimax,
+                    thetamax,
+                };
+                let params = self.params()?;
+                self.target.quadric(&at, &q, &params)
             }
             "Polygon" => {
                 let params = self.params()?;

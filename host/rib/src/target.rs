@@ -52,6 +52,120 @@ pub enum ShadingInterpolation {
     Smooth,
 }
 
+/// The arguments of the seven quadric requests (RISpec 3.2 §5.3), angles
+/// in degrees as written.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Quadric {
+    /// `Sphere radius zmin zmax thetamax`
+    Sphere {
+        radius: f64,
+        zmin: f64,
+        zmax: f64,
+        thetamax: f64,
+    },
+    /// `Cone height radius thetamax`
+    Cone {
+        height: f64,
+        radius: f64,
+        thetamax: f64,
+    },
+    /// `Cylinder radius zmin zmax thetamax`
+    Cylinder {
+        radius: f64,
+        zmin: f64,
+        zmax: f64,
+        thetamax: f64,
+    },
+    /// `Hyperboloid x1 y1 z1 x2 y2 z2 thetamax`
+    Hyperboloid {
+        point1: [f64; 3],
+        point2: [f64; 3],
+        thetamax: f64,
+    },
+    /// `Paraboloid rmax zmin zmax thetamax`
+    Paraboloid {
+        rmax: f64,
+        zmin: f64,
+        zmax: f64,
+        thetamax: f64,
+    },
+    /// `Disk height radius thetamax`
+    Disk {
+        height: f64,
+        radius: f64,
+        thetamax: f64,
+    },
+    /// `Torus majorradius minorradius phimin phimax thetamax`
+    Torus {
+        major_radius: f64,
+        minor_radius: f64,
+        phimin: f64,
+        phimax: f64,
+        thetamax: f64,
+    },
+}
+
+impl Quadric {
+    /// The request's name.
+    pub fn request(&self) -> &'static str {
+        match self {
+            Quadric::Sphere { .. } => "Sphere",
+            Quadric::Cone { .. } => "Cone",
+            Quadric::Cylinder { .. } => "Cylinder",
+            Quadric::Hyperboloid { .. } => "Hyperboloid",
+            Quadric::Paraboloid { .. } => "Paraboloid",
+            Quadric::Disk { .. } => "Disk",
+            Quadric::Torus { .. } => "Torus",
+        }
+    }
+
+    /// The numbers as the request writes them.
+    pub fn numbers(&self) -> Vec<f64> {
+        match *self {
+            Quadric::Sphere {
+                radius,
+                zmin,
+                zmax,
+                thetamax,
+            } => vec![radius, zmin, zmax, thetamax],
+            Quadric::Cone {
+                height,
+                radius,
+                thetamax,
+            } => vec![height, radius, thetamax],
+            Quadric::Cylinder {
+                radius,
+                zmin,
+                zmax,
+                thetamax,
+            } => vec![radius, zmin, zmax, thetamax],
+            Quadric::Hyperboloid {
+                point1,
+                point2,
+                thetamax,
+            } => [&point1[..], &point2[..], &[thetamax]].concat(),
+            Quadric::Paraboloid {
+                rmax,
+                zmin,
+                zmax,
+                thetamax,
+            } => vec![rmax, zmin, zmax, thetamax],
+            Quadric::Disk {
+                height,
+                radius,
+                thetamax,
+            } => vec![height, radius, thetamax],
+            Quadric::Torus {
+                major_radius,
+                minor_radius,
+                phimin,
+                phimax,
+                thetamax,
+            } => vec![major_radius, minor_radius, phimin, phimax, thetamax],
+        }
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Orientation {
     Outside,
@@ -249,6 +363,10 @@ pub trait RiTarget {
         vertices: &ArrayArg<i32>,
         params: &ParamList,
     ) -> RiResult;
+    /// `Sphere`, `Cone`, `Cylinder`, `Hyperboloid`, `Paraboloid`, `Disk`,
+    /// `Torus`: the seven quadric requests, told apart by `quadric`'s
+    /// variant (their handling differs only by shape).
+    fn quadric(&mut self, at: &Location, quadric: &Quadric, params: &ParamList) -> RiResult;
     /// `PointsGeneralPolygons [nloops] [nvertices] [vertices]`: general
     /// polygons (outline and holes) sharing vertices.
     fn points_general_polygons(

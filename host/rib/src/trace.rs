@@ -3,7 +3,7 @@
 
 use super::params::{Decl, ParamList};
 use super::target::{
-    ArrayArg, BasisArg, LightHandle, NuDirection, Orientation, PatchType, RiTarget,
+    ArrayArg, BasisArg, LightHandle, NuDirection, Orientation, PatchType, Quadric, RiTarget,
     ShadingInterpolation, SubdivArgs, Wrap,
 };
 use crate::diag::{Diagnostic, Location, RiResult};
@@ -270,6 +270,13 @@ impl RiTarget for Trace {
             )
         };
         self.with_params(at, format!("NuPatch {} {}", d(u), d(v)), params)
+    }
+    fn quadric(&mut self, at: &Location, q: &Quadric, params: &ParamList) -> RiResult {
+        self.with_params(
+            at,
+            format!("{} {}", q.request(), nums(&q.numbers())),
+            params,
+        )
     }
     fn polygon(&mut self, at: &Location, params: &ParamList) -> RiResult {
         self.with_params(at, "Polygon".into(), params)

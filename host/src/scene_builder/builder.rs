@@ -12,7 +12,7 @@ use super::state::GraphicsState;
 use super::{Overrides, RenderJob};
 use crate::diag::{Diagnostic, Location, RiResult};
 use crate::rib::{
-    ArrayArg, BasisArg, Decl, LightHandle, NuDirection, Orientation, ParamList, PatchType,
+    ArrayArg, BasisArg, Decl, LightHandle, NuDirection, Orientation, ParamList, PatchType, Quadric,
     RiTarget, ShadingInterpolation, SubdivArgs, Wrap,
 };
 use crate::shading::{ShaderEnv, Strict};
@@ -365,6 +365,10 @@ impl RiTarget for SceneBuilder {
     ) -> RiResult {
         self.primitive(at)
             .map_or(Ok(()), |mut p| p.nu_patch(u, v, params))
+    }
+    fn quadric(&mut self, at: &Location, q: &Quadric, params: &ParamList) -> RiResult {
+        self.primitive(at)
+            .map_or(Ok(()), |mut p| p.quadric(q, params))
     }
     fn polygon(&mut self, at: &Location, params: &ParamList) -> RiResult {
         self.primitive(at).map_or(Ok(()), |mut p| p.polygon(params))

@@ -71,8 +71,8 @@ impl WorldScene {
     }
 
     /// Rewrites `scene`'s camera-space patches and lights (built together
-    /// with `self`) for the camera `world_to_camera`. Subdivision meshes,
-    /// which have no world-space copy here, are moved by
+    /// with `self`) for the camera `world_to_camera`. Subdivision meshes
+    /// and quadrics, which have no world-space copy here, are moved by
     /// `world_to_camera * self.world_to_camera⁻¹` from their camera-space
     /// points. Errors where a point leaves the f32 range.
     pub fn place(&self, world_to_camera: DMat4, scene: &mut Scene) -> Result<(), String> {
@@ -129,6 +129,9 @@ impl WorldScene {
             }
             for a in &mut scene.attributes {
                 a.object_to_camera = reyes_pipeline::apply(relative, a.object_to_camera);
+            }
+            for q in &mut scene.quadrics {
+                q.object_to_camera = reyes_pipeline::apply(relative, q.object_to_camera);
             }
             scene.spaces.world_to_camera =
                 reyes_pipeline::apply(relative, scene.spaces.world_to_camera);

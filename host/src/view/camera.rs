@@ -57,7 +57,7 @@ fn nearest_axis(v: DVec3) -> DVec3 {
     }
 }
 
-/// Bounds of the scene's camera-space control points: the distance from the
+/// Bounds of the scene's camera-space control points (and quadrics' boxes): the distance from the
 /// eye to the centre along +z (at least `fallback`'s tenth) and the size.
 pub fn scene_extent(scene: &Scene) -> (f64, f64) {
     let mut lo = DVec3::splat(f64::INFINITY);
@@ -69,8 +69,10 @@ pub fn scene_extent(scene: &Scene) -> (f64, f64) {
             .iter()
             .flat_map(|m| m.positions.iter()),
     );
+    let points = points.map(|p| p.map(f64::from));
+    let points = points.chain(scene.quadrics.iter().flat_map(|q| q.camera_corners()));
     for p in points {
-        let p = DVec3::from(p.map(f64::from));
+        let p = DVec3::from(p);
         lo = lo.min(p);
         hi = hi.max(p);
     }

@@ -36,8 +36,9 @@ pub struct Frame {
 /// A diced grid point, as the dice stage computed it (for accuracy tests).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GridPoint {
-    /// Index into `Scene::patches` (for subdivision surfaces, the patch
-    /// record on the GPU).
+    /// Index into `Scene::patches` (for subdivision surfaces and quadrics,
+    /// the patch record on the GPU: quadric `i` is record `i` after all
+    /// Bezier and subdivision records).
     pub patch: u32,
     /// Subdivision surfaces: (index into `Scene::subdivision_meshes`, face
     /// of the once-refined mesh), `u` and `v` on that face

@@ -9,6 +9,7 @@ const COMMON: &str = include_str!("../../shaders/common.wgsl");
 const COLOUR: &str = include_str!("../../shaders/colour.wgsl");
 const BEZIER: &str = include_str!("../../shaders/bezier.wgsl");
 const SUBDIV: &str = include_str!("../../shaders/subdiv.wgsl");
+const QUADRIC: &str = include_str!("../../shaders/quadric.wgsl");
 const BOUND: &str = include_str!("../../shaders/bound.wgsl");
 const SHADE: &str = include_str!("../../shaders/shade.wgsl");
 const SAMPLE: &str = include_str!("../../shaders/sample.wgsl");
@@ -42,11 +43,12 @@ impl ModuleKind {
     ];
 
     fn parts(self) -> &'static [(&'static str, &'static str)] {
-        const STAGES: [(&str, &str); 11] = [
+        const STAGES: [(&str, &str); 12] = [
             ("common.wgsl", COMMON),
             ("colour.wgsl", COLOUR),
             ("bezier.wgsl", BEZIER),
             ("subdiv.wgsl", SUBDIV),
+            ("quadric.wgsl", QUADRIC),
             ("bound.wgsl", BOUND),
             ("shade.wgsl", SHADE),
             ("sample.wgsl", SAMPLE),
@@ -55,8 +57,8 @@ impl ModuleKind {
             ("dice.wgsl", DICE),
             ("init.wgsl", INIT),
         ];
-        const MEGA: [(&str, &str); 12] = concat_parts(STAGES, ("megakernel.wgsl", MEGAKERNEL));
-        const MULTI: [(&str, &str); 12] = concat_parts(STAGES, ("multipass.wgsl", MULTIPASS));
+        const MEGA: [(&str, &str); 13] = concat_parts(STAGES, ("megakernel.wgsl", MEGAKERNEL));
+        const MULTI: [(&str, &str); 13] = concat_parts(STAGES, ("multipass.wgsl", MULTIPASS));
         match self {
             ModuleKind::Megakernel => &MEGA,
             ModuleKind::Multipass => &MULTI,
@@ -70,12 +72,12 @@ impl ModuleKind {
 }
 
 const fn concat_parts(
-    stages: [(&'static str, &'static str); 11],
+    stages: [(&'static str, &'static str); 12],
     last: (&'static str, &'static str),
-) -> [(&'static str, &'static str); 12] {
-    let mut out = [last; 12];
+) -> [(&'static str, &'static str); 13] {
+    let mut out = [last; 13];
     let mut i = 0;
-    while i < 11 {
+    while i < 12 {
         out[i] = stages[i];
         i += 1;
     }

@@ -19,7 +19,7 @@ pub struct SceneData {
     pub subdivision_patches: [u64; 2],
     /// The scene's patch records: its Bezier patches, the regular
     /// subdivision faces as Bezier patches, every subdivision face as a
-    /// table patch.
+    /// table patch, the quadrics.
     pub patches: Vec<GpuPatch>,
     /// Subdivision tables and the base faces' ring points.
     pub subdiv_tables: Vec<u32>,
@@ -150,6 +150,10 @@ pub fn scene_data_cached(
     patches.extend_from_slice(&subdiv.bezier);
     let table_start = patches.len() as u32;
     patches.extend_from_slice(&subdiv.table_patches);
+    let quadric_start = patches.len() as u32;
+    for (i, q) in scene.quadrics.iter().enumerate() {
+        patches.push(quadric_record(i, q, scene)?);
+    }
     let shading = super::upload_shading::shading_data(scene)?;
     let instance = |what: &str, i: usize, inst: Option<u32>| match inst {
         Some(k) if k as usize >= scene.shaders.instances.len() => Err(RenderError::Scene(format!(
@@ -261,13 +265,16 @@ pub fn scene_data_cached(
     let irregular = (0..subdiv.regular.len() as u32)
         .filter(|&i| !subdiv.regular[i as usize])
         .map(|i| item(table_start + i));
+    let quadric_items = (quadric_start..patches.len() as u32).map(item);
     let initial_items: Vec<WorkItem> = scene_items
         .clone()
         .chain((bezier_start..table_start).map(item))
         .chain(irregular)
+        .chain(quadric_items.clone())
         .collect();
     let initial_items_border = scene_items
-        .chain((table_start..patches.len() as u32).map(item))
+        .chain((table_start..quadric_start).map(item))
+        .chain(quadric_items)
         .collect();
     let subdivision_patches = [
         subdiv.bezier.len() as u64,
@@ -313,6 +320,65 @@ pub fn scene_data_cached(
 }
 
 use bytemuck::Zeroable;
+
+/// Quadric `i`'s patch record (see [`PATCH_QUADRIC`]).
+fn quadric_record(i: usize, q: &crate::Quadric, scene: &Scene) -> Result<GpuPatch, RenderError> {
+    let bad = |m: String| {
+        Err(RenderError::Scene(format!(
+            "quadric {i} ({}) {m}",
+            q.shape.name()
+        )))
+    };
+    let Some(a) = scene.attributes.get(q.attributes as usize) else {
+        return bad(format!(
+            "names attributes {} of {}",
+            q.attributes,
+            scene.attributes.len()
+        ));
+    };
+    let g = q.shape.gpu();
+    let numbers: Vec<f32> = g.a.iter().chain([&g.thetamax]).map(|&x| x as f32).collect();
+    let m = q.object_to_camera;
+    if !finite(&numbers) || !finite(m.as_flattened()) {
+        return bad("has a NaN or infinite parameter".into());
+    }
+    if m[0][3] != 0.0 || m[1][3] != 0.0 || m[2][3] != 0.0 || m[3][3] != 1.0 {
+        return bad("has a projective transform".into());
+    }
+    let mut cp = [[0.0; 4]; 16];
+    // the matrix's rows (it is stored by columns)
+    for (r, row) in cp.iter_mut().take(3).enumerate() {
+        *row = [m[0][r], m[1][r], m[2][r], m[3][r]];
+    }
+    cp[3] = [numbers[0], numbers[1], numbers[2], numbers[3]];
+    cp[4] = [numbers[4], numbers[5], numbers[6], numbers[7]];
+    let st =
+        q.st.unwrap_or([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]]);
+    if !finite(st.as_flattened()) {
+        return bad("has a NaN or infinite texture coordinate".into());
+    }
+    if q.cs.is_some_and(|cs| !finite(cs.as_flattened())) {
+        return bad("has a NaN or infinite colour".into());
+    }
+    let cs = q.cs.unwrap_or([a.color; 4]);
+    Ok(GpuPatch {
+        cp,
+        uv: [0.0, 1.0, 0.0, 1.0],
+        st: [
+            [st[0][0], st[0][1], st[1][0], st[1][1]],
+            [st[2][0], st[2][1], st[3][0], st[3][1]],
+        ],
+        cs: cs.map(|[r, g, b]| [r, g, b, 1.0]),
+        attributes: q.attributes,
+        kind: PATCH_QUADRIC,
+        source: NO_SOURCE,
+        rotation: 0,
+        ring: u32::MAX,
+        config: g.shape,
+        flags: 0,
+        pad: 0,
+    })
+}
 
 fn gpu_light(l: &Light) -> GpuLight {
     let scaled = |i: f32, c: [f32; 3]| [i * c[0], i * c[1], i * c[2], 0.0];

@@ -7,6 +7,7 @@
 mod nupatch;
 mod patches;
 mod polygons;
+mod quadrics;
 mod subdiv;
 
 use super::frame::Frame;

@@ -16,7 +16,7 @@ use reyes_pipeline::BezierPatch;
 const POSITIONS: [&str; 3] = ["P", "Pw", "Pz"];
 
 /// The counts a mesh's primitive variables must match (RISpec §5.2).
-struct Shape {
+pub(super) struct Shape {
     kind: PatchType,
     nu: usize,
     nv: usize,
@@ -38,7 +38,7 @@ enum Channel {
 }
 
 /// A primitive's s and t.
-struct PrimSt {
+pub(super) struct PrimSt {
     s: Channel,
     t: Channel,
     nu: usize,
@@ -47,7 +47,7 @@ struct PrimSt {
 
 impl PrimSt {
     /// (s, t) at the corners of sub-patch (pu, pv): u0 v0, u1 v0, u0 v1, u1 v1.
-    fn corners(&self, shape: &Shape, pu: usize, pv: usize) -> [[f32; 2]; 4] {
+    pub(super) fn corners(&self, shape: &Shape, pu: usize, pv: usize) -> [[f32; 2]; 4] {
         let corner = |du: usize, dv: usize| {
             let (i, j) = ((pu + du) % self.nu, (pv + dv) % self.nv);
             let u = (pu + du) as f64 / shape.upatches as f64;
@@ -64,6 +64,22 @@ impl PrimSt {
 }
 
 impl Shape {
+    /// One bilinear patch's counts: what the RISpec gives a quadric
+    /// (uniform 1, varying and vertex 4 at the (u, v) corners).
+    pub(super) fn one_bilinear() -> Shape {
+        Shape {
+            kind: PatchType::Bilinear,
+            nu: 2,
+            nv: 2,
+            uwrap: Wrap::Nonperiodic,
+            vwrap: Wrap::Nonperiodic,
+            ustep: 1,
+            vstep: 1,
+            upatches: 1,
+            vpatches: 1,
+        }
+    }
+
     /// Varying (corner) values along u and v.
     fn varying_counts(&self) -> (usize, usize) {
         let varying = |patches: usize, wrap: Wrap| match wrap {
@@ -77,7 +93,7 @@ impl Shape {
     }
 
     /// How many elements a variable of `class` has, and what they are.
-    fn expected(&self, class: Class) -> (usize, &'static str) {
+    pub(super) fn expected(&self, class: Class) -> (usize, &'static str) {
         let varying = |patches: usize, wrap: Wrap| match wrap {
             Wrap::Nonperiodic => patches + 1,
             Wrap::Periodic => patches,
@@ -124,7 +140,7 @@ enum Positions {
 }
 
 /// A primitive's own `Cs` or `Os`, replacing `Color` or `Opacity`.
-enum PrimColor {
+pub(super) enum PrimColor {
     Constant([f64; 3]),
     PerPatch(Vec<[f64; 3]>),
     /// Per patch corner (varying), `nu x nv` with u fastest as in
@@ -135,7 +151,7 @@ enum PrimColor {
 impl PrimColor {
     /// The attributes' colour of `patch`: `default` where the primitive
     /// has none or gives it per corner.
-    fn get(this: &Option<PrimColor>, patch: usize, default: [f64; 3]) -> [f64; 3] {
+    pub(super) fn get(this: &Option<PrimColor>, patch: usize, default: [f64; 3]) -> [f64; 3] {
         match this {
             None | Some(PrimColor::PerCorner(..)) => default,
             Some(PrimColor::Constant(c)) => *c,
@@ -145,7 +161,7 @@ impl PrimColor {
 
     /// The corner colours of sub-patch (pu, pv) (u0 v0, u1 v0, u0 v1,
     /// u1 v1) for a per-corner colour.
-    fn corners(this: &Option<PrimColor>, pu: usize, pv: usize) -> Option<[[f32; 3]; 4]> {
+    pub(super) fn corners(this: &Option<PrimColor>, pu: usize, pv: usize) -> Option<[[f32; 3]; 4]> {
         let Some(PrimColor::PerCorner(values, nu, nv)) = this else {
             return None;
         };
@@ -293,7 +309,12 @@ impl Primitive<'_> {
     }
 
     /// Every declared variable must have as many elements as its class says.
-    fn check_counts(&mut self, what: &str, shape: &Shape, params: &ParamList) -> RiResult {
+    pub(super) fn check_counts(
+        &mut self,
+        what: &str,
+        shape: &Shape,
+        params: &ParamList,
+    ) -> RiResult {
         let supported =
             |name: &str| POSITIONS.contains(&name) || ["Cs", "Os", "st", "s", "t"].contains(&name);
         self.check_primvar_counts(what, params, |class| shape.expected(class), supported)
@@ -302,7 +323,11 @@ impl Primitive<'_> {
     /// The primitive's texture coordinates: "st" (`float[2]`), or "s" and
     /// "t" (either may be missing: it then follows u or v), one value per
     /// patch corner (varying) or one for the primitive (constant).
-    fn prim_st(&mut self, params: &ParamList, shape: &Shape) -> RiResult<Option<PrimSt>> {
+    pub(super) fn prim_st(
+        &mut self,
+        params: &ParamList,
+        shape: &Shape,
+    ) -> RiResult<Option<PrimSt>> {
         let get = |name: &str| {
             params
                 .get(name)
@@ -370,7 +395,7 @@ impl Primitive<'_> {
     /// `Cs` or `Os` of a patch primitive: constant, uniform, and for `Cs`
     /// varying (and facevarying, the same on patches; vertex on bilinear
     /// patches, where it is varying) per patch corner.
-    fn prim_color(
+    pub(super) fn prim_color(
         &mut self,
         params: &ParamList,
         name: &str,
