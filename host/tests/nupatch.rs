@@ -3,7 +3,7 @@
 //! Cox-de Boor basis functions. The patches must cover exactly umin..umax
 //! x vmin..vmax and agree with the reference at every (u, v) to f32
 //! precision, for every order up to 4, non-uniform, repeated and
-//! unclamped knots.
+//! unclamped knots, polynomial and rational (`Pw`).
 
 use reyes::scene_builder::{build, BuildOptions, RenderJob, RibSource};
 use reyes_pipeline::BezierPatch;
@@ -48,6 +48,8 @@ struct Surface {
     vorder: usize,
     vknots: Vec<f64>,
     points: Vec<[f64; 3]>,
+    /// Rational surfaces: the control points' weights (`Pw`).
+    weights: Option<Vec<f64>>,
 }
 
 impl Surface {
@@ -76,7 +78,19 @@ impl Surface {
             vorder,
             vknots: vknots.to_vec(),
             points,
+            weights: None,
         }
+    }
+
+    /// The same net with weights between 0.3 and 2.5.
+    fn weighted(mut self) -> Surface {
+        let n = self.points.len();
+        self.weights = Some(
+            (0..n)
+                .map(|k| 0.3 + ((k * 5 + 2) % 7) as f64 * 0.37)
+                .collect(),
+        );
+        self
     }
 
     fn rib(&self, range: [f64; 4]) -> String {
@@ -86,9 +100,20 @@ impl Surface {
                 .collect::<Vec<_>>()
                 .join(" ")
         };
-        let p: Vec<f64> = self.points.iter().flatten().copied().collect();
+        let (name, p): (&str, Vec<f64>) = match &self.weights {
+            None => ("P", self.points.iter().flatten().copied().collect()),
+            // homogeneous: (w x, w y, w z, w)
+            Some(w) => (
+                "Pw",
+                self.points
+                    .iter()
+                    .zip(w)
+                    .flat_map(|(p, &w)| [w * p[0], w * p[1], w * p[2], w])
+                    .collect(),
+            ),
+        };
         format!(
-            "NuPatch {} {} [{}] {} {} {} {} [{}] {} {} \"P\" [{}]",
+            "NuPatch {} {} [{}] {} {} {} {} [{}] {} {} \"{name}\" [{}]",
             self.nu,
             self.uorder,
             list(&self.uknots),
@@ -114,35 +139,41 @@ impl Surface {
         };
         let u = clamp(u, &self.uknots, self.uorder, self.nu);
         let v = clamp(v, &self.vknots, self.vorder, self.nv);
-        let mut s = [0.0; 3];
+        let (mut s, mut total) = ([0.0; 3], 0.0);
         for j in 0..self.nv {
             let bv = basis(&self.vknots, j, self.vorder, v);
             for i in 0..self.nu {
-                let w = basis(&self.uknots, i, self.uorder, u) * bv;
-                for (sc, pc) in s.iter_mut().zip(self.points[j * self.nu + i]) {
+                let k = j * self.nu + i;
+                let weight = self.weights.as_ref().map_or(1.0, |w| w[k]);
+                let w = basis(&self.uknots, i, self.uorder, u) * bv * weight;
+                for (sc, pc) in s.iter_mut().zip(self.points[k]) {
                     *sc += w * pc;
                 }
+                total += w;
             }
         }
-        s
+        s.map(|x| x / total)
     }
 }
 
-/// The Bezier patch at its own (s, t) in 0..1 (de Casteljau in f64).
+/// The Bezier patch at its own (s, t) in 0..1 (de Casteljau in f64, in
+/// homogeneous coordinates for a rational patch).
 fn bezier(p: &BezierPatch, s: f64, t: f64) -> [f64; 3] {
-    let curve = |c: [[f64; 3]; 4], x: f64| -> [f64; 3] {
-        let l = |a: [f64; 3], b: [f64; 3]| std::array::from_fn(|k| a[k] + x * (b[k] - a[k]));
+    let curve = |c: [[f64; 4]; 4], x: f64| -> [f64; 4] {
+        let l = |a: [f64; 4], b: [f64; 4]| std::array::from_fn(|k| a[k] + x * (b[k] - a[k]));
         let (a, b, c2) = (l(c[0], c[1]), l(c[1], c[2]), l(c[2], c[3]));
         let (d, e) = (l(a, b), l(b, c2));
         l(d, e)
     };
-    let rows: [[f64; 3]; 4] = std::array::from_fn(|j| {
-        curve(
-            std::array::from_fn(|i| p.points[j * 4 + i].map(f64::from)),
-            s,
-        )
-    });
-    curve(rows, t)
+    let homogeneous = |k: usize| {
+        let w = p.weights.map_or(1.0, |w| f64::from(w[k]));
+        let q = p.points[k].map(f64::from);
+        [w * q[0], w * q[1], w * q[2], w]
+    };
+    let rows: [[f64; 4]; 4] =
+        std::array::from_fn(|j| curve(std::array::from_fn(|i| homogeneous(j * 4 + i)), s));
+    let h = curve(rows, t);
+    [h[0] / h[3], h[1] / h[3], h[2] / h[3]]
 }
 
 #[track_caller]
@@ -249,4 +280,57 @@ fn unclamped_knots_and_a_clipped_range() {
     check(&uniform, [3.0, 7.0, 3.0, 5.0], 4 * 2);
     // umin .. umax inside spans
     check(&uniform, [3.5, 6.25, 3.2, 4.9], 4 * 2);
+}
+
+#[test]
+fn rational_surfaces_are_exact() {
+    let cubic = Surface::new(
+        6,
+        4,
+        &[0.0, 0.0, 0.0, 0.0, 0.3, 0.5, 1.0, 1.0, 1.0, 1.0],
+        5,
+        3,
+        &[0.0, 0.0, 0.0, 0.4, 0.8, 1.0, 1.0, 1.0],
+    )
+    .weighted();
+    check(&cubic, [0.0, 1.0, 0.0, 1.0], 3 * 3);
+    check(&cubic, [0.1, 0.9, 0.2, 0.7], 3 * 2);
+    let j = job(&cubic.rib([0.0, 1.0, 0.0, 1.0]));
+    assert!(j.scene.patches.iter().all(|p| p.weights.is_some()));
+    // all weights 1 in Pw: polynomial patches
+    let mut ones = Surface::new(
+        4,
+        4,
+        &[0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0],
+        4,
+        4,
+        &[0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0],
+    );
+    ones.weights = Some(vec![1.0; 16]);
+    let j = job(&ones.rib([0.0, 1.0, 0.0, 1.0]));
+    assert!(j.scene.patches.iter().all(|p| p.weights.is_none()));
+}
+
+/// The classic rational quadratic quarter circle (weights 1, sqrt(2)/2, 1)
+/// swept along z: every point of the patches is at radius 1.
+#[test]
+fn a_rational_quarter_cylinder_is_round() {
+    let w = std::f64::consts::FRAC_1_SQRT_2;
+    let mut pw = String::new();
+    for z in [0.0, 1.0] {
+        for (x, y, wt) in [(1.0, 0.0, 1.0), (1.0, 1.0, w), (0.0, 1.0, 1.0)] {
+            pw += &format!("{} {} {} {wt} ", x * wt, y * wt, z * wt);
+        }
+    }
+    let j = job(&format!(
+        "NuPatch 3 3 [0 0 0 1 1 1] 0 1 2 2 [0 0 1 1] 0 1 \"Pw\" [{pw}]"
+    ));
+    let p = &j.scene.patches[0];
+    assert!(p.weights.is_some());
+    let mut worst = 0.0f64;
+    for a in 0..=16 {
+        let q = bezier(p, a as f64 / 16.0, 0.5);
+        worst = worst.max((q[0].hypot(q[1]) - 1.0).abs());
+    }
+    assert!(worst < 1e-6, "radius off by {worst}");
 }

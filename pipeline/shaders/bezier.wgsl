@@ -26,6 +26,9 @@ fn evaluate_patch(pi: u32, u: f32, v: f32) -> SurfacePoint {
 }
 
 fn evaluate_bezier(pi: u32, u: f32, v: f32) -> SurfacePoint {
+    if (patches[pi].flags & PATCH_FLAG_RATIONAL) != 0u {
+        return evaluate_rational(pi, u, v);
+    }
     let bu = bernstein(u);
     let bv = bernstein(v);
     let du = bernstein_derivative(u);
@@ -48,6 +51,37 @@ fn evaluate_bezier(pi: u32, u: f32, v: f32) -> SurfacePoint {
     return SurfacePoint(p, pu, pv);
 }
 
+// A rational patch: the polynomial patch of the homogeneous points
+// (w P, w) projected, P = H / Hw, dP = (dH - P dHw) / Hw.
+fn evaluate_rational(pi: u32, u: f32, v: f32) -> SurfacePoint {
+    let bu = bernstein(u);
+    let bv = bernstein(v);
+    let du = bernstein_derivative(u);
+    let dv = bernstein_derivative(v);
+    var h = vec4<f32>(0.0);
+    var hu = vec4<f32>(0.0);
+    var hv = vec4<f32>(0.0);
+    for (var j = 0u; j < 4u; j++) {
+        var row = vec4<f32>(0.0);
+        var row_du = vec4<f32>(0.0);
+        for (var i = 0u; i < 4u; i++) {
+            let c = homogeneous(patches[pi].cp[j * 4u + i]);
+            row += bu[i] * c;
+            row_du += du[i] * c;
+        }
+        h += bv[j] * row;
+        hu += bv[j] * row_du;
+        hv += dv[j] * row;
+    }
+    let p = h.xyz / h.w;
+    return SurfacePoint(p, (hu.xyz - p * hu.w) / h.w, (hv.xyz - p * hv.w) / h.w);
+}
+
+// A rational control point (x, y, z, weight) in homogeneous coordinates.
+fn homogeneous(c: vec4<f32>) -> vec4<f32> {
+    return vec4<f32>(c.xyz * c.w, c.w);
+}
+
 // The blossom of a cubic: f(t1, t2, t3), symmetric in its arguments.
 fn blossom(c: array<vec3<f32>, 4>, t1: f32, t2: f32, t3: f32) -> vec3<f32> {
     let a0 = mix(c[0], c[1], t1);
@@ -68,10 +102,59 @@ fn cubic_segment(c: array<vec3<f32>, 4>, a: f32, b: f32) -> array<vec3<f32>, 4> 
     );
 }
 
+fn blossom4(c: array<vec4<f32>, 4>, t1: f32, t2: f32, t3: f32) -> vec4<f32> {
+    let a0 = mix(c[0], c[1], t1);
+    let a1 = mix(c[1], c[2], t1);
+    let a2 = mix(c[2], c[3], t1);
+    let b0 = mix(a0, a1, t2);
+    let b1 = mix(a1, a2, t2);
+    return mix(b0, b1, t3);
+}
+
+fn cubic_segment4(c: array<vec4<f32>, 4>, a: f32, b: f32) -> array<vec4<f32>, 4> {
+    return array<vec4<f32>, 4>(
+        blossom4(c, a, a, a),
+        blossom4(c, a, a, b),
+        blossom4(c, a, b, b),
+        blossom4(c, b, b, b),
+    );
+}
+
+// A rational patch's sub-patch, blossomed in homogeneous coordinates and
+// projected: with positive weights the piece lies in these points' hull.
+fn rational_sub_patch(it: WorkItem) -> array<vec3<f32>, 16> {
+    var rows: array<vec4<f32>, 16>;
+    let pi = it.patch_index;
+    for (var j = 0u; j < 4u; j++) {
+        let b = j * 4u;
+        let seg = cubic_segment4(array<vec4<f32>, 4>(
+            homogeneous(patches[pi].cp[b]),
+            homogeneous(patches[pi].cp[b + 1u]),
+            homogeneous(patches[pi].cp[b + 2u]),
+            homogeneous(patches[pi].cp[b + 3u]),
+        ), it.u0, it.u1);
+        rows[b] = seg[0];
+        rows[b + 1u] = seg[1];
+        rows[b + 2u] = seg[2];
+        rows[b + 3u] = seg[3];
+    }
+    var out: array<vec3<f32>, 16>;
+    for (var i = 0u; i < 4u; i++) {
+        let seg = cubic_segment4(array<vec4<f32>, 4>(rows[i], rows[4u + i], rows[8u + i], rows[12u + i]), it.v0, it.v1);
+        for (var j = 0u; j < 4u; j++) {
+            out[j * 4u + i] = seg[j].xyz / seg[j].w;
+        }
+    }
+    return out;
+}
+
 // Control points of the patch restricted to the item's (u, v) range. The
 // range is always taken from the input patch, so no error accumulates over
 // split levels and neighbouring pieces see the same numbers.
 fn sub_patch(it: WorkItem) -> array<vec3<f32>, 16> {
+    if (patches[it.patch_index].flags & PATCH_FLAG_RATIONAL) != 0u {
+        return rational_sub_patch(it);
+    }
     var rows: array<vec3<f32>, 16>;
     for (var j = 0u; j < 4u; j++) {
         let b = j * 4u;

@@ -139,6 +139,8 @@ struct Patch {
 
 // the patch has shading normals at its corners (see `cp`)
 const PATCH_FLAG_NORMALS: u32 = 1u;
+// a rational patch: the control points' weights are their w (see `cp`)
+const PATCH_FLAG_RATIONAL: u32 = 2u;
 
 // The patch's shading normal at its own (u, v): its corner normals
 // interpolated bilinearly (PATCH_FLAG_NORMALS patches only).

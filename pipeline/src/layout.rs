@@ -119,6 +119,9 @@ pub struct GpuShaderInstance {
 /// `GpuPatch::flags`: the patch has shading normals at its corners, in
 /// the `w` of `cp[0..12]` (common.wgsl's `PATCH_FLAG_NORMALS`).
 pub const PATCH_FLAG_NORMALS: u32 = 1;
+/// `GpuPatch::flags`: a rational patch, its control points' weights in the
+/// `w` of `cp` (common.wgsl's `PATCH_FLAG_RATIONAL`); never with normals.
+pub const PATCH_FLAG_RATIONAL: u32 = 2;
 
 /// `GpuMaterial::flags`: `ShadingInterpolation "constant"` (common.wgsl's
 /// `MATERIAL_CONSTANT_SHADING`).
@@ -379,6 +382,7 @@ mod tests {
             ("PATCH_TABLE_BORDER", PATCH_TABLE_BORDER),
             ("PATCH_QUADRIC", PATCH_QUADRIC),
             ("PATCH_FLAG_NORMALS", PATCH_FLAG_NORMALS),
+            ("PATCH_FLAG_RATIONAL", PATCH_FLAG_RATIONAL),
             ("MATERIAL_CONSTANT_SHADING", MATERIAL_CONSTANT_SHADING),
             ("QUADRIC_SPHERE", QUADRIC_SPHERE),
             ("QUADRIC_CONE", QUADRIC_CONE),

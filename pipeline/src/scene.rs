@@ -88,6 +88,11 @@ pub struct BezierPatch {
     /// over the patch, not necessarily of unit length. `None`: N is the
     /// surface's geometric normal.
     pub n: Option<[[f32; 3]; 4]>,
+    /// Rational patches (a rational `NuPatch`'s spans): the weights of the
+    /// 16 control points, all positive; the surface is
+    /// `Σ B w P / Σ B w`. `None`: polynomial (all weights 1). A patch has
+    /// `weights` or `n`, not both (they share the GPU record's slots).
+    pub weights: Option<[f32; 16]>,
 }
 
 /// The built-in surface shaders (RSL shaders arrive with the shading issue;

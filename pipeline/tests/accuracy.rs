@@ -38,6 +38,7 @@ fn scene() -> Scene {
             st: None,
             cs: None,
             n: None,
+            weights: None,
         });
     }
     Scene {

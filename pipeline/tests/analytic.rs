@@ -18,6 +18,7 @@ fn square(x0: f32, x1: f32, y0: f32, y1: f32, z: f32, attributes: u32) -> Bezier
         st: None,
         cs: None,
         n: None,
+        weights: None,
     }
 }
 

@@ -126,3 +126,75 @@ fn many_span_nupatch_covers_its_outline_without_cracks() {
         &wrong[..wrong.len().min(10)]
     );
 }
+
+/// The classic rational NURBS sphere (quadratic; a 9-point circle swept
+/// along a 5-point half circle) of radius 1.8 at z = 5: every diced point on
+/// the GPU lies on the sphere (the weights are evaluated on the GPU, not
+/// approximated), and its silhouette is the exact disc.
+#[test]
+fn rational_nurbs_sphere_is_round() {
+    let w = std::f64::consts::FRAC_1_SQRT_2;
+    let circle = [
+        (1.0, 0.0, 1.0),
+        (1.0, 1.0, w),
+        (0.0, 1.0, 1.0),
+        (-1.0, 1.0, w),
+        (-1.0, 0.0, 1.0),
+        (-1.0, -1.0, w),
+        (0.0, -1.0, 1.0),
+        (1.0, -1.0, w),
+        (1.0, 0.0, 1.0),
+    ];
+    let meridian = [
+        (0.0, -1.0, 1.0),
+        (1.0, -1.0, w),
+        (1.0, 0.0, 1.0),
+        (1.0, 1.0, w),
+        (0.0, 1.0, 1.0),
+    ];
+    let mut pw = String::new();
+    for &(r, z, wv) in &meridian {
+        for &(x, y, wu) in &circle {
+            let wt = wu * wv;
+            let (x, y, z) = (1.8 * x * r, 1.8 * y * r, 1.8 * z + 5.0);
+            pw += &format!("{} {} {} {wt}  ", x * wt, y * wt, z * wt);
+        }
+    }
+    let s = scene(&format!(
+        "Surface \"constant\"\nNuPatch 9 3 [0 0 0 .25 .25 .5 .5 .75 .75 1 1 1] 0 1 \
+         5 3 [0 0 0 .5 .5 1 1 1] 0 1 \"Pw\" [{pw}]"
+    ));
+    assert_eq!(s.patches.len(), 8);
+    assert!(s.patches.iter().all(|p| p.weights.is_some()));
+    let settings = RenderSettings {
+        capture_grid_points: 1 << 16,
+        ..Default::default()
+    };
+    let frame = render("nurbs sphere", &s, &settings);
+    assert!(!frame.grid_points.is_empty());
+    let worst = frame
+        .grid_points
+        .iter()
+        .map(|g| {
+            let [x, y, z] = g.position.map(f64::from);
+            (x.hypot(y).hypot(z - 5.0) - 1.8).abs()
+        })
+        .fold(0.0f64, f64::max);
+    println!(
+        "nurbs sphere: {} points, worst radius error {worst:.2e}",
+        frame.grid_points.len()
+    );
+    assert!(worst < 1e-5, "radius error {worst}");
+    let both = both("nurbs sphere", &s);
+    let reference: Vec<bool> = (0..H)
+        .flat_map(|py| (0..W).map(move |px| (px, py)))
+        .map(|(px, py)| {
+            let x = -2.0 + (f64::from(px) + 0.5) * 4.0 / f64::from(W);
+            let y = 2.0 - (f64::from(py) + 0.5) * 4.0 / f64::from(H);
+            x.hypot(y) < 1.8
+        })
+        .collect();
+    let overlap = reyes_pipeline::cpu::metrics::iou(&alpha_mask(&both, 0.5), &reference);
+    println!("nurbs sphere: IoU {overlap:.4}");
+    assert!(overlap > 0.98, "IoU {overlap}");
+}

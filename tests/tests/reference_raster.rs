@@ -27,6 +27,7 @@ fn dragonhead(rib: &str) -> Scene {
             st: None,
             cs: None,
             n: None,
+            weights: None,
         });
     }
     Scene {

@@ -72,6 +72,7 @@ fn patch(points: [[f32; 3]; 16]) -> BezierPatch {
         st: None,
         cs: None,
         n: None,
+        weights: None,
     }
 }
 

@@ -1,6 +1,8 @@
 //! A reference coverage and depth renderer: every patch of a [`Scene`]
 //! tessellated densely in f64 and its triangles point-sampled at pixel
-//! centres on the CPU.
+//! centres on the CPU. Polynomial Bezier patches only: rational patches,
+//! quadrics and subdivision meshes are held against their own references
+//! (exact surfaces and silhouettes in their tests; [`render_triangles`]).
 //!
 //! This is what the GPU silhouette is held against, so it trades speed for
 //! being plainly right:

@@ -115,6 +115,21 @@ pub fn scene_data_cached(
                 d[3] = *x;
             }
         }
+        let mut flags = if p.n.is_some() { PATCH_FLAG_NORMALS } else { 0 };
+        if let Some(w) = p.weights {
+            if p.n.is_some() {
+                return bad(format!("patch {i} has both weights and normals"));
+            }
+            if !w.iter().all(|w| w.is_finite() && *w > 0.0) {
+                return bad(format!(
+                    "patch {i} has a weight that is not positive and finite"
+                ));
+            }
+            for (d, w) in cp.iter_mut().zip(w) {
+                d[3] = w;
+            }
+            flags |= PATCH_FLAG_RATIONAL;
+        }
         patches.push(GpuPatch {
             cp,
             uv: p.uv,
@@ -129,7 +144,7 @@ pub fn scene_data_cached(
             rotation: 0,
             ring: u32::MAX,
             config: u32::MAX,
-            flags: if p.n.is_some() { PATCH_FLAG_NORMALS } else { 0 },
+            flags,
             pad: 0,
         });
     }
@@ -531,6 +546,7 @@ mod tests {
                 st: None,
                 cs: None,
                 n: None,
+                weights: None,
             }],
             attributes: vec![Attributes::default()],
             ..Default::default()

@@ -4,10 +4,13 @@
 //! (de Boor's algorithm with a parameter per level), and orders 2 and 3
 //! are degree-elevated to 4, which is exact too.
 //!
+//! A rational surface (`Pw` with weights other than 1) goes through the
+//! same steps in homogeneous coordinates, and its spans become rational
+//! Bezier patches (points and weights), which the GPU evaluates as such.
+//!
 //! Patches run over their spans' knot values (u, v as the RISpec gives
-//! them to shaders). Not yet: rational surfaces (`Pw` with a weight other
-//! than 1: the GPU patches are polynomial), orders above 4, `TrimCurve`;
-//! the first two skip the surface with a warning.
+//! them to shaders). Not yet: orders above 4 (skipped with a warning),
+//! `TrimCurve`.
 
 use super::patches::to_camera;
 use super::Primitive;
@@ -107,9 +110,9 @@ impl Direction {
 
     /// The blossom of the spline with control points `points` (this
     /// direction's) in span `m` at `ts` (one per degree).
-    fn blossom(&self, points: &[[f64; 3]], m: usize, ts: &[f64]) -> [f64; 3] {
+    fn blossom<const N: usize>(&self, points: &[[f64; N]], m: usize, ts: &[f64]) -> [f64; N] {
         let p = self.degree;
-        let mut d: Vec<[f64; 3]> = points[m - p..=m].to_vec();
+        let mut d: Vec<[f64; N]> = points[m - p..=m].to_vec();
         for (r, &t) in ts.iter().enumerate() {
             let r = r + 1;
             for j in (r..=p).rev() {
@@ -124,9 +127,15 @@ impl Direction {
     }
 
     /// The cubic Bezier control points of span `m` over a .. b.
-    fn bezier(&self, points: &[[f64; 3]], m: usize, a: f64, b: f64) -> [[f64; 3]; 4] {
+    fn bezier<const N: usize>(
+        &self,
+        points: &[[f64; N]],
+        m: usize,
+        a: f64,
+        b: f64,
+    ) -> [[f64; N]; 4] {
         let p = self.degree;
-        let mut b_pts: Vec<[f64; 3]> = (0..=p)
+        let mut b_pts: Vec<[f64; N]> = (0..=p)
             .map(|j| {
                 let ts: Vec<f64> = (0..p).map(|k| if k < p - j { a } else { b }).collect();
                 self.blossom(points, m, &ts)
@@ -175,9 +184,7 @@ impl Primitive<'_> {
             );
             return Ok(());
         };
-        let Some(points) = self.nu_points(params, nu * nv)? else {
-            return Ok(());
-        };
+        let points = self.nu_points(params, nu * nv)?;
         let colour = |name: &str| -> RiResult<Option<(Class, Vec<[f64; 3]>)>> {
             let Some(p) = params
                 .get(name)
@@ -233,7 +240,7 @@ impl Primitive<'_> {
         let mut shared_index = None;
         let (uspans, vspans) = (du.spans(), dv.spans());
         // the u Bezier points of every row, per u span
-        let rows: Vec<Vec<[[f64; 3]; 4]>> = uspans
+        let rows: Vec<Vec<[[f64; 4]; 4]>> = uspans
             .iter()
             .map(|&(seg, a, b)| {
                 (0..nv)
@@ -243,14 +250,20 @@ impl Primitive<'_> {
             .collect();
         for &(vseg, c, d) in &vspans {
             for (k, &(useg, a, b)) in uspans.iter().enumerate() {
-                let mut control = [[0.0; 3]; 16];
+                let mut homogeneous = [[0.0; 4]; 16];
                 for i in 0..4 {
-                    let column: Vec<[f64; 3]> = rows[k].iter().map(|row| row[i]).collect();
+                    let column: Vec<[f64; 4]> = rows[k].iter().map(|row| row[i]).collect();
                     let col = dv.bezier(&column, vseg + dv.degree, c, d);
                     for (j, p) in col.iter().enumerate() {
-                        control[j * 4 + i] = *p;
+                        homogeneous[j * 4 + i] = *p;
                     }
                 }
+                // polynomial where every weight is 1, else rational
+                let control = homogeneous.map(|h| [h[0] / h[3], h[1] / h[3], h[2] / h[3]]);
+                let weights = homogeneous
+                    .iter()
+                    .any(|h| (h[3] - 1.0).abs() > 1e-12)
+                    .then(|| homogeneous.map(|h| h[3] as f32));
                 let cp = to_camera(at, &m, &control)?;
                 if let Some(world) = &mut self.out.world {
                     world.push_patch(&self.state.ctm, &control);
@@ -309,15 +322,16 @@ impl Primitive<'_> {
                     st: st_corners,
                     cs: cs_corners,
                     n: None,
+                    weights,
                 });
             }
         }
         Ok(())
     }
 
-    /// The control points from `P` or `Pw` (`None`, warned: a rational
-    /// surface, not supported yet).
-    fn nu_points(&mut self, params: &ParamList, count: usize) -> RiResult<Option<Vec<[f64; 3]>>> {
+    /// The control points in homogeneous coordinates: `Pw` as given (the
+    /// point is xyz / w; weights must be positive), or `P` with w = 1.
+    fn nu_points(&mut self, params: &ParamList, count: usize) -> RiResult<Vec<[f64; 4]>> {
         let get = |name: &str| {
             params
                 .get(name)
@@ -333,17 +347,19 @@ impl Primitive<'_> {
                         format!("\"Pw\" must be an hpoint, not `{}`", p.decl),
                     )
                 })?;
-            if values.chunks_exact(4).any(|c| (c[3] - 1.0).abs() > 1e-9) {
-                self.out.warn_once(
-                    "rational NuPatch".into(),
+            if let Some(i) = values.chunks_exact(4).position(|c| c[3].is_nan() || c[3] <= 0.0) {
+                return Err(Diagnostic::error(
                     &p.loc,
-                    format!("a rational {WHAT} (\"Pw\" weights other than 1) is not supported yet; skipped (reported once)"),
-                );
-                return Ok(None);
+                    format!(
+                        "{WHAT}: \"Pw\" weights must be positive, control point {i} has {}",
+                        values[i * 4 + 3]
+                    ),
+                ));
             }
-            return Ok(Some(
-                values.chunks_exact(4).map(|c| [c[0], c[1], c[2]]).collect(),
-            ));
+            return Ok(values
+                .chunks_exact(4)
+                .map(|c| [c[0], c[1], c[2], c[3]])
+                .collect());
         }
         let p = get("P")
             .ok_or_else(|| Diagnostic::error(self.at, format!("{WHAT} needs \"P\" or \"Pw\"")))?;
@@ -353,9 +369,12 @@ impl Primitive<'_> {
             .ok_or_else(|| {
                 Diagnostic::error(&p.loc, format!("\"P\" must be a point, not `{}`", p.decl))
             })?;
-        let points: Vec<[f64; 3]> = values.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
+        let points: Vec<[f64; 4]> = values
+            .chunks_exact(3)
+            .map(|c| [c[0], c[1], c[2], 1.0])
+            .collect();
         debug_assert_eq!(points.len(), count);
-        Ok(Some(points))
+        Ok(points)
     }
 
     /// "st" (`float[2]`) or "s"/"t", constant or varying: (class, values,

@@ -302,6 +302,7 @@ impl Primitive<'_> {
                     st: st.as_ref().map(|st| st.corners(&shape, pu, pv)),
                     cs: PrimColor::corners(&cs, pu, pv),
                     n: None,
+                    weights: None,
                 });
             }
         }

@@ -396,6 +396,7 @@ impl Primitive<'_> {
                     st: st_corners,
                     cs: cs_corners,
                     n: n_corners,
+                    weights: None,
                 });
             }
         }

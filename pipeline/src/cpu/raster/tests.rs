@@ -28,6 +28,7 @@ fn patch(x: [f32; 2], y: [f32; 2], z: impl Fn(usize, usize) -> f32) -> BezierPat
         st: None,
         cs: None,
         n: None,
+        weights: None,
     }
 }
 
