@@ -262,7 +262,12 @@ fn bound_item(it: WorkItem) -> u32 {
     // As many micropolygons along u and along v as the shading rate asks
     // (Aqsis and prman dice each direction on its own): a long thin patch
     // gets a long thin grid, a patch below the rate one micropolygon.
-    let segments = clamp(ceil(l / mp), vec2<f32>(1.0), vec2<f32>(15.0));
+    var segments = clamp(ceil(l / mp), vec2<f32>(1.0), vec2<f32>(15.0));
+    if quadric {
+        // arcs get a segment per eighth of a turn at least, so that a
+        // small sphere, disk or point is a polygon, not a sliver
+        segments = min(max(segments, ceil(quadric_turns(it) * 8.0 - 1e-3)), vec2<f32>(15.0));
+    }
     return dice_grid(u32(segments.x) + 1u, u32(segments.y) + 1u);
 }
 

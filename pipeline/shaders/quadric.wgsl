@@ -103,6 +103,20 @@ fn arc_sag(angle: f32) -> f32 {
     return 0.5 * tan(min(abs(angle), 3.14159265) * 0.25);
 }
 
+// How many turns the piece's arcs make along u and along v (0 for lines).
+fn quadric_turns(it: WorkItem) -> vec2<f32> {
+    let a = patches[it.patch_index].cp[3];
+    let b = patches[it.patch_index].cp[4];
+    let shape = patches[it.patch_index].config;
+    var av = 0.0;
+    if shape == QUADRIC_SPHERE {
+        av = a.z - a.y;
+    } else if shape == QUADRIC_TORUS {
+        av = a.w - a.z;
+    }
+    return abs(vec2<f32>(b.w * (it.u1 - it.u0), av * (it.v1 - it.v0))) / 6.2831853;
+}
+
 fn quadric_bound(it: WorkItem) -> QuadricBound {
     let pi = it.patch_index;
     var out: QuadricBound;

@@ -30,6 +30,21 @@ pub enum Type {
 }
 
 impl Type {
+    /// The type's name as RIB declarations write it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Type::Float => "float",
+            Type::Integer => "integer",
+            Type::String => "string",
+            Type::Color => "color",
+            Type::Point => "point",
+            Type::Vector => "vector",
+            Type::Normal => "normal",
+            Type::HPoint => "hpoint",
+            Type::Matrix => "matrix",
+        }
+    }
+
     /// Numbers per element (strings count one per string).
     pub fn components(self) -> usize {
         match self {
@@ -143,17 +158,7 @@ impl fmt::Display for Decl {
             Class::FaceVarying => "facevarying",
             Class::FaceVertex => "facevertex",
         };
-        let ty = match self.ty {
-            Type::Float => "float",
-            Type::Integer => "integer",
-            Type::String => "string",
-            Type::Color => "color",
-            Type::Point => "point",
-            Type::Vector => "vector",
-            Type::Normal => "normal",
-            Type::HPoint => "hpoint",
-            Type::Matrix => "matrix",
-        };
+        let ty = self.ty.name();
         write!(f, "{class} {ty}")?;
         if self.array != 1 {
             write!(f, "[{}]", self.array)?;

@@ -485,6 +485,10 @@ impl<'a, T: RiTarget + ?Sized> Parser<'a, '_, T> {
                 let params = self.params()?;
                 self.target.quadric(&at, &q, &params)
             }
+            "Points" => {
+                let params = self.params()?;
+                self.target.points(&at, &params)
+            }
             "Polygon" => {
                 let params = self.params()?;
                 self.target.polygon(&at, &params)

@@ -367,6 +367,9 @@ pub trait RiTarget {
     /// `Torus`: the seven quadric requests, told apart by `quadric`'s
     /// variant (their handling differs only by shape).
     fn quadric(&mut self, at: &Location, quadric: &Quadric, params: &ParamList) -> RiResult;
+    /// `Points`: as many points as `P` has, drawn as discs `width` (or
+    /// `constantwidth`) across.
+    fn points(&mut self, at: &Location, params: &ParamList) -> RiResult;
     /// `PointsGeneralPolygons [nloops] [nvertices] [vertices]`: general
     /// polygons (outline and holes) sharing vertices.
     fn points_general_polygons(

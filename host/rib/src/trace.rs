@@ -278,6 +278,9 @@ impl RiTarget for Trace {
             params,
         )
     }
+    fn points(&mut self, at: &Location, params: &ParamList) -> RiResult {
+        self.with_params(at, "Points".into(), params)
+    }
     fn polygon(&mut self, at: &Location, params: &ParamList) -> RiResult {
         self.with_params(at, "Polygon".into(), params)
     }

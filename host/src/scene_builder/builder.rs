@@ -370,6 +370,9 @@ impl RiTarget for SceneBuilder {
         self.primitive(at)
             .map_or(Ok(()), |mut p| p.quadric(q, params))
     }
+    fn points(&mut self, at: &Location, params: &ParamList) -> RiResult {
+        self.primitive(at).map_or(Ok(()), |mut p| p.points(params))
+    }
     fn polygon(&mut self, at: &Location, params: &ParamList) -> RiResult {
         self.primitive(at).map_or(Ok(()), |mut p| p.polygon(params))
     }

@@ -6,6 +6,7 @@
 
 mod nupatch;
 mod patches;
+mod points;
 mod polygons;
 mod quadrics;
 mod subdiv;

@@ -347,7 +347,10 @@ impl Primitive<'_> {
                         format!("\"Pw\" must be an hpoint, not `{}`", p.decl),
                     )
                 })?;
-            if let Some(i) = values.chunks_exact(4).position(|c| c[3].is_nan() || c[3] <= 0.0) {
+            if let Some(i) = values
+                .chunks_exact(4)
+                .position(|c| c[3].is_nan() || c[3] <= 0.0)
+            {
                 return Err(Diagnostic::error(
                     &p.loc,
                     format!(
