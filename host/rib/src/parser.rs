@@ -8,8 +8,8 @@
 use super::lexer::{Lexer, Token, TokenKind};
 use super::params::{self, Class, DeclSource, Declarations, Param, ParamList, Type, Values};
 use super::target::{
-    ArrayArg, BasisArg, LightHandle, NuDirection, Orientation, PatchType, Quadric, RiTarget,
-    ShadingInterpolation, SubdivArgs, Wrap,
+    ArrayArg, BasisArg, CurveType, LightHandle, NuDirection, Orientation, PatchType, Quadric,
+    RiTarget, ShadingInterpolation, SubdivArgs, Wrap,
 };
 use crate::basis;
 use crate::diag::{Diagnostic, Location, RiResult};
@@ -484,6 +484,17 @@ impl<'a, T: RiTarget + ?Sized> Parser<'a, '_, T> {
                 };
                 let params = self.params()?;
                 self.target.quadric(&at, &q, &params)
+            }
+            "Curves" => {
+                let kind =
+                    match self.keyword("a curve type", "curve type", &["linear", "cubic"], &[])? {
+                        "linear" => CurveType::Linear,
+                        _ => CurveType::Cubic,
+                    };
+                let nvertices = self.int_array("an array of curve vertex counts (nvertices)")?;
+                let wrap = self.wrap()?;
+                let params = self.params()?;
+                self.target.curves(&at, kind, &nvertices, wrap, &params)
             }
             "Points" => {
                 let params = self.params()?;

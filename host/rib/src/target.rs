@@ -36,6 +36,13 @@ pub enum PatchType {
     Bicubic,
 }
 
+/// `Curves` type.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CurveType {
+    Linear,
+    Cubic,
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Wrap {
     Periodic,
@@ -367,6 +374,16 @@ pub trait RiTarget {
     /// `Torus`: the seven quadric requests, told apart by `quadric`'s
     /// variant (their handling differs only by shape).
     fn quadric(&mut self, at: &Location, quadric: &Quadric, params: &ParamList) -> RiResult;
+    /// `Curves type [nvertices] wrap`: linear or cubic (the v `Basis`
+    /// and step) curves drawn as ribbons `width` across.
+    fn curves(
+        &mut self,
+        at: &Location,
+        kind: CurveType,
+        nvertices: &ArrayArg<i32>,
+        wrap: Wrap,
+        params: &ParamList,
+    ) -> RiResult;
     /// `Points`: as many points as `P` has, drawn as discs `width` (or
     /// `constantwidth`) across.
     fn points(&mut self, at: &Location, params: &ParamList) -> RiResult;

@@ -3,8 +3,8 @@
 
 use super::params::{Decl, ParamList};
 use super::target::{
-    ArrayArg, BasisArg, LightHandle, NuDirection, Orientation, PatchType, Quadric, RiTarget,
-    ShadingInterpolation, SubdivArgs, Wrap,
+    ArrayArg, BasisArg, CurveType, LightHandle, NuDirection, Orientation, PatchType, Quadric,
+    RiTarget, ShadingInterpolation, SubdivArgs, Wrap,
 };
 use crate::diag::{Diagnostic, Location, RiResult};
 use std::fmt::Write;
@@ -277,6 +277,17 @@ impl RiTarget for Trace {
             format!("{} {}", q.request(), nums(&q.numbers())),
             params,
         )
+    }
+    fn curves(
+        &mut self,
+        at: &Location,
+        kind: CurveType,
+        n: &ArrayArg<i32>,
+        wrap: Wrap,
+        params: &ParamList,
+    ) -> RiResult {
+        let head = format!("Curves {kind:?} [{}] {wrap:?}", ints(&n.values));
+        self.with_params(at, head, params)
     }
     fn points(&mut self, at: &Location, params: &ParamList) -> RiResult {
         self.with_params(at, "Points".into(), params)

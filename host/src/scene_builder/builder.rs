@@ -12,8 +12,8 @@ use super::state::GraphicsState;
 use super::{Overrides, RenderJob};
 use crate::diag::{Diagnostic, Location, RiResult};
 use crate::rib::{
-    ArrayArg, BasisArg, Decl, LightHandle, NuDirection, Orientation, ParamList, PatchType, Quadric,
-    RiTarget, ShadingInterpolation, SubdivArgs, Wrap,
+    ArrayArg, BasisArg, CurveType, Decl, LightHandle, NuDirection, Orientation, ParamList,
+    PatchType, Quadric, RiTarget, ShadingInterpolation, SubdivArgs, Wrap,
 };
 use crate::shading::{ShaderEnv, Strict};
 use glam::DMat4;
@@ -369,6 +369,17 @@ impl RiTarget for SceneBuilder {
     fn quadric(&mut self, at: &Location, q: &Quadric, params: &ParamList) -> RiResult {
         self.primitive(at)
             .map_or(Ok(()), |mut p| p.quadric(q, params))
+    }
+    fn curves(
+        &mut self,
+        at: &Location,
+        kind: CurveType,
+        nvertices: &ArrayArg<i32>,
+        wrap: Wrap,
+        params: &ParamList,
+    ) -> RiResult {
+        self.primitive(at)
+            .map_or(Ok(()), |mut p| p.curves(kind, nvertices, wrap, params))
     }
     fn points(&mut self, at: &Location, params: &ParamList) -> RiResult {
         self.primitive(at).map_or(Ok(()), |mut p| p.points(params))
