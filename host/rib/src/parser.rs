@@ -8,8 +8,8 @@
 use super::lexer::{Lexer, Token, TokenKind};
 use super::params::{self, Class, DeclSource, Declarations, Param, ParamList, Type, Values};
 use super::target::{
-    ArrayArg, BasisArg, CurveType, LightHandle, NuDirection, Orientation, PatchType, Quadric,
-    RiTarget, ShadingInterpolation, SubdivArgs, Wrap,
+    ArrayArg, BasisArg, BlobbyArgs, CurveType, LightHandle, NuDirection, Orientation, PatchType,
+    Quadric, RiTarget, ShadingInterpolation, SubdivArgs, Wrap,
 };
 use crate::basis;
 use crate::diag::{Diagnostic, Location, RiResult};
@@ -495,6 +495,22 @@ impl<'a, T: RiTarget + ?Sized> Parser<'a, '_, T> {
                 let wrap = self.wrap()?;
                 let params = self.params()?;
                 self.target.curves(&at, kind, &nvertices, wrap, &params)
+            }
+            "Blobby" => {
+                let nleaf_at = self.peek_loc()?;
+                let nleaf = self.int("a leaf count (nleaf)")?;
+                let code = self.int_array("an array of blobby code (integers)")?;
+                let floats = self.float_array("an array of blobby floats")?;
+                let strings = self.string_array("an array of blobby strings")?;
+                let params = self.params()?;
+                let args = BlobbyArgs {
+                    nleaf,
+                    nleaf_at,
+                    code,
+                    floats,
+                    strings,
+                };
+                self.target.blobby(&at, &args, &params)
             }
             "Points" => {
                 let params = self.params()?;

@@ -36,6 +36,16 @@ pub enum PatchType {
     Bicubic,
 }
 
+/// The fixed arguments of `Blobby nleaf [code] [floats] [strings]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BlobbyArgs {
+    pub nleaf: i32,
+    pub nleaf_at: Location,
+    pub code: ArrayArg<i32>,
+    pub floats: ArrayArg<f64>,
+    pub strings: ArrayArg<String>,
+}
+
 /// `Curves` type.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum CurveType {
@@ -384,6 +394,9 @@ pub trait RiTarget {
         wrap: Wrap,
         params: &ParamList,
     ) -> RiResult;
+    /// `Blobby`: an implicit surface, its field given as a program over
+    /// primitive fields (RISpec 3.2 §5.6).
+    fn blobby(&mut self, at: &Location, blobby: &BlobbyArgs, params: &ParamList) -> RiResult;
     /// `Points`: as many points as `P` has, drawn as discs `width` (or
     /// `constantwidth`) across.
     fn points(&mut self, at: &Location, params: &ParamList) -> RiResult;

@@ -3,8 +3,8 @@
 
 use super::params::{Decl, ParamList};
 use super::target::{
-    ArrayArg, BasisArg, CurveType, LightHandle, NuDirection, Orientation, PatchType, Quadric,
-    RiTarget, ShadingInterpolation, SubdivArgs, Wrap,
+    ArrayArg, BasisArg, BlobbyArgs, CurveType, LightHandle, NuDirection, Orientation, PatchType,
+    Quadric, RiTarget, ShadingInterpolation, SubdivArgs, Wrap,
 };
 use crate::diag::{Diagnostic, Location, RiResult};
 use std::fmt::Write;
@@ -287,6 +287,17 @@ impl RiTarget for Trace {
         params: &ParamList,
     ) -> RiResult {
         let head = format!("Curves {kind:?} [{}] {wrap:?}", ints(&n.values));
+        self.with_params(at, head, params)
+    }
+    fn blobby(&mut self, at: &Location, b: &BlobbyArgs, params: &ParamList) -> RiResult {
+        let strings: Vec<String> = b.strings.values.iter().map(|s| format!("{s:?}")).collect();
+        let head = format!(
+            "Blobby {} [{}] [{}] [{}]",
+            b.nleaf,
+            ints(&b.code.values),
+            nums(&b.floats.values),
+            strings.join(" ")
+        );
         self.with_params(at, head, params)
     }
     fn points(&mut self, at: &Location, params: &ParamList) -> RiResult {

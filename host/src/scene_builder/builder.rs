@@ -12,8 +12,8 @@ use super::state::GraphicsState;
 use super::{Overrides, RenderJob};
 use crate::diag::{Diagnostic, Location, RiResult};
 use crate::rib::{
-    ArrayArg, BasisArg, CurveType, Decl, LightHandle, NuDirection, Orientation, ParamList,
-    PatchType, Quadric, RiTarget, ShadingInterpolation, SubdivArgs, Wrap,
+    ArrayArg, BasisArg, BlobbyArgs, CurveType, Decl, LightHandle, NuDirection, Orientation,
+    ParamList, PatchType, Quadric, RiTarget, ShadingInterpolation, SubdivArgs, Wrap,
 };
 use crate::shading::{ShaderEnv, Strict};
 use glam::DMat4;
@@ -380,6 +380,10 @@ impl RiTarget for SceneBuilder {
     ) -> RiResult {
         self.primitive(at)
             .map_or(Ok(()), |mut p| p.curves(kind, nvertices, wrap, params))
+    }
+    fn blobby(&mut self, at: &Location, blobby: &BlobbyArgs, params: &ParamList) -> RiResult {
+        self.primitive(at)
+            .map_or(Ok(()), |mut p| p.blobby(blobby, params))
     }
     fn points(&mut self, at: &Location, params: &ParamList) -> RiResult {
         self.primitive(at).map_or(Ok(()), |mut p| p.points(params))

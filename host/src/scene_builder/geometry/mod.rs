@@ -4,6 +4,7 @@
 //! attribute entries and their default surface, the checks shared by all
 //! primitive variables).
 
+mod blobby;
 mod curves;
 mod nupatch;
 mod patches;
