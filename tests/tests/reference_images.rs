@@ -40,6 +40,15 @@ fn default_scene_matches_its_reference() {
     check_scene("default_160x120", &default_scene_path());
 }
 
+/// `scenes/primitives.rib`: every primitive family in one scene.
+#[test]
+fn primitives_scene_matches_its_reference() {
+    check_scene(
+        "primitives_160x120",
+        &reyes_tests::workspace_root().join("scenes/primitives.rib"),
+    );
+}
+
 #[test]
 fn dragonhead_matches_its_reference() {
     let shared = reyes_tests::shared_or_skip!("dragonhead reference image");
