@@ -134,7 +134,10 @@ struct Patch {
     config: u32,
     // PATCH_FLAG_* bits
     flags: u32,
-    pad1: u32,
+    // primitive variables bound to shader parameters: 1 + the word in
+    // rsl_params where the patch's bindings start (rsl_glue.wgsl's
+    // rsl_primvar); 0 for none
+    primvars: u32,
 }
 
 // the patch has shading normals at its corners (see `cp`)

@@ -36,6 +36,43 @@ const SPACE_RASTER: u32 = 3u;
 
 // The patch whose grid point this invocation shades (object space, lights).
 var<private> rsl_patch: u32;
+// The lane's point on its patch, in the patch's own (u, v).
+var<private> rsl_lane_uv: vec2<f32>;
+
+// A parameter word as this lane's primitive gives it (runtime library
+// accessors call this): the interpolated primitive variable bound to it
+// on this patch, else `value` (the instance's). The patch's bindings are
+// in rsl_params at `primvars - 1` (pipeline/src/gpu/upload.rs).
+fn rsl_primvar(word: u32, value: f32) -> f32 {
+    let base = patches[rsl_patch].primvars;
+    if base == 0u {
+        return value;
+    }
+    var at = base;
+    let n = rsl_params[base - 1u];
+    for (var b = 0u; b < n; b++) {
+        let w = rsl_params[at];
+        let comps = rsl_params[at + 1u];
+        let size = rsl_params[at + 2u];
+        if word >= w && word < w + comps {
+            let v = at + 3u + (word - w) * size;
+            let uv = rsl_lane_uv;
+            if size == 4u {
+                let c = vec4<f32>(bitcast<f32>(rsl_params[v]), bitcast<f32>(rsl_params[v + 1u]), bitcast<f32>(rsl_params[v + 2u]), bitcast<f32>(rsl_params[v + 3u]));
+                return mix(mix(c.x, c.y, uv.x), mix(c.z, c.w, uv.x), uv.y);
+            }
+            let bu = bernstein(uv.x);
+            let bv = bernstein(uv.y);
+            var sum = 0.0;
+            for (var k = 0u; k < 16u; k++) {
+                sum += bu[k % 4u] * bv[k / 4u] * bitcast<f32>(rsl_params[v + k]);
+            }
+            return sum;
+        }
+        at += 3u + comps * size;
+    }
+    return value;
+}
 
 fn rsl_material() -> Material {
     return materials[patches[rsl_patch].attributes];
@@ -196,6 +233,7 @@ fn rsl_context(lid: u32, live: bool, grid_base: u32, nu: u32, nv: u32, i: u32, k
     c.near = frame.clipping.x;
     c.far = frame.clipping.y;
     c.ncomps = 3.0;
+    rsl_lane_uv = vec2<f32>(u, v);
     if !live {
         return c;
     }

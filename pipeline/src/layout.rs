@@ -67,7 +67,9 @@ pub struct GpuPatch {
     pub config: u32,
     /// `PATCH_FLAG_*` bits.
     pub flags: u32,
-    pub pad: u32,
+    /// Primitive variables bound to shader parameters: 1 + the word of
+    /// `rsl_params` where the patch's bindings start; 0 for none.
+    pub primvars: u32,
 }
 
 /// `Patch.kind` ids (common.wgsl's `PATCH_*`).
@@ -291,7 +293,7 @@ mod tests {
             m,
             GpuPatch,
             "Patch",
-            [cp, uv, st, cs, attributes, kind, source, rotation, ring, config, flags]
+            [cp, uv, st, cs, attributes, kind, source, rotation, ring, config, flags, primvars]
         );
         check!(
             m,

@@ -209,6 +209,8 @@ pub struct Scene {
     pub light_shaders: Vec<Option<u32>>,
     /// Compiled RSL shaders and their instances.
     pub shaders: ShaderLibrary,
+    /// Primitive variables bound to shader parameters (RSL modes).
+    pub primvars: Vec<crate::shading::PrimvarBinding>,
     /// Named coordinate systems for `transform()` and friends.
     pub spaces: Spaces,
     /// Textures by name, for `texture()`, `environment()`.

@@ -103,6 +103,38 @@ pub struct ShaderInstance {
     pub shader_to_camera: [[f32; 4]; 4],
     /// Light categories (`__category`, split at commas) as FNV-1a 32 hashes.
     pub categories: Vec<u32>,
+    /// Word offsets of the parameters some primitive feeds from its
+    /// primitive variables ([`PrimvarBinding`]): inline mode reads them
+    /// from the buffer rather than folding the block's value.
+    pub primvar_params: Vec<u32>,
+}
+
+/// Which primitive record a [`PrimvarBinding`] belongs to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PrimitiveRef {
+    /// `Scene::patches[i]`.
+    Patch(u32),
+    /// `Scene::quadrics[i]`.
+    Quadric(u32),
+}
+
+/// A primitive variable bound to the shader parameter of its name (RISpec:
+/// primitive variables override shader parameters): over its primitive,
+/// the parameter takes the variable's interpolated value instead of the
+/// instance's.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PrimvarBinding {
+    pub primitive: PrimitiveRef,
+    /// The shader instance and the parameter's first word in its block.
+    pub instance: u32,
+    pub offset: u32,
+    /// Per component (1 for a float, 3 for a triple, in camera space):
+    /// 4 values at the patch's own (u, v) corners 00, 10, 01, 11
+    /// (bilinear), or 16 bicubic Bezier control values (u fastest).
+    pub values: Vec<Vec<f32>>,
+    /// How the values move with the camera: `Point`, `Vector`, `Normal`
+    /// (triples), or `None` (floats and colours).
+    pub space: ParamSpace,
 }
 
 /// The shader code a scene links and the runtime library it needs.
@@ -246,6 +278,7 @@ mod tests {
                     .to_vec(),
                 shader_to_camera: IDENTITY,
                 categories: vec![],
+                primvar_params: vec![],
             }],
             ..Default::default()
         };

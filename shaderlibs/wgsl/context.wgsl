@@ -313,12 +313,15 @@ fn rsl_faceforward(n: vec3<f32>, i: vec3<f32>, nref: vec3<f32>) -> vec3<f32> {
 // f32 bits, triples three words, matrices sixteen (RSL row-major order),
 // strings one word (the hash).
 
+// Numeric words go through the pipeline's rsl_primvar, which gives a
+// parameter the value of the primitive variable bound to it, if any.
+
 fn rsl_param_f32(i: u32) -> f32 {
-    return bitcast<f32>(rsl_params[i]);
+    return rsl_primvar(i, bitcast<f32>(rsl_params[i]));
 }
 
 fn rsl_param_vec3(i: u32) -> vec3<f32> {
-    return vec3<f32>(bitcast<f32>(rsl_params[i]), bitcast<f32>(rsl_params[i + 1u]), bitcast<f32>(rsl_params[i + 2u]));
+    return vec3<f32>(rsl_param_f32(i), rsl_param_f32(i + 1u), rsl_param_f32(i + 2u));
 }
 
 fn rsl_param_mat4(i: u32) -> mat4x4<f32> {

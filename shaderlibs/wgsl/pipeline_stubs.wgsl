@@ -5,6 +5,10 @@
 
 @group(0) @binding(0) var<storage, read> rsl_params: array<u32>;
 
+fn rsl_primvar(word: u32, value: f32) -> f32 {
+    return value;
+}
+
 fn rsl_light_count(ctx: ptr<function, ShadingContext>) -> u32 {
     return 0u;
 }

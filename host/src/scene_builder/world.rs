@@ -133,6 +133,34 @@ impl WorldScene {
             for q in &mut scene.quadrics {
                 q.object_to_camera = reyes_pipeline::apply(relative, q.object_to_camera);
             }
+            // spatial primitive variables bound to shader parameters
+            for b in scene.primvars.iter_mut().filter(|b| b.values.len() == 3) {
+                let m = match b.space {
+                    reyes_pipeline::ParamSpace::Point => relative,
+                    reyes_pipeline::ParamSpace::Vector => {
+                        let mut v = relative;
+                        v.w_axis = glam::DVec4::W;
+                        v
+                    }
+                    reyes_pipeline::ParamSpace::Normal => {
+                        let mut v = relative.inverse().transpose();
+                        v.w_axis = glam::DVec4::W;
+                        v
+                    }
+                    _ => continue,
+                };
+                for k in 0..b.values[0].len() {
+                    let p = DVec3::new(
+                        b.values[0][k].into(),
+                        b.values[1][k].into(),
+                        b.values[2][k].into(),
+                    );
+                    let q = m.transform_point3(p);
+                    for (c, x) in q.to_array().into_iter().enumerate() {
+                        b.values[c][k] = x as f32;
+                    }
+                }
+            }
             scene.spaces.world_to_camera =
                 reyes_pipeline::apply(relative, scene.spaces.world_to_camera);
             for (_, n) in &mut scene.spaces.named {

@@ -127,7 +127,7 @@ pub fn generate(library: &ShaderLibrary, mode: LinkMode) -> String {
                     &code.entry,
                     &entry,
                     &code.params,
-                    &inst.params,
+                    inst,
                 ));
                 out.push('\n');
                 let case = format!("        case {k}u: {{ {entry}(ctx, r.params); }}\n");
@@ -160,8 +160,9 @@ fn specialise(
     entry: &str,
     renamed: &str,
     params: &[ParamSlot],
-    block: &[u32],
+    instance: &crate::shading::ShaderInstance,
 ) -> String {
+    let block = &instance.params;
     let mut out = String::new();
     let mut skipping = false;
     for line in wgsl.lines() {
@@ -173,11 +174,14 @@ fn specialise(
             let name = rest.split('(').next().unwrap_or("");
             // Points, vectors, normals and matrices stay in the buffer: they
             // change with the camera, and folding them would rebuild the
-            // pipelines on every camera move.
-            if let Some(p) = params
-                .iter()
-                .find(|p| p.accessor == name && p.space == ParamSpace::None)
-            {
+            // pipelines on every camera move. Parameters fed by primitive
+            // variables stay there too (the buffer read is what takes the
+            // primitive's value).
+            if let Some(p) = params.iter().find(|p| {
+                p.accessor == name
+                    && p.space == ParamSpace::None
+                    && !instance.primvar_params.contains(&p.offset)
+            }) {
                 out.push_str(&constant_accessor(p, entry, renamed, block));
                 skipping = true;
                 continue;

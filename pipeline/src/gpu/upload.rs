@@ -145,7 +145,7 @@ pub fn scene_data_cached(
             ring: u32::MAX,
             config: u32::MAX,
             flags,
-            pad: 0,
+            primvars: 0,
         });
     }
     for a in subdiv
@@ -169,7 +169,8 @@ pub fn scene_data_cached(
     for (i, q) in scene.quadrics.iter().enumerate() {
         patches.push(quadric_record(i, q, scene)?);
     }
-    let shading = super::upload_shading::shading_data(scene)?;
+    let mut shading = super::upload_shading::shading_data(scene)?;
+    primvar_records(scene, quadric_start, &mut patches, &mut shading)?;
     let instance = |what: &str, i: usize, inst: Option<u32>| match inst {
         Some(k) if k as usize >= scene.shaders.instances.len() => Err(RenderError::Scene(format!(
             "{what} {i} names shader instance {k} of {}",
@@ -336,6 +337,58 @@ pub fn scene_data_cached(
 
 use bytemuck::Zeroable;
 
+/// Writes the primitive variables bound to shader parameters into the
+/// parameter words, per patch record (rsl_glue.wgsl's `rsl_primvar`):
+/// `count`, then per binding the parameter's absolute first word, its
+/// components, values per component (4 or 16), the values.
+fn primvar_records(
+    scene: &Scene,
+    quadric_start: u32,
+    patches: &mut [GpuPatch],
+    shading: &mut super::upload_shading::ShadingData,
+) -> Result<(), RenderError> {
+    use crate::shading::PrimitiveRef;
+    let bad = |m: String| Err(RenderError::Scene(m));
+    let mut by_record: std::collections::BTreeMap<u32, Vec<&crate::shading::PrimvarBinding>> =
+        Default::default();
+    for (i, b) in scene.primvars.iter().enumerate() {
+        let record = match b.primitive {
+            PrimitiveRef::Patch(p) if (p as usize) < scene.patches.len() => p,
+            PrimitiveRef::Quadric(q) if (q as usize) < scene.quadrics.len() => quadric_start + q,
+            _ => return bad(format!("primitive variable binding {i} names no primitive")),
+        };
+        let Some(inst) = scene.shaders.instances.get(b.instance as usize) else {
+            return bad(format!(
+                "primitive variable binding {i} names no shader instance"
+            ));
+        };
+        let comps = b.values.len();
+        let size = b.values.first().map_or(0, Vec::len);
+        if !(comps == 1 || comps == 3)
+            || !(size == 4 || size == 16)
+            || b.values.iter().any(|v| v.len() != size || !finite(v))
+            || b.offset as usize + comps > inst.params.len()
+        {
+            return bad(format!("primitive variable binding {i} is malformed"));
+        }
+        by_record.entry(record).or_default().push(b);
+    }
+    for (record, bindings) in by_record {
+        patches[record as usize].primvars = shading.params.len() as u32 + 1;
+        shading.params.push(bindings.len() as u32);
+        for b in bindings {
+            let base = shading.instances[b.instance as usize].params;
+            shading.params.push(base + b.offset);
+            shading.params.push(b.values.len() as u32);
+            shading.params.push(b.values[0].len() as u32);
+            for v in &b.values {
+                shading.params.extend(v.iter().map(|x| x.to_bits()));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Quadric `i`'s patch record (see [`PATCH_QUADRIC`]).
 fn quadric_record(i: usize, q: &crate::Quadric, scene: &Scene) -> Result<GpuPatch, RenderError> {
     let bad = |m: String| {
@@ -391,7 +444,7 @@ fn quadric_record(i: usize, q: &crate::Quadric, scene: &Scene) -> Result<GpuPatc
         ring: u32::MAX,
         config: g.shape,
         flags: 0,
-        pad: 0,
+        primvars: 0,
     })
 }
 

@@ -15,7 +15,7 @@ use crate::basis;
 use crate::diag::{Diagnostic, Location, RiResult};
 use crate::rib::{ArrayArg, Class, CurveType, DeclSource, Param, ParamList, Type, Wrap};
 use glam::DVec3;
-use reyes_pipeline::{BezierPatch, Projection};
+use reyes_pipeline::{BezierPatch, PrimitiveRef, Projection};
 
 const WHAT: &str = "`Curves`";
 
@@ -319,6 +319,8 @@ impl Primitive<'_> {
             };
         }
         let (nverts, nvarying, ncurves) = (first, first_varying, curves.len());
+        let m = self.object_to_camera("a curve")?;
+        let vars = self.bindable(params, &SUPPORTED, &m);
         self.check_primvar_counts(
             WHAT,
             params,
@@ -328,7 +330,7 @@ impl Primitive<'_> {
                 Class::Varying | Class::FaceVarying => (nvarying, "one per segment end"),
                 Class::Vertex | Class::FaceVertex => (nverts, "one per control point"),
             },
-            |name| SUPPORTED.contains(&name),
+            |name| SUPPORTED.contains(&name) || vars.iter().any(|v| v.name == name),
         )?;
         let get = |name: &str| {
             params
@@ -378,7 +380,6 @@ impl Primitive<'_> {
             to_bezier: basis::to_bezier(&self.state.vbasis),
             curves: &curves,
         };
-        let m = self.object_to_camera("a curve")?;
         let scale = m.determinant().abs().cbrt();
         let normal_matrix = m.inverse().transpose();
         let perspective = matches!(
@@ -455,6 +456,49 @@ impl Primitive<'_> {
                         world.push_patch(&self.state.ctm, &object);
                     }
                     self.out.scene.patches.push(patch);
+                    let record = PrimitiveRef::Patch(self.out.scene.patches.len() as u32 - 1);
+                    // the piece's ends in the segment's own parameter
+                    let local = |v: f64| v * curve.segments as f64 - seg as f64;
+                    let (t0, t1) = (local(v0), local(v1));
+                    let along = |class: Class, t: f64| -> Vec<(usize, f64)> {
+                        match class {
+                            Class::Constant => vec![(0, 1.0)],
+                            Class::Uniform => vec![(ci, 1.0)],
+                            Class::Varying | Class::FaceVarying => {
+                                let [a, z] = segs.ends(curve, seg);
+                                vec![(a, 1.0 - t), (z, t)]
+                            }
+                            Class::Vertex | Class::FaceVertex => {
+                                let g = segs.vertices(curve, seg);
+                                match kind {
+                                    CurveType::Linear => vec![(g[0], 1.0 - t), (g[1], t)],
+                                    CurveType::Cubic => {
+                                        let s = 1.0 - t;
+                                        let b = [
+                                            s * s * s,
+                                            3.0 * t * s * s,
+                                            3.0 * t * t * s,
+                                            t * t * t,
+                                        ];
+                                        (0..4)
+                                            .map(|k| {
+                                                (
+                                                    g[k],
+                                                    (0..4)
+                                                        .map(|i| b[i] * segs.to_bezier[i][k])
+                                                        .sum(),
+                                                )
+                                            })
+                                            .collect()
+                                    }
+                                }
+                            }
+                        }
+                    };
+                    self.bind_primvars(WHAT, &vars, record, |class| {
+                        let (a, z) = (along(class, t0), along(class, t1));
+                        Some(vec![a.clone(), a, z.clone(), z])
+                    });
                 }
             }
         }

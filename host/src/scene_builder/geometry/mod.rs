@@ -10,6 +10,7 @@ mod nupatch;
 mod patches;
 mod points;
 mod polygons;
+mod primvars;
 mod quadrics;
 mod subdiv;
 

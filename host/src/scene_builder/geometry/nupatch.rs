@@ -13,10 +13,10 @@
 //! `TrimCurve`.
 
 use super::patches::to_camera;
-use super::Primitive;
+use super::{primvars, Primitive};
 use crate::diag::{Diagnostic, RiResult};
 use crate::rib::{Class, DeclSource, NuDirection, ParamList, Type};
-use reyes_pipeline::BezierPatch;
+use reyes_pipeline::{BezierPatch, PrimitiveRef};
 
 const WHAT: &str = "`NuPatch`";
 
@@ -175,7 +175,11 @@ impl Primitive<'_> {
                 (nu * nv, "one per control point")
             }
         };
-        self.check_primvar_counts(WHAT, params, expected, |n| SUPPORTED.contains(&n))?;
+        let m = self.object_to_camera("a NuPatch")?;
+        let vars = self.bindable(params, &SUPPORTED, &m);
+        self.check_primvar_counts(WHAT, params, expected, |n| {
+            SUPPORTED.contains(&n) || vars.iter().any(|v| v.name == n)
+        })?;
         let (Some(du), Some(dv)) = (du, dv) else {
             self.out.warn_once(
                 "NuPatch order".into(),
@@ -227,7 +231,6 @@ impl Primitive<'_> {
             }
         }
         let st = self.nu_st(params)?;
-        let m = self.object_to_camera("a NuPatch")?;
         let (color, opacity) = (self.state.color, self.state.opacity);
         let per_patch = |c: &Option<(Class, Vec<[f64; 3]>)>, seg: usize, default: [f64; 3]| match c
         {
@@ -323,6 +326,27 @@ impl Primitive<'_> {
                     cs: cs_corners,
                     n: None,
                     weights,
+                });
+                // varying values bilinear over each segment, as Cs
+                let record = PrimitiveRef::Patch(self.out.scene.patches.len() as u32 - 1);
+                let combo = |uu: f64, vv: f64| -> Vec<(usize, f64)> {
+                    let fu = (uu - du.knots[useg + du.degree])
+                        / (du.knots[useg + du.degree + 1] - du.knots[useg + du.degree]);
+                    let fv = (vv - dv.knots[vseg + dv.degree])
+                        / (dv.knots[vseg + dv.degree + 1] - dv.knots[vseg + dv.degree]);
+                    let e = |i: usize, j: usize| (vseg + j) * (su + 1) + useg + i;
+                    vec![
+                        (e(0, 0), (1.0 - fu) * (1.0 - fv)),
+                        (e(1, 0), fu * (1.0 - fv)),
+                        (e(0, 1), (1.0 - fu) * fv),
+                        (e(1, 1), fu * fv),
+                    ]
+                };
+                self.bind_primvars(WHAT, &vars, record, |class| match class {
+                    Class::Constant => Some(primvars::constant(0)),
+                    Class::Uniform => Some(primvars::constant(seg)),
+                    Class::Varying => Some(corners.iter().map(|&(uu, vv)| combo(uu, vv)).collect()),
+                    _ => None,
                 });
             }
         }

@@ -5,12 +5,13 @@
 //! (`C_v · G · C_uᵀ`, see `basis.rs`); bilinear ones are degree-elevated,
 //! which is exact too. A `Patch` is a one-patch mesh (4x4 or 2x2 points).
 
+use super::primvars::{self, Bindable};
 use super::Primitive;
 use crate::basis::{self, Matrix4};
 use crate::diag::{Diagnostic, Location, RiResult};
 use crate::rib::{Class, DeclSource, Param, ParamList, PatchType, Type, Wrap};
 use glam::{DMat4, DVec3};
-use reyes_pipeline::BezierPatch;
+use reyes_pipeline::{BezierPatch, PrimitiveRef};
 
 /// The variables a patch understands; others are warned about once.
 const POSITIONS: [&str; 3] = ["P", "Pw", "Pz"];
@@ -253,12 +254,18 @@ impl Primitive<'_> {
             upatches,
             vpatches,
         };
-        self.check_counts(&what, &shape, params)?;
+        let m = self.object_to_camera("a patch")?;
+        let own: Vec<&str> = POSITIONS
+            .iter()
+            .chain(&["Cs", "Os", "st", "s", "t"])
+            .copied()
+            .collect();
+        let vars = self.bindable(params, &own, &m);
+        self.check_counts(&what, &shape, params, &vars)?;
         let positions = positions(at, &what, params)?;
         let st = self.prim_st(params, &shape)?;
         let cs = self.prim_color(params, "Cs", &shape)?;
         let os = self.prim_color(params, "Os", &shape)?;
-        let m = self.object_to_camera("a patch")?;
         let (cu, cv) = (
             basis::to_bezier(&self.state.ubasis),
             basis::to_bezier(&self.state.vbasis),
@@ -304,6 +311,42 @@ impl Primitive<'_> {
                     n: None,
                     weights: None,
                 });
+                let record = PrimitiveRef::Patch(self.out.scene.patches.len() as u32 - 1);
+                let (nvu, nvv) = shape.varying_counts();
+                let vertex = |i: usize, j: usize| {
+                    ((pv * shape.vstep + j) % shape.nv) * shape.nu
+                        + (pu * shape.ustep + i) % shape.nu
+                };
+                let varying = |i: usize, j: usize| ((pv + j) % nvv) * nvu + (pu + i) % nvu;
+                self.bind_primvars(&what, &vars, record, |class| {
+                    Some(match (class, kind) {
+                        (Class::Constant, _) => primvars::constant(0),
+                        (Class::Uniform, _) => primvars::constant(patch),
+                        (Class::Varying | Class::FaceVarying, _) => primvars::corners([
+                            varying(0, 0),
+                            varying(1, 0),
+                            varying(0, 1),
+                            varying(1, 1),
+                        ]),
+                        (Class::Vertex | Class::FaceVertex, PatchType::Bilinear) => {
+                            primvars::corners([
+                                vertex(0, 0),
+                                vertex(1, 0),
+                                vertex(0, 1),
+                                vertex(1, 1),
+                            ])
+                        }
+                        // the 16 Bezier control values: C_v G C_uᵀ, as P
+                        (Class::Vertex | Class::FaceVertex, PatchType::Bicubic) => (0..16)
+                            .map(|c| {
+                                let (bi, bj) = (c % 4, c / 4);
+                                (0..16)
+                                    .map(|g| (vertex(g % 4, g / 4), cv[bj][g / 4] * cu[bi][g % 4]))
+                                    .collect()
+                            })
+                            .collect(),
+                    })
+                });
             }
         }
         Ok(())
@@ -315,9 +358,13 @@ impl Primitive<'_> {
         what: &str,
         shape: &Shape,
         params: &ParamList,
+        vars: &[Bindable],
     ) -> RiResult {
-        let supported =
-            |name: &str| POSITIONS.contains(&name) || ["Cs", "Os", "st", "s", "t"].contains(&name);
+        let supported = |name: &str| {
+            POSITIONS.contains(&name)
+                || ["Cs", "Os", "st", "s", "t"].contains(&name)
+                || vars.iter().any(|v| v.name == name)
+        };
         self.check_primvar_counts(what, params, |class| shape.expected(class), supported)
     }
 

@@ -8,11 +8,11 @@
 //! The discs face the camera of the RIB; a viewer moving its camera keeps
 //! their orientation (they are made once, in camera space).
 
-use super::Primitive;
+use super::{primvars, Primitive};
 use crate::diag::{Diagnostic, RiResult};
 use crate::rib::{Class, DeclSource, Param, ParamList, Type};
 use glam::{DMat4, DVec3, DVec4};
-use reyes_pipeline::{Projection, Quadric, QuadricShape};
+use reyes_pipeline::{PrimitiveRef, Projection, Quadric, QuadricShape};
 
 const WHAT: &str = "`Points`";
 
@@ -63,6 +63,8 @@ impl Primitive<'_> {
         }
         let positions = values(p, Type::Point)?;
         let n = positions.len() / 3;
+        let m = self.object_to_camera("a point")?;
+        let vars = self.bindable(params, &SUPPORTED, &m);
         self.check_primvar_counts(
             WHAT,
             params,
@@ -70,7 +72,7 @@ impl Primitive<'_> {
                 Class::Constant | Class::Uniform => (1, "one for the primitive"),
                 _ => (n, "one per point"),
             },
-            |name| SUPPORTED.contains(&name),
+            |name| SUPPORTED.contains(&name) || vars.iter().any(|v| v.name == name),
         )?;
         let per_point = |p: &Param| !matches!(p.decl.class, Class::Constant | Class::Uniform);
         let widths = match (get("width"), get("constantwidth")) {
@@ -102,7 +104,6 @@ impl Primitive<'_> {
         let cs = triples("Cs", Type::Color)?;
         let os = triples("Os", Type::Color)?;
         let normals = triples("N", Type::Normal)?;
-        let m = self.object_to_camera("a point")?;
         // widths scale with the transform's mean stretch
         let scale = m.determinant().abs().cbrt();
         let normal_matrix = m.inverse().transpose();
@@ -163,6 +164,13 @@ impl Primitive<'_> {
                 attributes,
                 st: None,
                 cs: cs.as_ref().map(|_| [colour.map(|x| x as f32); 4]),
+            });
+            let record = PrimitiveRef::Quadric(self.out.scene.quadrics.len() as u32 - 1);
+            self.bind_primvars(WHAT, &vars, record, |class| {
+                Some(primvars::constant(match class {
+                    Class::Constant | Class::Uniform => 0,
+                    _ => i,
+                }))
             });
         }
         if skipped > 0 {

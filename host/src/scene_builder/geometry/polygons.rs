@@ -24,7 +24,7 @@ use super::Primitive;
 use crate::diag::{Diagnostic, Location, RiResult};
 use crate::rib::{ArrayArg, Class, DeclSource, Param, ParamList, Type};
 use glam::{DVec2, DVec3};
-use reyes_pipeline::BezierPatch;
+use reyes_pipeline::{BezierPatch, PrimitiveRef};
 
 /// The primitive variables polygons understand; others warn once.
 const SUPPORTED: [&str; 7] = ["P", "N", "Cs", "Os", "st", "s", "t"];
@@ -278,11 +278,13 @@ impl Primitive<'_> {
                 format!("\"P\" must be a point, not `{}`", p.decl),
             ));
         }
+        let m = self.object_to_camera("a polygon")?;
+        let vars = self.bindable(params, &SUPPORTED, &m);
         self.check_primvar_counts(
             what,
             params,
             |c| counts.expected(c),
-            |n| SUPPORTED.contains(&n),
+            |n| SUPPORTED.contains(&n) || vars.iter().any(|v| v.name == n),
         )?;
         if !matches!(p.decl.class, Class::Vertex | Class::Varying) {
             return Err(err(
@@ -316,7 +318,6 @@ impl Primitive<'_> {
         }
         let st = self.corner_st(params)?;
         let normals = self.corner_normals(params)?;
-        let m = self.object_to_camera("a polygon")?;
         // normals go by the inverse transpose
         let normal_matrix = m.inverse().transpose();
         let (color, opacity) = (self.state.color, self.state.opacity);
@@ -397,6 +398,26 @@ impl Primitive<'_> {
                     cs: cs_corners,
                     n: n_corners,
                     weights: None,
+                });
+                // each corner a mix of the face's corners' elements
+                let element = |class: Class, c: Corner| match class {
+                    Class::Constant => 0,
+                    Class::Uniform => fi,
+                    Class::Varying | Class::Vertex => c.vertex,
+                    Class::FaceVarying | Class::FaceVertex => c.face_vertex,
+                };
+                let record = PrimitiveRef::Patch(self.out.scene.patches.len() as u32 - 1);
+                self.bind_primvars(what, &vars, record, |class| {
+                    Some(
+                        order
+                            .iter()
+                            .map(|mix| {
+                                mix.iter()
+                                    .map(|&(k, w)| (element(class, corners[k]), w))
+                                    .collect()
+                            })
+                            .collect(),
+                    )
                 });
             }
         }

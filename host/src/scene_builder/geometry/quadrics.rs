@@ -9,10 +9,10 @@
 //! with a warning, as the renderers users compare against draw nothing.
 
 use super::patches::{PrimColor, Shape};
-use super::Primitive;
+use super::{primvars, Primitive};
 use crate::diag::{Diagnostic, RiResult};
-use crate::rib::{ParamList, Quadric as QuadricArgs};
-use reyes_pipeline::{Quadric, QuadricShape};
+use crate::rib::{Class, ParamList, Quadric as QuadricArgs};
+use reyes_pipeline::{PrimitiveRef, Quadric, QuadricShape};
 
 /// The variables a quadric understands; others are warned about once.
 const SUPPORTED: [&str; 5] = ["Cs", "Os", "st", "s", "t"];
@@ -159,12 +159,14 @@ impl Primitive<'_> {
                 format!("{what}: its arguments must be finite, got {x}"),
             ));
         }
+        let m = self.object_to_camera(&format!("a {}", q.request()))?;
+        let vars = self.bindable(params, &SUPPORTED, &m);
         let shape_counts = Shape::one_bilinear();
         self.check_primvar_counts(
             &what,
             params,
             |class| shape_counts.expected(class),
-            |name| SUPPORTED.contains(&name),
+            |name| SUPPORTED.contains(&name) || vars.iter().any(|v| v.name == name),
         )?;
         let mut shape = shape(q);
         if clamp_sweep(&mut shape) {
@@ -181,7 +183,6 @@ impl Primitive<'_> {
         let st = self.prim_st(params, &shape_counts)?;
         let cs = self.prim_color(params, "Cs", &shape_counts)?;
         let os = self.prim_color(params, "Os", &shape_counts)?;
-        let m = self.object_to_camera(&format!("a {}", q.request()))?;
         let object_to_camera = crate::scene_builder::matrix_f32(&m);
         if !object_to_camera
             .as_flattened()
@@ -204,6 +205,13 @@ impl Primitive<'_> {
             attributes,
             st: st.as_ref().map(|st| st.corners(&shape_counts, 0, 0)),
             cs: PrimColor::corners(&cs, 0, 0),
+        });
+        let record = PrimitiveRef::Quadric(self.out.scene.quadrics.len() as u32 - 1);
+        self.bind_primvars(&what, &vars, record, |class| {
+            Some(match class {
+                Class::Constant | Class::Uniform => primvars::constant(0),
+                _ => primvars::corners([0, 1, 2, 3]),
+            })
         });
         Ok(())
     }

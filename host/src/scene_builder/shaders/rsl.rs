@@ -316,6 +316,7 @@ impl Shading {
             params: filled.words.clone(),
             shader_to_camera: matrix_f32(&current),
             categories,
+            primvar_params: Vec::new(),
         };
         let index = shading.add_instance(instance, out);
         Ok(Some(Made {
