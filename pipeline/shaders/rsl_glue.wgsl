@@ -63,11 +63,19 @@ fn rsl_primvar(word: u32, value: f32) -> f32 {
             }
             let bu = bernstein(uv.x);
             let bv = bernstein(uv.y);
+            // rational patches weight the values as their points
+            let rational = (patches[rsl_patch].flags & PATCH_FLAG_RATIONAL) != 0u;
             var sum = 0.0;
+            var weights = 0.0;
             for (var k = 0u; k < 16u; k++) {
-                sum += bu[k % 4u] * bv[k / 4u] * bitcast<f32>(rsl_params[v + k]);
+                var b = bu[k % 4u] * bv[k / 4u];
+                if rational {
+                    b *= patches[rsl_patch].cp[k].w;
+                }
+                sum += b * bitcast<f32>(rsl_params[v + k]);
+                weights += b;
             }
-            return sum;
+            return sum / weights;
         }
         at += 3u + comps * size;
     }

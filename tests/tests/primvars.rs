@@ -198,3 +198,106 @@ fn points_and_curves_take_per_element_values() {
     );
     assert!(n > 150, "{n} pixels");
 }
+
+#[test]
+fn blobby_leaves_give_their_values_blended_by_their_fields() {
+    // two blobs too far apart to blend (spheres of radius 0.6 at x = -1.2
+    // and 1.2): each shows its own leaf's value
+    let blobs = |dx: f64| {
+        format!(
+            "Blobby 2 [1001 0 1001 16 0 2 0 1] [1.2 0 0 0 0 1.2 0 0 0 0 1.2 0 {} 0 5 1  1.2 0 0 0 0 1.2 0 0 0 0 1.2 0 {dx} 0 5 1] [\"\"] \"varying float foo\" [0.2 0.8]",
+            -dx
+        )
+    };
+    let img = image(0, &blobs(1.2));
+    let n = check(
+        &img,
+        |x, y| {
+            for (cx, v) in [(-1.2, 0.2), (1.2, 0.8)] {
+                if (x - cx).hypot(y) < 0.5 {
+                    return Some([v; 3]);
+                }
+            }
+            None
+        },
+        0.02,
+    );
+    assert!(n > 150, "{n} pixels");
+    // overlapping (centres at x = -0.5 and 0.5): the value where the eye's
+    // ray meets the surface, blended by the two fields there
+    let img = image(0, &blobs(0.5));
+    let fields = |x: f64, y: f64, dz: f64| {
+        [-0.5, 0.5].map(|c: f64| {
+            let r2 = ((x - c).powi(2) + y * y + dz * dz) / 1.44;
+            if r2 < 1.0 {
+                (1.0 - r2).powi(3)
+            } else {
+                0.0
+            }
+        })
+    };
+    let n = check(
+        &img,
+        |x, y| {
+            if x.abs() > 0.3 || y.abs() > 0.2 {
+                return None;
+            }
+            // the surface's depth by bisection: inside at dz = 0
+            let (mut inside, mut outside) = (0.0, 1.2);
+            for _ in 0..60 {
+                let mid = 0.5 * (inside + outside);
+                let f = fields(x, y, mid);
+                if f[0] + f[1] > 0.421875 {
+                    inside = mid;
+                } else {
+                    outside = mid;
+                }
+            }
+            let [l, r] = fields(x, y, inside);
+            Some([(0.2 * l + 0.8 * r) / (l + r); 3])
+        },
+        0.03,
+    );
+    assert!(n >= 20, "{n} pixels");
+}
+
+/// A flat NuPatch at z = 5 over x -1.6..1.6, y -1.2..1.2 (quadratic and
+/// non-uniform in u, cubic in v, control points irregularly spaced in the
+/// plane) whose vertex `pref` is its own control points: interpolated as
+/// P (through the spline's basis, rationally where the weights are not
+/// 1), it is the pixel's own position everywhere.
+fn nupatch_pref(rational: bool) -> String {
+    let xs = [-1.6, -1.0, 0.2, 0.7, 1.6];
+    let ys = [-1.2, -0.1, 0.5, 1.2];
+    let (mut pw, mut pref) = (String::new(), String::new());
+    for (j, y) in ys.iter().enumerate() {
+        for (i, x) in xs.iter().enumerate() {
+            let w: f64 = if rational {
+                [1.0, 3.0, 0.5, 2.5, 1.0][i] * [1.0, 2.0, 0.7, 1.0][j]
+            } else {
+                1.0
+            };
+            pw += &format!("{} {} {} {w}  ", x * w, y * w, 5.0 * w);
+            pref += &format!("{x} {y} 5  ");
+        }
+    }
+    format!(
+        "NuPatch 5 3 [0 0 0 0.3 0.45 1 1 1] 0 1 4 4 [0 0 0 0 1 1 1 1] 0 1 \
+         \"Pw\" [{pw}] \"vertex point pref\" [{pref}]"
+    )
+}
+
+#[test]
+fn vertex_points_on_nupatches_follow_the_spline_rational_or_not() {
+    for rational in [false, true] {
+        let img = image(2, &nupatch_pref(rational));
+        let n = check(
+            &img,
+            |x, y| {
+                (x.abs() < 1.55 && y.abs() < 1.15).then(|| [x * 0.25 + 0.5, y * 0.25 + 0.5, 0.5])
+            },
+            0.03,
+        );
+        assert!(n > 1500, "rational {rational}: {n} pixels");
+    }
+}

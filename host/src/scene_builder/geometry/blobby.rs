@@ -14,15 +14,15 @@
 //! vertex per cell the surface crosses, moved onto the surface by Newton
 //! steps along the gradient, and a quad per grid edge it crosses. Each quad
 //! becomes a bilinear patch whose corner normals are the field's (the
-//! gradient), so shading is smooth; `Cs` per leaf (vertex or varying)
-//! blends by the leaves' field values.
+//! gradient), so shading is smooth; `Cs` and any variable a shader takes
+//! (vertex or varying: one per leaf) blend by the leaves' field values.
 
-use super::Primitive;
+use super::{primvars, Primitive};
 use crate::diag::{Diagnostic, Location, RiResult};
 use crate::rib::{BlobbyArgs, Class, DeclSource, ParamList, Type};
 use glam::{DMat4, DVec3};
 use reyes_pipeline::cpu::camera::Projector;
-use reyes_pipeline::BezierPatch;
+use reyes_pipeline::{BezierPatch, PrimitiveRef};
 
 const WHAT: &str = "`Blobby`";
 
@@ -481,6 +481,22 @@ fn polygonise(program: &Program, lo: DVec3, hi: DVec3, cells: [usize; 3]) -> Mes
 
 /// Adds quad `q` (cyclic), flipped so that its normal follows the
 /// vertices' outward normals.
+/// A surface vertex's per-leaf values as a blend of the leaves by their
+/// fields there (all leaves alike where no field reaches it).
+fn leaf_blend(fields: &[f64]) -> primvars::Combo {
+    let total: f64 = fields.iter().sum();
+    if total > 0.0 {
+        fields
+            .iter()
+            .enumerate()
+            .map(|(l, w)| (l, w / total))
+            .collect()
+    } else {
+        let n = fields.len().max(1) as f64;
+        (0..fields.len()).map(|l| (l, 1.0 / n)).collect()
+    }
+}
+
 fn push_quad(mesh: &mut Mesh, q: [usize; 4]) {
     if q.contains(&usize::MAX) {
         return;
@@ -515,6 +531,8 @@ impl Primitive<'_> {
             );
         }
         let leaves = program.leaves;
+        let m = self.object_to_camera("a blobby")?;
+        let vars = self.bindable(params, &SUPPORTED, &m);
         self.check_primvar_counts(
             WHAT,
             params,
@@ -522,7 +540,7 @@ impl Primitive<'_> {
                 Class::Constant | Class::Uniform => (1, "one for the primitive"),
                 _ => (leaves, "one per primitive field"),
             },
-            |name| SUPPORTED.contains(&name),
+            |name| SUPPORTED.contains(&name) || vars.iter().any(|v| v.name == name),
         )?;
         let get = |name: &str| {
             params
@@ -561,7 +579,6 @@ impl Primitive<'_> {
             Some((false, v)) => v[0].to_array(),
             _ => default,
         };
-        let m = self.object_to_camera("a blobby")?;
         let attributes = self.attributes(
             whole(&cs, self.state.color),
             whole(&os, self.state.opacity),
@@ -629,12 +646,10 @@ impl Primitive<'_> {
                 return None;
             };
             let w = &mesh.weights[v];
-            let total: f64 = w.iter().sum();
-            let c = if total > 0.0 {
-                w.iter().zip(values).map(|(w, c)| *c * *w).sum::<DVec3>() / total
-            } else {
-                values.iter().sum::<DVec3>() / values.len() as f64
-            };
+            let c = leaf_blend(w)
+                .iter()
+                .map(|&(l, w)| values[l] * w)
+                .sum::<DVec3>();
             Some(c.to_array().map(|x| x as f32))
         };
         for q in &mesh.quads {
@@ -678,6 +693,16 @@ impl Primitive<'_> {
                 cs,
                 n: Some(n),
                 weights: None,
+            });
+            let record = PrimitiveRef::Patch(self.out.scene.patches.len() as u32 - 1);
+            self.bind_primvars(WHAT, &vars, record, |class| {
+                Some(match class {
+                    Class::Constant | Class::Uniform => primvars::constant(0),
+                    _ => corner
+                        .iter()
+                        .map(|&v| leaf_blend(&mesh.weights[v]))
+                        .collect(),
+                })
             });
         }
         Ok(())

@@ -8,6 +8,11 @@
 //! same steps in homogeneous coordinates, and its spans become rational
 //! Bezier patches (points and weights), which the GPU evaluates as such.
 //!
+//! Vertex variables that feed shader parameters go through the same
+//! basis as P: each span's 16 Bezier control values (divided by the
+//! control weights where rational, so the GPU's weighted sum gives the
+//! rational interpolation).
+//!
 //! Patches run over their spans' knot values (u, v as the RISpec gives
 //! them to shaders). Not yet: orders above 4 (skipped with a warning),
 //! `TrimCurve`.
@@ -156,6 +161,21 @@ impl Direction {
             b_pts = e;
         }
         [b_pts[0], b_pts[1], b_pts[2], b_pts[3]]
+    }
+
+    /// The cubic Bezier control values of span `m` over a .. b as weights
+    /// of the control points that reach the span: (index, weight per
+    /// Bezier control value).
+    fn bezier_basis(&self, m: usize, a: f64, b: f64) -> Vec<(usize, [f64; 4])> {
+        let mut impulse = vec![[0.0]; self.n];
+        (m - self.degree..=m)
+            .map(|i| {
+                impulse[i] = [1.0];
+                let control = self.bezier(&impulse, m, a, b);
+                impulse[i] = [0.0];
+                (i, control.map(|c| c[0]))
+            })
+            .collect()
     }
 }
 
@@ -342,11 +362,35 @@ impl Primitive<'_> {
                         (e(1, 1), fu * fv),
                     ]
                 };
+                // vertex values through the spline's basis, as P: the 16
+                // Bezier control values, divided by the control weights
+                // where rational (the GPU divides by the weighted sum)
+                let points = &points;
+                let vertex = || -> Vec<primvars::Combo> {
+                    let bu = du.bezier_basis(useg + du.degree, a, b);
+                    let bv = dv.bezier_basis(vseg + dv.degree, c, d);
+                    (0..16)
+                        .map(|k| {
+                            let (i, j) = (k % 4, k / 4);
+                            let w = homogeneous[k][3];
+                            let bu = &bu;
+                            bv.iter()
+                                .flat_map(|(r, wv)| {
+                                    bu.iter().map(move |(col, wu)| {
+                                        let e = r * nu + col;
+                                        (e, wv[j] * wu[i] * points[e][3] / w)
+                                    })
+                                })
+                                .collect()
+                        })
+                        .collect()
+                };
                 self.bind_primvars(WHAT, &vars, record, |class| match class {
                     Class::Constant => Some(primvars::constant(0)),
                     Class::Uniform => Some(primvars::constant(seg)),
                     Class::Varying => Some(corners.iter().map(|&(uu, vv)| combo(uu, vv)).collect()),
-                    _ => None,
+                    Class::Vertex | Class::FaceVertex => Some(vertex()),
+                    Class::FaceVarying => None,
                 });
             }
         }
