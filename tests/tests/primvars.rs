@@ -294,7 +294,7 @@ fn vertex_points_on_nupatches_follow_the_spline_rational_or_not() {
         let n = check(
             &img,
             |x, y| {
-                (x.abs() < 1.55 && y.abs() < 1.15).then(|| [x * 0.25 + 0.5, y * 0.25 + 0.5, 0.5])
+                (x.abs() < 1.55 && y.abs() < 1.15).then_some([x * 0.25 + 0.5, y * 0.25 + 0.5, 0.5])
             },
             0.03,
         );
