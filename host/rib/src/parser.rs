@@ -512,6 +512,12 @@ impl<'a, T: RiTarget + ?Sized> Parser<'a, '_, T> {
                 };
                 self.target.blobby(&at, &args, &params)
             }
+            "Geometry" => {
+                let name_at = self.peek_loc()?;
+                let name = self.string("a geometry type name")?;
+                let params = self.params()?;
+                self.target.geometry(&at, &name, &name_at, &params)
+            }
             "Points" => {
                 let params = self.params()?;
                 self.target.points(&at, &params)

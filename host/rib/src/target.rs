@@ -397,6 +397,15 @@ pub trait RiTarget {
     /// `Blobby`: an implicit surface, its field given as a program over
     /// primitive fields (RISpec 3.2 §5.6).
     fn blobby(&mut self, at: &Location, blobby: &BlobbyArgs, params: &ParamList) -> RiResult;
+    /// `Geometry name`: a renderer's built-in geometry (`"teapot"`, the
+    /// Newell teapot, in PRMan and Aqsis); `name_at` locates the name.
+    fn geometry(
+        &mut self,
+        at: &Location,
+        name: &str,
+        name_at: &Location,
+        params: &ParamList,
+    ) -> RiResult;
     /// `Points`: as many points as `P` has, drawn as discs `width` (or
     /// `constantwidth`) across.
     fn points(&mut self, at: &Location, params: &ParamList) -> RiResult;

@@ -300,6 +300,15 @@ impl RiTarget for Trace {
         );
         self.with_params(at, head, params)
     }
+    fn geometry(
+        &mut self,
+        at: &Location,
+        name: &str,
+        _name_at: &Location,
+        params: &ParamList,
+    ) -> RiResult {
+        self.with_params(at, format!("Geometry {name:?}"), params)
+    }
     fn points(&mut self, at: &Location, params: &ParamList) -> RiResult {
         self.with_params(at, "Points".into(), params)
     }

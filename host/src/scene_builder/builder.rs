@@ -385,6 +385,16 @@ impl RiTarget for SceneBuilder {
         self.primitive(at)
             .map_or(Ok(()), |mut p| p.blobby(blobby, params))
     }
+    fn geometry(
+        &mut self,
+        at: &Location,
+        name: &str,
+        name_at: &Location,
+        params: &ParamList,
+    ) -> RiResult {
+        self.primitive(at)
+            .map_or(Ok(()), |mut p| p.geometry(name, name_at, params))
+    }
     fn points(&mut self, at: &Location, params: &ParamList) -> RiResult {
         self.primitive(at).map_or(Ok(()), |mut p| p.points(params))
     }

@@ -13,6 +13,8 @@ mod polygons;
 mod primvars;
 mod quadrics;
 mod subdiv;
+mod teapot;
+mod teapot_data;
 
 use super::frame::Frame;
 use super::matrix_f32;
