@@ -19,14 +19,14 @@ struct SurfacePoint {
 // Position and partial derivatives of patch `pi` (Bezier or quadric) at
 // its own (u, v) in [0, 1].
 fn evaluate_patch(pi: u32, u: f32, v: f32) -> SurfacePoint {
-    if patches[pi].kind == PATCH_QUADRIC {
+    if is_quadric(patches[pi].kind) {
         return evaluate_quadric(pi, u, v);
     }
     return evaluate_bezier(pi, u, v);
 }
 
 fn evaluate_bezier(pi: u32, u: f32, v: f32) -> SurfacePoint {
-    if (patches[pi].flags & PATCH_FLAG_RATIONAL) != 0u {
+    if is_rational(patches[pi].flags) {
         return evaluate_rational(pi, u, v);
     }
     let bu = bernstein(u);
@@ -152,7 +152,7 @@ fn rational_sub_patch(it: WorkItem) -> array<vec3<f32>, 16> {
 // range is always taken from the input patch, so no error accumulates over
 // split levels and neighbouring pieces see the same numbers.
 fn sub_patch(it: WorkItem) -> array<vec3<f32>, 16> {
-    if (patches[it.patch_index].flags & PATCH_FLAG_RATIONAL) != 0u {
+    if is_rational(patches[it.patch_index].flags) {
         return rational_sub_patch(it);
     }
     var rows: array<vec3<f32>, 16>;

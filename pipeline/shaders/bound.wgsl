@@ -125,7 +125,7 @@ fn bound_item(it: WorkItem) -> u32 {
     // where displacement may move it; grid is laid out as control points
     // (u fastest) for lengths and depth ranges: the control points, or a
     // quadric's surface points
-    let quadric = pa.kind == PATCH_QUADRIC;
+    let quadric = is_quadric(pa.kind);
     var c: array<vec3<f32>, 16>;
     var hull: array<vec3<f32>, 16>;
     var grid: array<vec3<f32>, 16>;

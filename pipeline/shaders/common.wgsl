@@ -166,8 +166,18 @@ const PATCH_TABLE_BORDER: u32 = 4u;
 const PATCH_QUADRIC: u32 = 5u;
 const NO_SOURCE: u32 = 0xffffffffu;
 
+// The kind tests: each asks its SCENE_* constant first (gpu/shaders.rs),
+// so a kind the scene lacks compiles out of every branch on it.
 fn is_table(kind: u32) -> bool {
-    return kind >= PATCH_TABLE_REGULAR && kind <= PATCH_TABLE_BORDER;
+    return SCENE_TABLES && kind >= PATCH_TABLE_REGULAR && kind <= PATCH_TABLE_BORDER;
+}
+
+fn is_quadric(kind: u32) -> bool {
+    return SCENE_QUADRICS && kind == PATCH_QUADRIC;
+}
+
+fn is_rational(flags: u32) -> bool {
+    return SCENE_RATIONAL && (flags & PATCH_FLAG_RATIONAL) != 0u;
 }
 
 // A surface's seed for stochastic choices: the same for every piece of one

@@ -15,9 +15,12 @@ const ACTION_DONE: u32 = 2u;
 // micropolygon, the light loop, the bound loops). RSL shaders make a step's
 // cost scene-dependent: a slice also stops when twice the costliest step it
 // has seen would not fit. The counts are estimates (library and driver
-// loops are not all counted; measured up to ~2x low on shader-heavy
-// scenes), so the budget keeps a 2x margin below lavapipe's 65,535.
-const EDGE_BUDGET: u32 = 30000u;
+// loops are not all counted), so the budget keeps a wide margin below
+// lavapipe's 65,535: at 30,000 the RSL default scene and uteapot with
+// wood2 lost a grid (an invocation stopped mid-step) in about a third of
+// their renders (2026-12-21, lavapipe, Mesa 22.3.6); at 10,000 none did
+// in 15 renders. A GPU has no such wall and rarely ends a slice on it.
+const EDGE_BUDGET: u32 = 10000u;
 const MAX_STEP_EDGES: u32 = 1700u;
 // A slice's first guess of a step's cost: RSL dice steps cost far more than
 // built-in ones, and a slice learns their cost only after the first.

@@ -39,15 +39,47 @@ var<private> rsl_patch: u32;
 // The lane's point on its patch, in the patch's own (u, v).
 var<private> rsl_lane_uv: vec2<f32>;
 
-// A parameter word as this lane's primitive gives it (runtime library
-// accessors call this): the interpolated primitive variable bound to it
-// on this patch, else `value` (the instance's). The patch's bindings are
-// in rsl_params at `primvars - 1` (pipeline/src/gpu/upload.rs).
-fn rsl_primvar(word: u32, value: f32) -> f32 {
-    let base = patches[rsl_patch].primvars;
-    if base == 0u {
-        return value;
+// The lane's primitive-variable bindings (the patch's `primvars`: 0 none)
+// and its interpolation weights: 4 bilinear, then 16 bicubic (weighted by
+// the control points' w and normalised on rational patches). Set once per
+// lane by rsl_primvar_setup, so a parameter read costs a search and a
+// short loop only where something is bound.
+var<private> rsl_lane_primvars: u32;
+var<private> rsl_lane_weights: array<f32, 20>;
+
+fn rsl_primvar_setup(pi: u32, live: bool) {
+    rsl_lane_primvars = select(0u, patches[pi].primvars, live);
+    if rsl_lane_primvars == 0u {
+        return;
     }
+    let uv = rsl_lane_uv;
+    rsl_lane_weights[0] = (1.0 - uv.x) * (1.0 - uv.y);
+    rsl_lane_weights[1] = uv.x * (1.0 - uv.y);
+    rsl_lane_weights[2] = (1.0 - uv.x) * uv.y;
+    rsl_lane_weights[3] = uv.x * uv.y;
+    let bu = bernstein(uv.x);
+    let bv = bernstein(uv.y);
+    let rational = is_rational(patches[pi].flags);
+    var total = 0.0;
+    for (var k = 0u; k < 16u; k++) {
+        var b = bu[k % 4u] * bv[k / 4u];
+        if rational {
+            b *= patches[pi].cp[k].w;
+        }
+        rsl_lane_weights[4u + k] = b;
+        total += b;
+    }
+    for (var k = 0u; k < 16u; k++) {
+        rsl_lane_weights[4u + k] /= total;
+    }
+}
+
+// Where this lane's patch keeps the values bound to parameter word `word`
+// (its bindings are in rsl_params at `primvars - 1`, pipeline/src/gpu/
+// upload.rs): (first value, values per component: 4 corners or 16
+// bicubic controls), or size 0 when nothing is bound to it.
+fn rsl_primvar_find(word: u32) -> vec2<u32> {
+    let base = rsl_lane_primvars;
     var at = base;
     let n = rsl_params[base - 1u];
     for (var b = 0u; b < n; b++) {
@@ -55,31 +87,48 @@ fn rsl_primvar(word: u32, value: f32) -> f32 {
         let comps = rsl_params[at + 1u];
         let size = rsl_params[at + 2u];
         if word >= w && word < w + comps {
-            let v = at + 3u + (word - w) * size;
-            let uv = rsl_lane_uv;
-            if size == 4u {
-                let c = vec4<f32>(bitcast<f32>(rsl_params[v]), bitcast<f32>(rsl_params[v + 1u]), bitcast<f32>(rsl_params[v + 2u]), bitcast<f32>(rsl_params[v + 3u]));
-                return mix(mix(c.x, c.y, uv.x), mix(c.z, c.w, uv.x), uv.y);
-            }
-            let bu = bernstein(uv.x);
-            let bv = bernstein(uv.y);
-            // rational patches weight the values as their points
-            let rational = (patches[rsl_patch].flags & PATCH_FLAG_RATIONAL) != 0u;
-            var sum = 0.0;
-            var weights = 0.0;
-            for (var k = 0u; k < 16u; k++) {
-                var b = bu[k % 4u] * bv[k / 4u];
-                if rational {
-                    b *= patches[rsl_patch].cp[k].w;
-                }
-                sum += b * bitcast<f32>(rsl_params[v + k]);
-                weights += b;
-            }
-            return sum / weights;
+            return vec2<u32>(at + 3u + (word - w) * size, size);
         }
         at += 3u + comps * size;
     }
-    return value;
+    return vec2<u32>(0u, 0u);
+}
+
+// The lane's value of one bound component whose `size` values start at `v`.
+fn rsl_primvar_value(v: u32, size: u32) -> f32 {
+    let first = select(0u, 4u, size == 16u);
+    var sum = 0.0;
+    for (var k = 0u; k < size; k++) {
+        sum += rsl_lane_weights[first + k] * bitcast<f32>(rsl_params[v + k]);
+    }
+    return sum;
+}
+
+// A parameter word as this lane's primitive gives it (runtime library
+// accessors call this): the interpolated primitive variable bound to it
+// on this patch, else `value` (the instance's).
+fn rsl_primvar(word: u32, value: f32) -> f32 {
+    if rsl_lane_primvars == 0u {
+        return value;
+    }
+    let f = rsl_primvar_find(word);
+    if f.y == 0u {
+        return value;
+    }
+    return rsl_primvar_value(f.x, f.y);
+}
+
+// The same for a triple at `word` (bound whole: a binding covers a
+// parameter's three words), with one search.
+fn rsl_primvar3(word: u32, value: vec3<f32>) -> vec3<f32> {
+    if rsl_lane_primvars == 0u {
+        return value;
+    }
+    let f = rsl_primvar_find(word);
+    if f.y == 0u {
+        return value;
+    }
+    return vec3<f32>(rsl_primvar_value(f.x, f.y), rsl_primvar_value(f.x + f.y, f.y), rsl_primvar_value(f.x + 2u * f.y, f.y));
 }
 
 fn rsl_material() -> Material {
@@ -286,6 +335,7 @@ fn rsl_context(lid: u32, live: bool, grid_base: u32, nu: u32, nv: u32, i: u32, k
 // invocation of the workgroup calls this together.
 fn shade_grid_rsl(lid: u32, live: bool, ctx_in: ShadingContext, pi: u32) -> ShadingContext {
     rsl_patch = pi;
+    rsl_primvar_setup(pi, live);
     var ctx = ctx_in;
     let mat = materials[patches[pi].attributes];
     let disp = select(INSTANCE_NONE, mat.displacement_instance, live);

@@ -114,7 +114,7 @@ fn split_batch(lid: u32, first: u32, count: u32) -> u32 {
         cost += 2u * subdiv_tables[patches[it.patch_index].config + CFG_N];
     }
     // a quadric's grid and hull loops
-    if live && patches[it.patch_index].kind == PATCH_QUADRIC {
+    if live && is_quadric(patches[it.patch_index].kind) {
         cost += 48u;
     }
     return cost;

@@ -313,22 +313,28 @@ fn rsl_faceforward(n: vec3<f32>, i: vec3<f32>, nref: vec3<f32>) -> vec3<f32> {
 // f32 bits, triples three words, matrices sixteen (RSL row-major order),
 // strings one word (the hash).
 
-// Numeric words go through the pipeline's rsl_primvar, which gives a
-// parameter the value of the primitive variable bound to it, if any.
+// Float and triple words go through the pipeline's rsl_primvar /
+// rsl_primvar3, which give a parameter the value of the primitive variable
+// bound to it, if any; matrices are never bound and read their words.
 
 fn rsl_param_f32(i: u32) -> f32 {
     return rsl_primvar(i, bitcast<f32>(rsl_params[i]));
 }
 
 fn rsl_param_vec3(i: u32) -> vec3<f32> {
-    return vec3<f32>(rsl_param_f32(i), rsl_param_f32(i + 1u), rsl_param_f32(i + 2u));
+    let raw = vec3<f32>(bitcast<f32>(rsl_params[i]), bitcast<f32>(rsl_params[i + 1u]), bitcast<f32>(rsl_params[i + 2u]));
+    return rsl_primvar3(i, raw);
+}
+
+fn rsl_word_f32(i: u32) -> f32 {
+    return bitcast<f32>(rsl_params[i]);
 }
 
 fn rsl_param_mat4(i: u32) -> mat4x4<f32> {
     return mat4x4<f32>(
-        vec4<f32>(rsl_param_vec3(i), rsl_param_f32(i + 3u)),
-        vec4<f32>(rsl_param_vec3(i + 4u), rsl_param_f32(i + 7u)),
-        vec4<f32>(rsl_param_vec3(i + 8u), rsl_param_f32(i + 11u)),
-        vec4<f32>(rsl_param_vec3(i + 12u), rsl_param_f32(i + 15u)),
+        vec4<f32>(rsl_word_f32(i), rsl_word_f32(i + 1u), rsl_word_f32(i + 2u), rsl_word_f32(i + 3u)),
+        vec4<f32>(rsl_word_f32(i + 4u), rsl_word_f32(i + 5u), rsl_word_f32(i + 6u), rsl_word_f32(i + 7u)),
+        vec4<f32>(rsl_word_f32(i + 8u), rsl_word_f32(i + 9u), rsl_word_f32(i + 10u), rsl_word_f32(i + 11u)),
+        vec4<f32>(rsl_word_f32(i + 12u), rsl_word_f32(i + 13u), rsl_word_f32(i + 14u), rsl_word_f32(i + 15u)),
     );
 }

@@ -9,6 +9,10 @@ fn rsl_primvar(word: u32, value: f32) -> f32 {
     return value;
 }
 
+fn rsl_primvar3(word: u32, value: vec3<f32>) -> vec3<f32> {
+    return value;
+}
+
 fn rsl_light_count(ctx: ptr<function, ShadingContext>) -> u32 {
     return 0u;
 }

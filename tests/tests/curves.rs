@@ -165,3 +165,46 @@ fn a_normal_orients_the_ribbon() {
     assert!((turned / facing - 0.8).abs() < 0.04, "{}", turned / facing);
     assert!(edge_on < 0.05 * facing);
 }
+
+#[test]
+fn hair_thin_curves_keep_their_coverage() {
+    // straight curves 3 units (72 pixels) long, 0.005 and 0.0005 units
+    // (0.12 and 0.012 pixels) wide, at different sub-pixel heights: each is
+    // drawn a pixel wide at an opacity of what it covers, so the image's
+    // alpha along it sums to its true area wherever it lies (drawn at
+    // their width, the thinnest ones covered 60 % too much)
+    let ys = [0.9, 0.47, 0.031, -0.4, -0.87];
+    for width in [0.005, 0.0005] {
+        let world: String = ys
+            .iter()
+            .map(|y| {
+                format!("Curves \"linear\" [2] \"nonperiodic\" \"P\" [-1.5 {y} 5  1.5 {y} 5] \"constantwidth\" {width}\n")
+            })
+            .collect();
+        let image = both("thin curves", &scene(&world));
+        let area = width * 3.0 * (f64::from(W) / 4.0) * (f64::from(H) / 3.0);
+        let mut total = 0.0;
+        for y in ys {
+            // the rows within two pixels of the curve
+            let row = (1.5 - y) / 3.0 * f64::from(H);
+            let alpha: f64 = (0..H)
+                .filter(|&py| (f64::from(py) + 0.5 - row).abs() < 2.0)
+                .flat_map(|py| (0..W).map(move |px| (px, py)))
+                .map(|(px, py)| f64::from(image.pixel(px, py)[3]))
+                .sum();
+            println!("thin curve {width} at y {y}: coverage {alpha:.3} of {area:.3} pixels");
+            // each curve within its noise (stochastic opacity: about 15
+            // sample hits along the thinnest), all of them together closely
+            assert!(
+                (alpha / area - 1.0).abs() < 0.5,
+                "width {width} at y {y}: {alpha} of {area}"
+            );
+            total += alpha;
+        }
+        let ratio = total / (area * ys.len() as f64);
+        assert!(
+            (ratio - 1.0).abs() < 0.15,
+            "width {width}: coverage x {ratio}"
+        );
+    }
+}

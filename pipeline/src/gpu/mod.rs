@@ -82,6 +82,8 @@ pub struct PreparedScene {
     subdiv_configs: u64,
     subdiv_faces: Vec<[u32; 2]>,
     named_spaces: (u32, u32),
+    /// The patch kinds the scene has (the pipelines leave out the others).
+    kinds: shaders::SceneKinds,
     /// The RSL chunk per build mode, with its pipeline cache key; `None`
     /// when the scene has no RSL shaders.
     link_chunk: Option<(u64, String)>,
@@ -229,6 +231,7 @@ impl Renderer {
             subdiv_configs: data.subdiv_configs as u64,
             subdiv_faces: data.subdiv_faces,
             named_spaces: data.shading.named_spaces,
+            kinds: shaders::SceneKinds::of(&data.patches),
             link_chunk: chunk(link::LinkMode::Link),
             inline_chunk: chunk(link::LinkMode::Inline),
         })
@@ -294,6 +297,7 @@ impl Renderer {
             Shading::Builtin => None,
         };
         variant.rsl = chunk.is_some();
+        variant.kinds = scene.kinds;
         (variant, chunk)
     }
 

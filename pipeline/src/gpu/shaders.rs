@@ -85,7 +85,7 @@ const fn concat_parts(
 }
 
 /// Adapter-dependent switches of the WGSL.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub struct Variant {
     /// 64-bit atomic min/max for the z-test (`INT64`).
     pub int64: bool,
@@ -94,6 +94,66 @@ pub struct Variant {
     /// RSL shaders join the dice stage (`RSL`): the module gets the shading
     /// chunk of [`super::link::chunk`].
     pub rsl: bool,
+    /// The patch kinds the scene has (the rest is compiled out).
+    pub kinds: SceneKinds,
+}
+
+/// Which patch kinds beyond plain Bezier patches a scene holds. Each is a
+/// WGSL constant (`SCENE_QUADRICS`, `SCENE_RATIONAL`, `SCENE_TABLES`) that
+/// `is_quadric`, `is_rational` and `is_table` (common.wgsl) test first, so
+/// a kind the scene lacks leaves constant-false branches that the driver's
+/// compiler removes: its code is not in the scene's pipelines.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct SceneKinds {
+    /// Quadric records (`PATCH_QUADRIC`: quadrics, points).
+    pub quadrics: bool,
+    /// Rational Bezier patches (`PATCH_FLAG_RATIONAL`: rational NuPatch).
+    pub rational: bool,
+    /// Subdivision table patches.
+    pub tables: bool,
+}
+
+impl SceneKinds {
+    /// Every kind: what a renderer assumes before it knows the scene.
+    pub const ALL: SceneKinds = SceneKinds {
+        quadrics: true,
+        rational: true,
+        tables: true,
+    };
+    /// Plain Bezier patches only.
+    pub const NONE: SceneKinds = SceneKinds {
+        quadrics: false,
+        rational: false,
+        tables: false,
+    };
+
+    /// The kinds of the records `patches`.
+    pub fn of(patches: &[crate::layout::GpuPatch]) -> SceneKinds {
+        use crate::layout::{
+            PATCH_FLAG_RATIONAL, PATCH_QUADRIC, PATCH_TABLE_BORDER, PATCH_TABLE_REGULAR,
+        };
+        let mut k = SceneKinds::NONE;
+        for p in patches {
+            k.quadrics |= p.kind == PATCH_QUADRIC;
+            k.rational |= p.flags & PATCH_FLAG_RATIONAL != 0;
+            k.tables |= (PATCH_TABLE_REGULAR..=PATCH_TABLE_BORDER).contains(&p.kind);
+        }
+        k
+    }
+
+    /// The WGSL constants.
+    fn prelude(self) -> String {
+        format!(
+            "// ---- scene kinds (gpu/shaders.rs)\nconst SCENE_QUADRICS: bool = {};\nconst SCENE_RATIONAL: bool = {};\nconst SCENE_TABLES: bool = {};\n",
+            self.quadrics, self.rational, self.tables
+        )
+    }
+}
+
+impl Default for SceneKinds {
+    fn default() -> Self {
+        SceneKinds::ALL
+    }
 }
 
 impl Variant {
@@ -117,7 +177,7 @@ impl Variant {
 /// modules when `variant.rsl` is set.
 pub fn source(kind: ModuleKind, variant: Variant, rsl: &str) -> String {
     let defines = variant.defines();
-    let mut out = String::new();
+    let mut out = variant.kinds.prelude();
     for (name, text) in kind.parts() {
         out.push_str(&format!("// ---- {name}\n"));
         out.push_str(&preprocess(text, &defines));
@@ -169,5 +229,51 @@ mod tests {
         let kept: Vec<&str> = out.lines().filter(|l| !l.is_empty()).collect();
         assert_eq!(kept, ["x", "a", "anb", "y"]);
         assert_eq!(out.lines().count(), text.lines().count());
+    }
+
+    #[test]
+    fn scene_kinds_come_from_the_records_and_reach_the_wgsl() {
+        use crate::layout::*;
+        let patch = |kind: u32, flags: u32| GpuPatch {
+            kind,
+            flags,
+            ..bytemuck::Zeroable::zeroed()
+        };
+        let kinds = |p: &[GpuPatch]| SceneKinds::of(p);
+        assert_eq!(kinds(&[patch(PATCH_BEZIER, 0)]), SceneKinds::NONE);
+        assert_eq!(
+            kinds(&[
+                patch(PATCH_BEZIER, PATCH_FLAG_NORMALS),
+                patch(PATCH_QUADRIC, 0)
+            ]),
+            SceneKinds {
+                quadrics: true,
+                ..SceneKinds::NONE
+            }
+        );
+        assert_eq!(
+            kinds(&[
+                patch(PATCH_BEZIER, PATCH_FLAG_RATIONAL),
+                patch(PATCH_TABLE_BORDER, 0)
+            ]),
+            SceneKinds {
+                rational: true,
+                tables: true,
+                ..SceneKinds::NONE
+            }
+        );
+        let variant = |kinds| Variant {
+            kinds,
+            ..Variant::default()
+        };
+        let none = source(ModuleKind::Megakernel, variant(SceneKinds::NONE), "");
+        for name in ["SCENE_QUADRICS", "SCENE_RATIONAL", "SCENE_TABLES"] {
+            assert!(
+                none.contains(&format!("const {name}: bool = false;")),
+                "{name}"
+            );
+        }
+        let all = source(ModuleKind::Megakernel, variant(SceneKinds::ALL), "");
+        assert!(all.contains("const SCENE_QUADRICS: bool = true;"));
     }
 }

@@ -2,7 +2,7 @@
 //! (run at test time, as vello does), so a WGSL error fails `cargo test`
 //! instead of a device at run time.
 
-use super::shaders::{source, ModuleKind, Variant};
+use super::shaders::{source, ModuleKind, SceneKinds, Variant};
 use naga::valid::{Capabilities, ValidationFlags, Validator};
 
 /// Parses and validates one module; the error names the module and variant.
@@ -39,11 +39,14 @@ pub fn all_variants() -> Vec<Variant> {
     for rsl in [false, true] {
         for coherent in [false, true] {
             for int64 in [false, true] {
-                out.push(Variant {
-                    int64,
-                    coherent,
-                    rsl,
-                });
+                for kinds in [SceneKinds::ALL, SceneKinds::NONE] {
+                    out.push(Variant {
+                        int64,
+                        coherent,
+                        rsl,
+                        kinds,
+                    });
+                }
             }
         }
     }

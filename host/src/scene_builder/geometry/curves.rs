@@ -7,17 +7,29 @@
 //! oriented ribbon, whose shading normals are `N`).
 //!
 //! (u, v) are the RISpec's: u across the ribbon, v along the whole curve.
-//! Not yet: ribbons narrower than a pixel keep their width (they may
-//! vanish between samples).
+//!
+//! Hair-thin curves keep their coverage: a piece narrower on screen than
+//! [`MIN_WIDTH_PIXELS`] is drawn that wide and its opacity (`Os`, which
+//! shaders' `Oi` follows) scaled by the fraction its real width is, so it
+//! covers the pixels it crosses as much as it truly does instead of
+//! falling between the samples.
 
 use super::Primitive;
 use crate::basis;
 use crate::diag::{Diagnostic, Location, RiResult};
 use crate::rib::{ArrayArg, Class, CurveType, DeclSource, Param, ParamList, Type, Wrap};
 use glam::DVec3;
+use reyes_pipeline::cpu::camera::Projector;
 use reyes_pipeline::{BezierPatch, PrimitiveRef, Projection};
 
 const WHAT: &str = "`Curves`";
+
+/// Ribbons are drawn at least this wide on screen (pixels).
+pub const MIN_WIDTH_PIXELS: f64 = 1.0;
+
+/// Opacity scales are rounded to steps of 2^(1/this) (within 1.1 %), so
+/// attribute entries stay few however many widths a groom has.
+const OPACITY_STEPS_PER_OCTAVE: f64 = 32.0;
 
 /// The variables `Curves` understands; others are warned about once.
 const SUPPORTED: [&str; 6] = ["P", "N", "width", "constantwidth", "Cs", "Os"];
@@ -185,6 +197,43 @@ fn split_by_turning(
     let vm = 0.5 * (v0 + v1);
     split_by_turning([b[0], a, e, g], v0, vm, depth + 1, out);
     split_by_turning([g, f, d, b[3]], vm, v1, depth + 1, out);
+}
+
+/// Widens piece `b` (camera space) where it is narrower on screen than
+/// [`MIN_WIDTH_PIXELS`]; returns the mean fraction of the drawn width
+/// that is the real width (1 where nothing widened, 0 for no width),
+/// rounded to a step of [`OPACITY_STEPS_PER_OCTAVE`].
+fn widen(b: &mut [[f64; PIECE]; 4], projector: &Projector) -> f64 {
+    let mut sum = 0.0;
+    for c in b.iter_mut() {
+        let centre = DVec3::new(c[0], c[1], c[2]);
+        let d = 1e-3 * centre.z.abs().max(1.0);
+        let per_unit = match (
+            projector.raster(centre),
+            projector.raster(centre + DVec3::new(d, 0.0, 0.0)),
+        ) {
+            (Some(a), Some(z)) => (z - a).length() / d,
+            _ => 0.0,
+        };
+        let least = if per_unit > 0.0 {
+            MIN_WIDTH_PIXELS / per_unit
+        } else {
+            0.0
+        };
+        if c[3] >= least {
+            sum += 1.0;
+        } else {
+            sum += c[3] / least;
+            c[3] = least;
+        }
+    }
+    let ratio = sum / 4.0;
+    if ratio <= 0.0 {
+        0.0
+    } else {
+        let k = OPACITY_STEPS_PER_OCTAVE;
+        (ratio.log2() * k).round().min(0.0).exp2().powf(1.0 / k)
+    }
 }
 
 /// The ribbon patch of one piece over `v` of its curve: rows along the
@@ -394,8 +443,10 @@ impl Primitive<'_> {
             Some((Layout::Uniform, v)) => v[ci],
             _ => default,
         };
+        let projector = Projector::new(&self.out.scene.camera);
         for (ci, curve) in curves.iter().enumerate() {
-            let attributes = self.attributes(whole(&cs, ci, color), whole(&os, ci, opacity), &m)?;
+            let (colour_ci, opacity_ci) = (whole(&cs, ci, color), whole(&os, ci, opacity));
+            let attributes = self.attributes(colour_ci, opacity_ci, &m)?;
             for seg in 0..curve.segments {
                 // per Bezier control point: centre (camera space), width,
                 // normal (camera space, or 0), colour
@@ -431,7 +482,12 @@ impl Primitive<'_> {
                 let v1 = (seg + 1) as f64 / curve.segments as f64;
                 let mut pieces = Vec::new();
                 split_by_turning(piece, v0, v1, 0, &mut pieces);
-                for (b, v0, v1) in pieces {
+                for (mut b, v0, v1) in pieces {
+                    let attributes = match widen(&mut b, &projector) {
+                        0.0 => continue,
+                        1.0 => attributes,
+                        thin => self.attributes(colour_ci, opacity_ci.map(|o| o * thin), &m)?,
+                    };
                     let patch = ribbon(
                         &b,
                         [v0, v1],
