@@ -314,9 +314,16 @@ fn queries() -> Vec<Query> {
 }
 
 /// What the pipeline provides to context.wgsl and math.wgsl besides the
-/// textures: `rsl_params` (unused here, so not bound) and spaces.
+/// textures: `rsl_params` (unused here, so not bound), primitive variables
+/// (none) and spaces.
 const PARAMS: &str = "
 @group(0) @binding(2) var<storage, read> rsl_params: array<u32>;
+fn rsl_primvar(word: u32, value: f32) -> f32 {
+    return value;
+}
+fn rsl_primvar3(word: u32, value: vec3<f32>) -> vec3<f32> {
+    return value;
+}
 fn rsl_space_matrix(ctx: ptr<function, ShadingContext>, space: u32) -> mat4x4<f32> {
     return mat4x4<f32>(vec4<f32>(1.0, 0.0, 0.0, 0.0), vec4<f32>(0.0, 1.0, 0.0, 0.0),
                        vec4<f32>(0.0, 0.0, 1.0, 0.0), vec4<f32>(0.0, 0.0, 0.0, 1.0));

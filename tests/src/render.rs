@@ -3,7 +3,7 @@
 //! mutex, and RIB scenes built the way `reyes render` builds them.
 
 use reyes::scene_builder::{self, BuildOptions, Overrides, RibSource};
-use reyes_pipeline::{Frame, RenderSettings, Renderer, Scene};
+use reyes_pipeline::{Exec, Frame, Image, RenderSettings, Renderer, Scene};
 use std::path::Path;
 use std::sync::{Mutex, MutexGuard, OnceLock};
 
@@ -53,6 +53,26 @@ pub fn render(what: &str, scene: &Scene, settings: &RenderSettings) -> Frame {
     renderer()
         .render(scene, settings)
         .unwrap_or_else(|e| panic!("{what}: render failed: {e}"))
+}
+
+/// `scene` rendered by the megakernel and by multipass with the default
+/// settings otherwise; the two images must be identical.
+///
+/// # Panics
+/// If rendering fails or the executors' images differ.
+pub fn render_both_executors(what: &str, scene: &Scene) -> Image {
+    let images: Vec<Image> = [Exec::Megakernel, Exec::Multipass]
+        .into_iter()
+        .map(|exec| {
+            let settings = RenderSettings {
+                exec,
+                ..Default::default()
+            };
+            render(what, scene, &settings).image
+        })
+        .collect();
+    assert_eq!(images[0], images[1], "{what}: the executors differ");
+    images.into_iter().next().expect("two images")
 }
 
 /// Overrides for a `width` x `height` render with `samples` x `samples`

@@ -6,8 +6,9 @@
 
 use reyes::scene_builder::{build, BuildOptions, RibSource};
 use reyes_pipeline::cpu::metrics::{alpha_mask, iou};
-use reyes_pipeline::{Exec, Image, RenderSettings, Scene};
+use reyes_pipeline::{RenderSettings, Scene};
 use reyes_tests::render;
+use reyes_tests::render_both_executors as both;
 
 const W: u32 = 96;
 const H: u32 = 72;
@@ -24,21 +25,6 @@ fn scene(world: &str) -> Scene {
     .unwrap_or_else(|e| panic!("{}", e.render(Some(&src))));
     assert!(built.job.warnings.is_empty(), "{:?}", built.job.warnings);
     built.job.scene
-}
-
-fn both(what: &str, scene: &Scene) -> Image {
-    let images: Vec<Image> = [Exec::Megakernel, Exec::Multipass]
-        .into_iter()
-        .map(|exec| {
-            let settings = RenderSettings {
-                exec,
-                ..Default::default()
-            };
-            render(what, scene, &settings).image
-        })
-        .collect();
-    assert_eq!(images[0], images[1], "{what}: the executors differ");
-    images.into_iter().next().unwrap()
 }
 
 /// A blob scaled by `s` at (x, y, 5), as its 16 floats.

@@ -7,7 +7,8 @@
 
 use reyes::scene_builder::{build, BuildOptions, RibSource};
 use reyes_pipeline::cpu::metrics::{alpha_mask, iou};
-use reyes_pipeline::{Exec, Image, RenderSettings, Scene, Shading};
+use reyes_pipeline::{RenderSettings, Scene, Shading};
+use reyes_tests::render_both_executors as both;
 use reyes_tests::{render, workspace_root};
 
 const W: u32 = 96;
@@ -25,21 +26,6 @@ fn scene(world: &str) -> Scene {
     .unwrap_or_else(|e| panic!("{}", e.render(Some(&src))));
     assert!(built.job.warnings.is_empty(), "{:?}", built.job.warnings);
     built.job.scene
-}
-
-fn both(what: &str, scene: &Scene) -> Image {
-    let images: Vec<Image> = [Exec::Megakernel, Exec::Multipass]
-        .into_iter()
-        .map(|exec| {
-            let settings = RenderSettings {
-                exec,
-                ..Default::default()
-            };
-            render(what, scene, &settings).image
-        })
-        .collect();
-    assert_eq!(images[0], images[1], "{what}: the executors differ");
-    images.into_iter().next().unwrap()
 }
 
 fn reference(inside: impl Fn(f64, f64) -> bool) -> Vec<bool> {

@@ -9,8 +9,9 @@
 
 use reyes::scene_builder::{build, BuildOptions, RibSource};
 use reyes_pipeline::cpu::metrics::alpha_mask;
-use reyes_pipeline::{Exec, Image, RenderSettings, Scene};
+use reyes_pipeline::{RenderSettings, Scene};
 use reyes_tests::render;
+use reyes_tests::render_both_executors as both;
 
 const W: u32 = 64;
 const H: u32 = 64;
@@ -27,22 +28,6 @@ fn scene(world: &str) -> Scene {
     .unwrap_or_else(|e| panic!("{}", e.render(Some(&src))));
     assert!(built.job.warnings.is_empty(), "{:?}", built.job.warnings);
     built.job.scene
-}
-
-/// Renders with both executors, which must agree exactly.
-fn both(what: &str, scene: &Scene) -> Image {
-    let images: Vec<Image> = [Exec::Megakernel, Exec::Multipass]
-        .into_iter()
-        .map(|exec| {
-            let settings = RenderSettings {
-                exec,
-                ..Default::default()
-            };
-            render(what, scene, &settings).image
-        })
-        .collect();
-    assert_eq!(images[0], images[1], "{what}: the executors differ");
-    images.into_iter().next().unwrap()
 }
 
 /// 16 control points of a curved patch facing the camera at z around 5.

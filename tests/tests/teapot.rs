@@ -6,8 +6,8 @@
 
 use reyes::scene_builder::{build, BuildOptions, Built, RibSource};
 use reyes_pipeline::cpu::metrics::{alpha_mask, iou};
-use reyes_pipeline::{Exec, Image, RenderSettings, Scene};
-use reyes_tests::render;
+use reyes_pipeline::Scene;
+use reyes_tests::render_both_executors as both;
 
 const W: u32 = 96;
 const H: u32 = 64;
@@ -22,21 +22,6 @@ fn built(world: &str) -> Built {
         &BuildOptions::default(),
     )
     .unwrap_or_else(|e| panic!("{}", e.render(Some(&src))))
-}
-
-fn both(scene: &Scene) -> Image {
-    let images: Vec<Image> = [Exec::Megakernel, Exec::Multipass]
-        .into_iter()
-        .map(|exec| {
-            let settings = RenderSettings {
-                exec,
-                ..Default::default()
-            };
-            render("teapot", scene, &settings).image
-        })
-        .collect();
-    assert_eq!(images[0], images[1], "the executors differ");
-    images.into_iter().next().unwrap()
 }
 
 /// Pixel centres covered by the patches (camera space, seen along z),
@@ -134,7 +119,7 @@ fn the_teapot_has_its_exact_silhouette() {
     assert!(built.job.warnings.is_empty(), "{:?}", built.job.warnings);
     let scene = &built.job.scene;
     assert_eq!(scene.patches.len(), 32);
-    let image = both(scene);
+    let image = both("teapot", scene);
     let want = reference(scene, 40);
     let got = alpha_mask(&image, 0.5);
     let overlap = iou(&got, &want);

@@ -333,8 +333,8 @@ fn main() {
         args.spp[0] * args.spp[1],
         args.warmup_ms
     );
-    println!("| family | input primitives | patch records | exec | micropolygons | GPU ms/frame | Mmp/s | pipeline build ms |");
-    println!("|---|---|---|---|---|---|---|---|");
+    println!("| family | input primitives | patch records | exec | micropolygons | GPU ms/frame | Mmp/s | slices | pipeline build ms |");
+    println!("|---|---|---|---|---|---|---|---|---|");
     for (name, make) in families {
         if args
             .only
@@ -386,10 +386,11 @@ fn main() {
             let s = last.expect("at least one frame");
             let g = median(&gpu);
             println!(
-                "| {name} | {inputs} | {records} | {} | {} | {g:.3} | {:.3} | {build_ms:.0} |",
+                "| {name} | {inputs} | {records} | {} | {} | {g:.3} | {:.3} | {} | {build_ms:.0} |",
                 s.exec,
                 s.micropolygons,
                 s.micropolygons as f64 / (g * 1e3),
+                s.slices,
             );
         }
     }
