@@ -19,8 +19,13 @@ const ACTION_DONE: u32 = 2u;
 // lavapipe's 65,535: at 30,000 the RSL default scene and uteapot with
 // wood2 lost a grid (an invocation stopped mid-step) in about a third of
 // their renders (2026-12-21, lavapipe, Mesa 22.3.6); at 10,000 none did
-// in 15 renders. A GPU has no such wall and rarely ends a slice on it.
+// in 15 renders. GPUs have no such wall and keep the larger budget (fewer
+// slices, so fewer host round trips).
+#ifdef CPU_ADAPTER
 const EDGE_BUDGET: u32 = 10000u;
+#else
+const EDGE_BUDGET: u32 = 30000u;
+#endif
 const MAX_STEP_EDGES: u32 = 1700u;
 // A slice's first guess of a step's cost: RSL dice steps cost far more than
 // built-in ones, and a slice learns their cost only after the first.

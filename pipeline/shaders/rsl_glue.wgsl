@@ -40,7 +40,7 @@ var<private> rsl_patch: u32;
 var<private> rsl_lane_uv: vec2<f32>;
 
 // The lane's primitive-variable bindings (the patch's `primvars`: 0 none)
-// and its interpolation weights: 4 bilinear, then 16 bicubic (weighted by
+// and its interpolation weights: 4 bilinear, and 16 bicubic (weighted by
 // the control points' w and normalised on rational patches). Set once per
 // lane by rsl_primvar_setup, so a parameter read costs a search and a
 // short loop only where something is bound.
@@ -59,18 +59,18 @@ fn rsl_primvar_setup(pi: u32, live: bool) {
     rsl_lane_weights[3] = uv.x * uv.y;
     let bu = bernstein(uv.x);
     let bv = bernstein(uv.y);
-    let rational = is_rational(patches[pi].flags);
-    var total = 0.0;
     for (var k = 0u; k < 16u; k++) {
-        var b = bu[k % 4u] * bv[k / 4u];
-        if rational {
-            b *= patches[pi].cp[k].w;
-        }
-        rsl_lane_weights[4u + k] = b;
-        total += b;
+        rsl_lane_weights[4u + k] = bu[k % 4u] * bv[k / 4u];
     }
-    for (var k = 0u; k < 16u; k++) {
-        rsl_lane_weights[4u + k] /= total;
+    if is_rational(patches[pi].flags) {
+        var total = 0.0;
+        for (var k = 0u; k < 16u; k++) {
+            rsl_lane_weights[4u + k] *= patches[pi].cp[k].w;
+            total += rsl_lane_weights[4u + k];
+        }
+        for (var k = 0u; k < 16u; k++) {
+            rsl_lane_weights[4u + k] /= total;
+        }
     }
 }
 
@@ -94,7 +94,9 @@ fn rsl_primvar_find(word: u32) -> vec2<u32> {
     return vec2<u32>(0u, 0u);
 }
 
-// The lane's value of one bound component whose `size` values start at `v`.
+// The lane's value of one bound component whose `size` values (4 or 16)
+// start at `v`. One loop of run-time length: every parameter read inlines
+// this, and a loop the compiler cannot unroll keeps the shading code small.
 fn rsl_primvar_value(v: u32, size: u32) -> f32 {
     let first = select(0u, 4u, size == 16u);
     var sum = 0.0;

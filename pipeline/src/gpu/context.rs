@@ -52,6 +52,7 @@ impl GpuContext {
             rsl: false,
             int64: available.contains(int64),
             coherent: available.contains(wgpu::Features::MEMORY_DECORATION_COHERENT),
+            cpu_adapter: adapter.get_info().device_type == wgpu::DeviceType::Cpu,
             kinds: super::shaders::SceneKinds::ALL,
         };
         if variant.int64 {

@@ -94,6 +94,9 @@ pub struct Variant {
     /// RSL shaders join the dice stage (`RSL`): the module gets the shading
     /// chunk of [`super::link::chunk`].
     pub rsl: bool,
+    /// The adapter is a CPU one (lavapipe): the megakernel's smaller
+    /// back-edge budget (`CPU_ADAPTER`).
+    pub cpu_adapter: bool,
     /// The patch kinds the scene has (the rest is compiled out).
     pub kinds: SceneKinds,
 }
@@ -167,6 +170,9 @@ impl Variant {
         }
         if self.rsl {
             d.insert("RSL");
+        }
+        if self.cpu_adapter {
+            d.insert("CPU_ADAPTER");
         }
         d
     }

@@ -39,11 +39,14 @@ pub fn all_variants() -> Vec<Variant> {
     for rsl in [false, true] {
         for coherent in [false, true] {
             for int64 in [false, true] {
-                for kinds in [SceneKinds::ALL, SceneKinds::NONE] {
+                // every kind on a GPU, none on a CPU adapter: both sides of
+                // each switch
+                for (kinds, cpu_adapter) in [(SceneKinds::ALL, false), (SceneKinds::NONE, true)] {
                     out.push(Variant {
                         int64,
                         coherent,
                         rsl,
+                        cpu_adapter,
                         kinds,
                     });
                 }

@@ -479,8 +479,6 @@ fn polygonise(program: &Program, lo: DVec3, hi: DVec3, cells: [usize; 3]) -> Mes
     mesh
 }
 
-/// Adds quad `q` (cyclic), flipped so that its normal follows the
-/// vertices' outward normals.
 /// A surface vertex's per-leaf values as a blend of the leaves by their
 /// fields there (all leaves alike where no field reaches it).
 fn leaf_blend(fields: &[f64]) -> primvars::Combo {
@@ -489,6 +487,7 @@ fn leaf_blend(fields: &[f64]) -> primvars::Combo {
         fields
             .iter()
             .enumerate()
+            .filter(|(_, w)| **w > 0.0)
             .map(|(l, w)| (l, w / total))
             .collect()
     } else {
@@ -497,6 +496,8 @@ fn leaf_blend(fields: &[f64]) -> primvars::Combo {
     }
 }
 
+/// Adds quad `q` (cyclic), flipped so that its normal follows the
+/// vertices' outward normals.
 fn push_quad(mesh: &mut Mesh, q: [usize; 4]) {
     if q.contains(&usize::MAX) {
         return;

@@ -208,13 +208,14 @@ fn widen(b: &mut [[f64; PIECE]; 4], projector: &Projector) -> f64 {
     for c in b.iter_mut() {
         let centre = DVec3::new(c[0], c[1], c[2]);
         let d = 1e-3 * centre.z.abs().max(1.0);
-        let per_unit = match (
-            projector.raster(centre),
-            projector.raster(centre + DVec3::new(d, 0.0, 0.0)),
-        ) {
+        // pixels per camera unit across the view at the centre's depth: the
+        // smaller of x and y (a screen window may stretch one)
+        let scale = |step: DVec3| match (projector.raster(centre), projector.raster(centre + step))
+        {
             (Some(a), Some(z)) => (z - a).length() / d,
             _ => 0.0,
         };
+        let per_unit = scale(DVec3::new(d, 0.0, 0.0)).min(scale(DVec3::new(0.0, d, 0.0)));
         let least = if per_unit > 0.0 {
             MIN_WIDTH_PIXELS / per_unit
         } else {
@@ -232,7 +233,7 @@ fn widen(b: &mut [[f64; PIECE]; 4], projector: &Projector) -> f64 {
         0.0
     } else {
         let k = OPACITY_STEPS_PER_OCTAVE;
-        (ratio.log2() * k).round().min(0.0).exp2().powf(1.0 / k)
+        ((ratio.log2() * k).round().min(0.0) / k).exp2()
     }
 }
 
@@ -447,6 +448,8 @@ impl Primitive<'_> {
         for (ci, curve) in curves.iter().enumerate() {
             let (colour_ci, opacity_ci) = (whole(&cs, ci, color), whole(&os, ci, opacity));
             let attributes = self.attributes(colour_ci, opacity_ci, &m)?;
+            // the entries of this curve's widened pieces, by opacity scale
+            let mut thin_attributes: Vec<(f64, u32)> = Vec::new();
             for seg in 0..curve.segments {
                 // per Bezier control point: centre (camera space), width,
                 // normal (camera space, or 0), colour
@@ -483,10 +486,17 @@ impl Primitive<'_> {
                 let mut pieces = Vec::new();
                 split_by_turning(piece, v0, v1, 0, &mut pieces);
                 for (mut b, v0, v1) in pieces {
-                    let attributes = match widen(&mut b, &projector) {
-                        0.0 => continue,
-                        1.0 => attributes,
-                        thin => self.attributes(colour_ci, opacity_ci.map(|o| o * thin), &m)?,
+                    let thin = widen(&mut b, &projector);
+                    let attributes = if thin <= 0.0 {
+                        continue;
+                    } else if thin >= 1.0 {
+                        attributes
+                    } else if let Some(&(_, a)) = thin_attributes.iter().find(|(t, _)| *t == thin) {
+                        a
+                    } else {
+                        let a = self.attributes(colour_ci, opacity_ci.map(|o| o * thin), &m)?;
+                        thin_attributes.push((thin, a));
+                        a
                     };
                     let patch = ribbon(
                         &b,

@@ -69,31 +69,12 @@ impl Primitive<'_> {
 mod tests {
     use super::teapot_patches;
     use glam::DVec3;
+    use reyes_pipeline::cpu::bezier::Patch;
 
+    /// The patch's point and partial derivatives at (u, v).
     fn bezier(p: &[[f64; 3]; 16], u: f64, v: f64) -> (DVec3, DVec3, DVec3) {
-        let b = |t: f64| {
-            let s = 1.0 - t;
-            [s * s * s, 3.0 * s * s * t, 3.0 * s * t * t, t * t * t]
-        };
-        let d = |t: f64| {
-            let s = 1.0 - t;
-            [
-                -3.0 * s * s,
-                3.0 * s * s - 6.0 * s * t,
-                6.0 * s * t - 3.0 * t * t,
-                3.0 * t * t,
-            ]
-        };
-        let (bu, bv, du, dv) = (b(u), b(v), d(u), d(v));
-        let (mut pt, mut pu, mut pv) = (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO);
-        for (k, c) in p.iter().enumerate() {
-            let c = DVec3::from(*c);
-            let (i, j) = (k % 4, k / 4);
-            pt += c * bu[i] * bv[j];
-            pu += c * du[i] * bv[j];
-            pv += c * bu[i] * dv[j];
-        }
-        (pt, pu, pv)
+        let patch = Patch::new(*p);
+        (patch.eval(u, v), patch.dpdu(u, v), patch.dpdv(u, v))
     }
 
     #[test]
