@@ -48,7 +48,9 @@ var<private> rsl_lane_primvars: u32;
 var<private> rsl_lane_weights: array<f32, 20>;
 
 fn rsl_primvar_setup(pi: u32, live: bool) {
-    rsl_lane_primvars = select(0u, patches[pi].primvars, live);
+    // SCENE_PRIMVARS false (gpu/shaders.rs): every read below folds to its
+    // plain value
+    rsl_lane_primvars = select(0u, patches[pi].primvars, live && SCENE_PRIMVARS);
     if rsl_lane_primvars == 0u {
         return;
     }
@@ -110,7 +112,7 @@ fn rsl_primvar_value(v: u32, size: u32) -> f32 {
 // accessors call this): the interpolated primitive variable bound to it
 // on this patch, else `value` (the instance's).
 fn rsl_primvar(word: u32, value: f32) -> f32 {
-    if rsl_lane_primvars == 0u {
+    if !SCENE_PRIMVARS || rsl_lane_primvars == 0u {
         return value;
     }
     let f = rsl_primvar_find(word);
@@ -123,7 +125,7 @@ fn rsl_primvar(word: u32, value: f32) -> f32 {
 // The same for a triple at `word` (bound whole: a binding covers a
 // parameter's three words), with one search.
 fn rsl_primvar3(word: u32, value: vec3<f32>) -> vec3<f32> {
-    if rsl_lane_primvars == 0u {
+    if !SCENE_PRIMVARS || rsl_lane_primvars == 0u {
         return value;
     }
     let f = rsl_primvar_find(word);

@@ -101,10 +101,12 @@ pub struct Variant {
     pub kinds: SceneKinds,
 }
 
-/// Which patch kinds beyond plain Bezier patches a scene holds. Each is a
-/// WGSL constant (`SCENE_QUADRICS`, `SCENE_RATIONAL`, `SCENE_TABLES`) that
-/// `is_quadric`, `is_rational` and `is_table` (common.wgsl) test first, so
-/// a kind the scene lacks leaves constant-false branches that the driver's
+/// Which patch kinds beyond plain Bezier patches a scene holds, and
+/// whether it binds primitive variables to shader parameters. Each is a
+/// WGSL constant (`SCENE_QUADRICS`, `SCENE_RATIONAL`, `SCENE_TABLES`,
+/// `SCENE_PRIMVARS`) that `is_quadric`, `is_rational`, `is_table`
+/// (common.wgsl) and `rsl_primvar_setup` (rsl_glue.wgsl) test first, so a
+/// kind the scene lacks leaves constant-false branches that the driver's
 /// compiler removes: its code is not in the scene's pipelines.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct SceneKinds {
@@ -114,6 +116,9 @@ pub struct SceneKinds {
     pub rational: bool,
     /// Subdivision table patches.
     pub tables: bool,
+    /// Primitive variables bound to shader parameters (`primvars` != 0):
+    /// without them every parameter read is a plain load.
+    pub primvars: bool,
 }
 
 impl SceneKinds {
@@ -122,12 +127,14 @@ impl SceneKinds {
         quadrics: true,
         rational: true,
         tables: true,
+        primvars: true,
     };
     /// Plain Bezier patches only.
     pub const NONE: SceneKinds = SceneKinds {
         quadrics: false,
         rational: false,
         tables: false,
+        primvars: false,
     };
 
     /// The kinds of the records `patches`.
@@ -140,6 +147,7 @@ impl SceneKinds {
             k.quadrics |= p.kind == PATCH_QUADRIC;
             k.rational |= p.flags & PATCH_FLAG_RATIONAL != 0;
             k.tables |= (PATCH_TABLE_REGULAR..=PATCH_TABLE_BORDER).contains(&p.kind);
+            k.primvars |= p.primvars != 0;
         }
         k
     }
@@ -147,8 +155,8 @@ impl SceneKinds {
     /// The WGSL constants.
     fn prelude(self) -> String {
         format!(
-            "// ---- scene kinds (gpu/shaders.rs)\nconst SCENE_QUADRICS: bool = {};\nconst SCENE_RATIONAL: bool = {};\nconst SCENE_TABLES: bool = {};\n",
-            self.quadrics, self.rational, self.tables
+            "// ---- scene kinds (gpu/shaders.rs)\nconst SCENE_QUADRICS: bool = {};\nconst SCENE_RATIONAL: bool = {};\nconst SCENE_TABLES: bool = {};\nconst SCENE_PRIMVARS: bool = {};\n",
+            self.quadrics, self.rational, self.tables, self.primvars
         )
     }
 }
@@ -268,12 +276,28 @@ mod tests {
                 ..SceneKinds::NONE
             }
         );
+        let bound = GpuPatch {
+            primvars: 7,
+            ..patch(PATCH_BEZIER, 0)
+        };
+        assert_eq!(
+            kinds(&[bound]),
+            SceneKinds {
+                primvars: true,
+                ..SceneKinds::NONE
+            }
+        );
         let variant = |kinds| Variant {
             kinds,
             ..Variant::default()
         };
         let none = source(ModuleKind::Megakernel, variant(SceneKinds::NONE), "");
-        for name in ["SCENE_QUADRICS", "SCENE_RATIONAL", "SCENE_TABLES"] {
+        for name in [
+            "SCENE_QUADRICS",
+            "SCENE_RATIONAL",
+            "SCENE_TABLES",
+            "SCENE_PRIMVARS",
+        ] {
             assert!(
                 none.contains(&format!("const {name}: bool = false;")),
                 "{name}"
