@@ -642,16 +642,28 @@ impl Primitive<'_> {
         let mesh = polygonise(&program, lo, hi, cells);
         let normal_matrix = m.inverse().transpose();
         let to_camera = |p: DVec3| m.transform_point3(p);
-        let colour_at = |v: usize| -> Option<[f32; 3]> {
-            let (true, values) = cs.as_ref()? else {
-                return None;
-            };
-            let w = &mesh.weights[v];
-            let c = leaf_blend(w)
+        // per surface vertex, once: its blend of the leaves (where per-leaf
+        // values need it) and its Cs
+        let per_leaf = matches!(cs, Some((true, _)))
+            || vars
                 .iter()
-                .map(|&(l, w)| values[l] * w)
-                .sum::<DVec3>();
-            Some(c.to_array().map(|x| x as f32))
+                .any(|v| !matches!(v.class, Class::Constant | Class::Uniform));
+        let blends: Vec<primvars::Combo> = if per_leaf {
+            mesh.weights.iter().map(|w| leaf_blend(w)).collect()
+        } else {
+            Vec::new()
+        };
+        let colours: Option<Vec<[f32; 3]>> = match &cs {
+            Some((true, values)) => Some(
+                blends
+                    .iter()
+                    .map(|b| {
+                        let c = b.iter().map(|&(l, w)| values[l] * w).sum::<DVec3>();
+                        c.to_array().map(|x| x as f32)
+                    })
+                    .collect(),
+            ),
+            _ => None,
         };
         for q in &mesh.quads {
             // patch corners u0 v0, u1 v0, u0 v1, u1 v1 from the cyclic quad
@@ -672,7 +684,7 @@ impl Primitive<'_> {
                     .to_array()
                     .map(|x| x as f32)
             });
-            let cs = colour_at(corner[0]).map(|_| corner.map(|v| colour_at(v).expect("per leaf")));
+            let cs = colours.as_ref().map(|c| corner.map(|v| c[v]));
             if let Some(world) = &mut self.out.world {
                 let object: [[f64; 3]; 16] = super::patches::elevate([
                     [
@@ -699,10 +711,7 @@ impl Primitive<'_> {
             self.bind_primvars(WHAT, &vars, record, |class| {
                 Some(match class {
                     Class::Constant | Class::Uniform => primvars::constant(0),
-                    _ => corner
-                        .iter()
-                        .map(|&v| leaf_blend(&mesh.weights[v]))
-                        .collect(),
+                    _ => corner.iter().map(|&v| blends[v].clone()).collect(),
                 })
             });
         }

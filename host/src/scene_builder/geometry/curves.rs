@@ -25,7 +25,7 @@ use reyes_pipeline::{BezierPatch, PrimitiveRef, Projection};
 const WHAT: &str = "`Curves`";
 
 /// Ribbons are drawn at least this wide on screen (pixels).
-pub const MIN_WIDTH_PIXELS: f64 = 1.0;
+const MIN_WIDTH_PIXELS: f64 = 1.0;
 
 /// Opacity scales are rounded to steps of 2^(1/this) (within 1.1 %), so
 /// attribute entries stay few however many widths a groom has.
@@ -210,8 +210,8 @@ fn widen(b: &mut [[f64; PIECE]; 4], projector: &Projector) -> f64 {
         let d = 1e-3 * centre.z.abs().max(1.0);
         // pixels per camera unit across the view at the centre's depth: the
         // smaller of x and y (a screen window may stretch one)
-        let scale = |step: DVec3| match (projector.raster(centre), projector.raster(centre + step))
-        {
+        let here = projector.raster(centre);
+        let scale = |step: DVec3| match (here, projector.raster(centre + step)) {
             (Some(a), Some(z)) => (z - a).length() / d,
             _ => 0.0,
         };
