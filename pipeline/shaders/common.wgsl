@@ -278,6 +278,8 @@ struct Material {
     trim: u32,
     trim_flags: u32,
     atmosphere_instance: u32,
+    // word offset in rsl_params of the attribute() table (rsl_glue.wgsl)
+    lookups: u32,
 }
 
 const TRIM_KEEP_OUTSIDE: u32 = 0x80000000u;

@@ -282,6 +282,8 @@ fn rsl_light_eval(ctx: ptr<function, ShadingContext>, k: u32, ps: vec3<f32>) -> 
     l.light_state = RSL_LIGHT_AMBIENT;
     let inst = rsl_light_instance(k);
     l.instance = inst;
+    // lightsource() reads this light's parameters (gpu/link_messages.rs)
+    rsl_message_clear_lights();
     if inst != INSTANCE_NONE {
         rsl_call_light(&l, inst);
     }
@@ -357,27 +359,54 @@ const RSL_HASH_EXISTS: u32 = 0x3bbe55bdu;
 const RSL_HASH_TEXTURE: u32 = 0x3c6468f4u;
 const RSL_HASH_SHADOW: u32 = 0x3a43c561u;
 
+// The entry `key`, `name` of the table at word `at` (upload_shading.rs
+// lookup_table): 1 and its words in `out`, else 0.
+fn rsl_lookup_table(ctx: ptr<function, ShadingContext>, at0: u32, key: u32, name: u32, out: ptr<function, array<f32, 16>>) -> f32 {
+    var at = at0;
+    let n = rsl_params[at];
+    at += 1u;
+    for (var e = 0u; e < n; e++) {
+        (*ctx).iterations += 1u;
+        let count = min(rsl_params[at + 2u], 16u);
+        if rsl_params[at] == key && rsl_params[at + 1u] == name {
+            for (var i = 0u; i < count; i++) {
+                (*out)[i] = bitcast<f32>(rsl_params[at + 3u + i]);
+            }
+            return 1.0;
+        }
+        at += 3u + rsl_params[at + 2u];
+    }
+    return 0.0;
+}
+
 // attribute(), option(), rendererinfo(), textureinfo(), ... (rslc/ABI.md):
 // 1 and the value's floats in `out` when known, else 0. option() and
 // rendererinfo() read the frame's table behind the named spaces
-// (upload_shading.rs frame_lookups); textureinfo() the texture's record.
-// The others (attribute, lightsource, surface, ...) know nothing yet.
+// (upload_shading.rs frame_lookups); textureinfo() the texture's record;
+// lightsource(), surface(), displacement() and atmosphere() the message
+// slots (gpu/link_messages.rs), found when the type `name2` asks for is
+// the one offered.
 fn rsl_lookup(ctx: ptr<function, ShadingContext>, what: u32, k: u32, name: u32, name2: u32, out: ptr<function, array<f32, 16>>) -> f32 {
-    if what == RSL_LOOKUP_OPTION || what == RSL_LOOKUP_RENDERERINFO {
-        var at = frame.named_spaces + 2u * frame.named_space_count;
-        let n = rsl_params[at];
-        at += 1u;
-        for (var e = 0u; e < n; e++) {
-            let count = min(rsl_params[at + 2u], 16u);
-            if rsl_params[at] == what && rsl_params[at + 1u] == name {
-                for (var i = 0u; i < count; i++) {
-                    (*out)[i] = bitcast<f32>(rsl_params[at + 3u + i]);
-                }
-                return 1.0;
-            }
-            at += 3u + rsl_params[at + 2u];
+    if what >= RSL_LOOKUP_LIGHTSOURCE && what <= RSL_LOOKUP_ATMOSPHERE {
+        let slot = rsl_message_slot(what, name);
+        if slot >= RSL_MSG_SLOTS {
+            return 0.0;
         }
-        return 0.0;
+        let m = rsl_msg[slot];
+        if name2 == 0u || u32(m.w) != name2 {
+            return 0.0;
+        }
+        (*out)[0] = m.x;
+        (*out)[1] = m.y;
+        (*out)[2] = m.z;
+        return 1.0;
+    }
+    if what == RSL_LOOKUP_OPTION || what == RSL_LOOKUP_RENDERERINFO {
+        return rsl_lookup_table(ctx, frame.named_spaces + 2u * frame.named_space_count, what, name, out);
+    }
+    if what == RSL_LOOKUP_ATTRIBUTE {
+        // the type the output variable asks for is part of the key
+        return rsl_lookup_table(ctx, rsl_material().lookups, what | (name2 << 8u), name, out);
     }
     if what == RSL_LOOKUP_TEXTUREINFO {
         let rec = rsl_tex_find(name);
@@ -522,6 +551,7 @@ fn rsl_context(lid: u32, live: bool, grid_base: u32, nu: u32, nv: u32, i: u32, k
 // invocation of the workgroup calls this together.
 fn shade_grid_rsl(lid: u32, live: bool, ctx_in: ShadingContext, pi: u32) -> ShadingContext {
     rsl_patch = pi;
+    rsl_message_reset();
     rsl_primvar_setup(pi, live, ctx_in.nu, ctx_in.iu, ctx_in.iv);
     var ctx = ctx_in;
     ctx.iterations += rsl_primvar_cost;
@@ -553,6 +583,10 @@ fn shade_grid_rsl(lid: u32, live: bool, ctx_in: ShadingContext, pi: u32) -> Shad
                 count_stat(ST_DISPLACEMENT_OVER_BOUND, 1u);
             }
         }
+    }
+    // atmosphere() in the surface reads the atmosphere's parameters
+    if SCENE_ATMOSPHERES && live {
+        rsl_message_atmosphere(mat.atmosphere_instance);
     }
     let surf = select(INSTANCE_NONE, mat.surface_instance, live);
     ctx.Ci = vec3<f32>(0.0);

@@ -124,6 +124,10 @@ pub struct GpuMaterial {
     /// The RSL atmosphere (volume) instance run after the surface
     /// (`INSTANCE_NONE`: none).
     pub atmosphere_instance: u32,
+    /// Word offset in `rsl_params` of the `attribute()` table.
+    pub lookups: u32,
+    /// To WGSL's size of the struct (a multiple of its 16-byte alignment).
+    pub pad: [u32; 3],
 }
 
 /// The packed sample colour of a matte surface: an rgb9e5 exponent of 31,
@@ -416,7 +420,8 @@ mod tests {
                 solid,
                 trim,
                 trim_flags,
-                atmosphere_instance
+                atmosphere_instance,
+                lookups
             ]
         );
         check!(

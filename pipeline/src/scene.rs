@@ -209,6 +209,18 @@ pub struct Attributes {
     pub trim: Option<(u32, bool)>,
     /// `Matte`: the primitives occlude but add no colour or alpha.
     pub matte: bool,
+    /// What `attribute()` finds: (the `RSL_MSG_*` type, the name's hash,
+    /// the value's words: floats' bits, a string's hash), for the names
+    /// the scene's shaders ask for (points in camera space).
+    pub lookups: Vec<AttributeLookup>,
+}
+
+/// One value `attribute()` finds (see [`Attributes::lookups`]).
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct AttributeLookup {
+    pub ty: u32,
+    pub name: u32,
+    pub words: Vec<u32>,
 }
 
 impl Default for Attributes {
@@ -228,6 +240,7 @@ impl Default for Attributes {
             solid: None,
             trim: None,
             matte: false,
+            lookups: Vec::new(),
         }
     }
 }

@@ -94,6 +94,13 @@ pub struct ShaderCode {
     /// Where each of its loops is (`file:line:col`, the manifest's
     /// `loops`), for the warning when one is cut at the loop budget.
     pub loops: Vec<String>,
+    /// The other shaders' parameters it reads by message passing: the
+    /// kind of shader (`Light` for `lightsource()`, `Volume` for
+    /// `atmosphere()`) and the parameter's name.
+    pub messages: Vec<(ShaderKind, String)>,
+    /// The names it asks `attribute()` for: the host gives primitives
+    /// those of their attributes ([`crate::Attributes::lookups`]).
+    pub attributes: Vec<String>,
 }
 
 /// A shader with its parameter values: one `Surface`, `Displacement` or
@@ -308,6 +315,8 @@ mod tests {
                 needs_derivatives: false,
                 source_hash: String::new(),
                 loops: vec![],
+                messages: vec![],
+                attributes: vec![],
             }],
             instances: vec![ShaderInstance {
                 code: 0,

@@ -46,7 +46,8 @@ pub(crate) mod visit;
 pub use analysis::{analyze, Analysis, Stages};
 pub use backend::bundle::{compile, Bundle, Compiled};
 pub use backend::manifest::{
-    compiler_version, Manifest, ParamEntry, ShaderEntry, SourceEntry, TextureEntry, ABI_VERSION,
+    compiler_version, Manifest, MessageEntry, ParamEntry, ShaderEntry, SourceEntry, TextureEntry,
+    ABI_VERSION,
 };
 pub use backend::ShaderOut;
 pub use cli::run as run_command;

@@ -6,7 +6,7 @@
 
 /// The ABI version a bundle's manifest carries; the host refuses bundles
 /// of another.
-pub const ABI_VERSION: u32 = 2;
+pub const ABI_VERSION: u32 = 3;
 
 /// Words one `float` or `string` (its hash) value takes in a parameter
 /// block.

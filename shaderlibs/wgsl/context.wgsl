@@ -29,6 +29,17 @@ const RSL_LOOKUP_ATMOSPHERE: u32 = 7u;
 const RSL_LOOKUP_INCIDENT: u32 = 8u;
 const RSL_LOOKUP_OPPOSITE: u32 = 9u;
 
+// The type of a message-passing value (rsl_message_out, and the type a
+// lookup asks for in rsl_lookup's name2): point, vector and normal are one
+// type to message passing; 0 is a type no message has (matrices, arrays).
+// attribute() asks for a float array's values as RSL_MSG_FLOAT.
+const RSL_MSG_FLOAT: u32 = 1u;
+const RSL_MSG_COLOR: u32 = 2u;
+const RSL_MSG_POINT: u32 = 3u;
+const RSL_MSG_STRING: u32 = 4u;
+// attribute() only
+const RSL_MSG_MATRIX: u32 = 5u;
+
 // The globals of one grid point (RISpec section 15.1) and its place in
 // the workgroup. Filled by the pipeline before the shader call; the shader
 // reads and writes it through the pointer it is given.

@@ -45,6 +45,12 @@ fn rsl_lookup(ctx: ptr<function, ShadingContext>, what: u32, k: u32, name: u32, 
     return 0.0;
 }
 
+// Message passing: a shader's parameter value, offered to the lookups of
+// `kind` (RSL_LOOKUP_SURFACE for a surface shader's, ...) that ask for
+// `name`; the pipeline keeps those some shader of the scene asks for.
+fn rsl_message_out(ctx: ptr<function, ShadingContext>, kind: u32, name: u32, ty: u32, value: vec3<f32>) {
+}
+
 // The loop guard (rsl_glue.wgsl): whether the invocation has run as many
 // loop iterations as the device allows, and the report of a loop cut.
 fn rsl_loop_over(ctx: ptr<function, ShadingContext>) -> bool {

@@ -156,6 +156,61 @@ fn option_rendererinfo_and_textureinfo_answer() {
     }
 }
 
+/// Message passing (`tests/shading/shaders/msg*.sl`): a surface reads the
+/// displacement's output, two lights' parameters (one has the name, one
+/// does not) and the output of the one that has it, which read the
+/// surface's `Kd`; the atmosphere's parameter before it runs; and the
+/// atmosphere reads the surface's output. Every check is a colour
+/// channel, 1 where it held.
+#[test]
+fn message_passing_reads_the_other_shaders_values() {
+    let (src, job) = strip(
+        "LightSource \"msglight\" 1 \"__nonspecular\" 0.25\nLightSource \"distantlight\" 2\n\
+         Atmosphere \"msgatmo\" \"density\" 0.3\nDisplacement \"msgdisp\"\n\
+         Surface \"msgsurf\" \"Kd\" 0.6 \"density\" 0.3",
+    );
+    let warnings: Vec<String> = job.warnings.iter().map(|w| w.render(Some(&src))).collect();
+    assert!(warnings.is_empty(), "{warnings:?}");
+    for (shading, exec, image) in in_every_mode("messages", &job.scene) {
+        for x in 0..32 {
+            let got = image.pixel(x, 2);
+            assert_eq!(
+                &got[..3],
+                &[1.0, 1.0, 1.0],
+                "{shading:?} {exec:?}: pixel {x}: {got:?}"
+            );
+        }
+    }
+}
+
+/// `attribute()` finds the primitive's attributes under the RISpec's names
+/// (`tests/shading/shaders/attrs.sl`: every check a colour channel, 1
+/// where it held): `Attribute` values of each type, points from object
+/// space, the standard names, and nothing for a name never given or a
+/// variable of the wrong type.
+#[test]
+fn attribute_finds_the_primitives_attributes() {
+    let (src, job) = strip(
+        "Sides 1\nAttribute \"identifier\" \"name\" \"strip\"\n\
+         Attribute \"user\" \"float weight\" 0.25 \"color tint\" [0.1 0.2 0.3] \"float[2] pair\" [1 2]\n\
+         Translate 0 0 1\nScale 2 2 2\n\
+         Attribute \"user\" \"point where\" [1 2 3]\n\
+         Surface \"attrs\"",
+    );
+    let warnings: Vec<String> = job.warnings.iter().map(|w| w.render(Some(&src))).collect();
+    assert!(warnings.is_empty(), "{warnings:?}");
+    for (shading, exec, image) in in_every_mode("attributes", &job.scene) {
+        for x in 0..32 {
+            let got = image.pixel(x, 2);
+            assert_eq!(
+                &got[..3],
+                &[1.0, 1.0, 1.0],
+                "{shading:?} {exec:?}: pixel {x}: {got:?}"
+            );
+        }
+    }
+}
+
 /// The standard headers are on the default include path: a shader using
 /// `noises.h`, `patterns.h` and `material.h` compiles and draws its
 /// antialiased stripes (`tests/shading/shaders/headers.sl`), a noise that

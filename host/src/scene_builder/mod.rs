@@ -15,6 +15,7 @@
 //! RIB numbers), so "premultiply the CTM" (RISpec) is `ctm = ctm * t` here,
 //! and `t` applies to points first.
 
+mod attribute_lookups;
 mod builder;
 mod detail;
 mod dynamic_load;

@@ -71,6 +71,7 @@ pub(super) fn attributes_key(a: &Attributes) -> Vec<u32> {
         solid,
         trim,
         matte,
+        lookups,
     } = a;
     let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
     let mut key = match *surface {
@@ -105,6 +106,10 @@ pub(super) fn attributes_key(a: &Attributes) -> Vec<u32> {
         Some((set, keep_inside)) => [1 + u32::from(keep_inside), set],
         None => [0, 0],
     });
+    for l in lookups {
+        key.extend([l.ty, l.name, l.words.len() as u32]);
+        key.extend(&l.words);
+    }
     key
 }
 

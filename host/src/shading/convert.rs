@@ -76,5 +76,20 @@ pub fn shader_code(bundle: &LoadedBundle, entry: &ShaderEntry) -> Result<ShaderC
         needs_derivatives: entry.needs_derivatives,
         source_hash: format!("{} {}", source.hash, bundle.manifest.compiler),
         loops: entry.loops.clone(),
+        messages: entry
+            .messages
+            .iter()
+            .map(|m| {
+                let kind = match m.from.as_str() {
+                    "lightsource" => ShaderKind::Light,
+                    "surface" => ShaderKind::Surface,
+                    "displacement" => ShaderKind::Displacement,
+                    "atmosphere" => ShaderKind::Volume,
+                    other => return Err(format!("unknown message source {other:?}")),
+                };
+                Ok((kind, m.name.clone()))
+            })
+            .collect::<Result<_, String>>()?,
+        attributes: entry.attributes.clone(),
     })
 }

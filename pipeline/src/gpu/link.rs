@@ -149,6 +149,7 @@ pub fn generate(library: &ShaderLibrary, mode: LinkMode) -> String {
             }
         }
     }
+    out.push_str(&super::link_messages::generate(library, mode));
     out
 }
 
@@ -194,7 +195,7 @@ fn specialise(
 }
 
 /// Replaces the identifiers `entry` and `entry__p_*` by `renamed...`.
-fn rename(line: &str, entry: &str, renamed: &str) -> String {
+pub(super) fn rename(line: &str, entry: &str, renamed: &str) -> String {
     let mut out = String::with_capacity(line.len() + 8);
     let mut rest = line;
     while let Some(i) = rest.find(entry) {

@@ -7,6 +7,7 @@ pub mod instance_pack;
 // `subdiv_gpu` and the CPU side use them without reaching into `gpu`.
 pub use crate::layout;
 pub mod link;
+mod link_messages;
 pub mod pipelines;
 pub mod shaders;
 pub mod texture_pack;

@@ -346,6 +346,8 @@ pub fn scene_data_cached(
             trim: trim_words(a.trim, &trim_headers).0,
             trim_flags: trim_words(a.trim, &trim_headers).1,
             atmosphere_instance: instance("attributes", i, a.atmosphere)?,
+            lookups: shading.attribute_lookups[i],
+            pad: [0; 3],
         });
         if let Some((set, _)) = a.trim {
             if set as usize >= scene.trim_sets.len() {

@@ -17,6 +17,9 @@ pub struct ShadingData {
     pub named_spaces: (u32, u32),
     /// Index of material `i`'s object space in `matrices`.
     pub object_spaces: Vec<u32>,
+    /// Word offset in `params` of material `i`'s `attribute()` table
+    /// ([`lookup_table`]); equal tables are stored once.
+    pub attribute_lookups: Vec<u32>,
 }
 
 fn finite(m: &[[f32; 4]; 4]) -> bool {
@@ -66,10 +69,25 @@ pub fn frame_lookups(camera: &Camera) -> Vec<u32> {
             vec![text(env!("CARGO_PKG_VERSION"))],
         ),
     ];
-    let mut out = vec![entries.len() as u32];
-    for (what, name, values) in entries {
-        out.extend([what, string_hash(name), values.len() as u32]);
-        out.extend(values.iter().map(|v| v.to_bits()));
+    lookup_table(entries.into_iter().map(|(what, name, values)| {
+        (
+            what,
+            string_hash(name),
+            values.iter().map(|v| v.to_bits()).collect(),
+        )
+    }))
+}
+
+/// A table `rsl_lookup` searches (rsl_glue.wgsl `rsl_lookup_table`): the
+/// entry count, then per entry its selector word (`RSL_LOOKUP_*`, with an
+/// attribute's `RSL_MSG_*` type in bits 8..16), the name's hash, the word
+/// count and the words.
+pub fn lookup_table(entries: impl IntoIterator<Item = (u32, u32, Vec<u32>)>) -> Vec<u32> {
+    let mut out = vec![0];
+    for (what, name, words) in entries {
+        out[0] += 1;
+        out.extend([what, name, words.len() as u32]);
+        out.extend(words);
     }
     out
 }
@@ -156,6 +174,22 @@ pub fn shading_data(scene: &Scene) -> Result<ShadingData, RenderError> {
     let named_spaces = (named_start, scene.spaces.named.len() as u32);
     // right after the named spaces (rsl_glue.wgsl rsl_lookup finds it there)
     params.extend(frame_lookups(&scene.camera));
+    // each attribute set's attribute() table, equal ones shared
+    let mut tables: std::collections::HashMap<Vec<u32>, u32> = Default::default();
+    let mut attribute_lookups = Vec::with_capacity(scene.attributes.len());
+    for a in &scene.attributes {
+        let table = lookup_table(
+            a.lookups
+                .iter()
+                .map(|l| (l.ty << 8, l.name, l.words.clone())),
+        );
+        let at = *tables.entry(table).or_insert_with_key(|t| {
+            let at = params.len() as u32;
+            params.extend_from_slice(t);
+            at
+        });
+        attribute_lookups.push(at);
+    }
     // Storage bindings may not be empty.
     if params.is_empty() {
         params.push(0);
@@ -169,6 +203,7 @@ pub fn shading_data(scene: &Scene) -> Result<ShadingData, RenderError> {
         matrices,
         named_spaces,
         object_spaces,
+        attribute_lookups,
     })
 }
 

@@ -60,6 +60,22 @@ pub struct ShaderEntry {
     /// its guard reports when the renderer cuts it.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub loops: Vec<String>,
+    /// The other shaders' parameters it reads by message passing
+    /// (`lightsource()`, `surface()`, `displacement()`, `atmosphere()`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub messages: Vec<MessageEntry>,
+    /// The names it asks `attribute()` for.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub attributes: Vec<String>,
+}
+
+#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+pub struct MessageEntry {
+    /// The lookup: `"lightsource"`, `"surface"`, `"displacement"` or
+    /// `"atmosphere"`.
+    pub from: String,
+    /// The parameter's name.
+    pub name: String,
 }
 
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
@@ -143,6 +159,16 @@ pub fn shader_entry(s: &ShaderOut, source: usize, loops: Vec<String>) -> ShaderE
         light_type: s.info.light_type.map(str::to_string),
         light_categories: s.info.light_categories.clone(),
         loops,
+        messages: s
+            .info
+            .messages
+            .iter()
+            .map(|(from, name)| MessageEntry {
+                from: from.clone(),
+                name: name.clone(),
+            })
+            .collect(),
+        attributes: s.info.attributes.iter().cloned().collect(),
     }
 }
 

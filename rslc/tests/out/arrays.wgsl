@@ -11,6 +11,7 @@ fn sh_arrays__p_coverage(params: u32) -> f32 {
 fn sh_arrays(ctx: ptr<function, ShadingContext>, params: u32) {
     var p_weights: array<f32, 3> = array<f32, 3>(sh_arrays__p_weights(params, 0u), sh_arrays__p_weights(params, 1u), sh_arrays__p_weights(params, 2u));
     var p_coverage: f32 = sh_arrays__p_coverage(params);
+    rsl_message_out(ctx, 5u, 4159813147u, 1u, vec3<f32>(p_coverage));
     var l_i: f32;
     var l_ramp: array<vec3<f32>, 4> = array<vec3<f32>, 4>(vec3<f32>(1.0, 0.0, 0.0), vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(0.0, 0.0, 1.0), vec3<f32>(1.0));
     var l_acc: array<f32, 2>;
@@ -40,5 +41,6 @@ fn sh_arrays(ctx: ptr<function, ShadingContext>, params: u32) {
     }
     let t_8 = min(u32(max(0.0, 0.0)), 1u);
     p_coverage = l_acc[t_8];
+    rsl_message_out(ctx, 5u, 4159813147u, 1u, vec3<f32>(p_coverage));
     if (*ctx).aov_name == 4159813147u { (*ctx).aov = vec3<f32>(p_coverage); }
 }

@@ -41,6 +41,12 @@ fn sh_backend(ctx: ptr<function, ShadingContext>, params: u32) {
     var p_weights: array<f32, 2> = array<f32, 2>(sh_backend__p_weights(params, 0u), sh_backend__p_weights(params, 1u));
     var p_mark: f32 = sh_backend__p_mark(params);
     var p___category: u32 = sh_backend__p___category(params);
+    rsl_message_out(ctx, 5u, 1257171114u, 1u, vec3<f32>(p_Kd));
+    rsl_message_out(ctx, 5u, 2377374711u, 1u, vec3<f32>(p_freq));
+    rsl_message_out(ctx, 5u, 381973866u, 4u, vec3<f32>(bitcast<f32>(p_mapname), 0.0, 0.0));
+    rsl_message_out(ctx, 5u, 1547034252u, 2u, vec3<f32>(p_tint));
+    rsl_message_out(ctx, 5u, 3346719904u, 1u, vec3<f32>(p_mark));
+    rsl_message_out(ctx, 5u, 4231450695u, 4u, vec3<f32>(bitcast<f32>(p___category), 0.0, 0.0));
     var l_label: u32 = 0xa91d33cbu /* "woodgrain" */;
     var l_fmt: u32 = 0xe281fcf3u /* "woodgrain-3" */;
     var l_hit: f32 = 1.0;
@@ -149,13 +155,14 @@ fn sh_backend(ctx: ptr<function, ShadingContext>, params: u32) {
     l_q = rsl_setcomp(l_q, 0.0, ((l_q).x + a_amount));
     var l_found: f32 = 0.0;
     var lk: array<f32, 16>;
-    let found = rsl_lookup(ctx, 0u, 0u, 0x5fe23f87u /* "identifier:name" */, 0u, &lk);
+    let found = rsl_lookup(ctx, 0u, 0u, 0x5fe23f87u /* "identifier:name" */, 1u, &lk);
     l_found = select(l_found, lk[0], found != 0.0);
     var l_depthv: f32 = rsl_depth(ctx, (*ctx).P);
     let t_4 = min(u32(max(1.0, 0.0)), 1u);
     var l_ang: f32 = (atan2((l_Pw).y, (l_Pw).x) + p_weights[t_4]);
     p_mark = (((l_hit + l_r) + l_ang) + l_depthv);
     (*ctx).Ci = ((((((p_Kd * l_c) * ((l_sp + l_hsv) + l_back)) * ((((((((((l_sf + l_dsdu) + l_dd) + l_a) + l_fw) + l_st) + l_kr) + l_kt) + l_det) + l_pn) + l_found)) + l_cn) + l_n3) + (length(((((((((l_dpdv + l_cn2) + l_R) + l_T) + l_n4) + l_Vw) + l_Nw) + l_pp) + (l_q - (*ctx).P))) * 0.01));
+    rsl_message_out(ctx, 5u, 3346719904u, 1u, vec3<f32>(p_mark));
     if (*ctx).aov_name == 3346719904u { (*ctx).aov = vec3<f32>(p_mark); }
 }
 
@@ -167,6 +174,7 @@ fn sh_backend_displace__p_Km(params: u32) -> f32 {
 
 fn sh_backend_displace(ctx: ptr<function, ShadingContext>, params: u32) {
     var p_Km: f32 = sh_backend_displace__p_Km(params);
+    rsl_message_out(ctx, 6u, 1139727781u, 1u, vec3<f32>(p_Km));
     var l_amp: f32 = (p_Km * (rsl_noise_f(vec4<f32>(((*ctx).P * 4.0), 0.0), vec4<f32>(0.0), 3u) - 0.5));
     var l_k: f32;
     l_k = 0.0;
@@ -210,6 +218,10 @@ fn sh_backend_light(ctx: ptr<function, ShadingContext>, params: u32) {
     var p_lightcolor: vec3<f32> = sh_backend_light__p_lightcolor(params);
     var p___category: u32 = sh_backend_light__p___category(params);
     var p_shadowname: u32 = sh_backend_light__p_shadowname(params);
+    rsl_message_out(ctx, 4u, 2237916426u, 1u, vec3<f32>(p_intensity));
+    rsl_message_out(ctx, 4u, 1953294142u, 2u, vec3<f32>(p_lightcolor));
+    rsl_message_out(ctx, 4u, 4231450695u, 4u, vec3<f32>(bitcast<f32>(p___category), 0.0, 0.0));
+    rsl_message_out(ctx, 4u, 1401658586u, 4u, vec3<f32>(bitcast<f32>(p_shadowname), 0.0, 0.0));
     (*ctx).light_state = select((*ctx).light_state, RSL_LIGHT_NONE, (*ctx).is_active & ((*ctx).light_state == RSL_LIGHT_AMBIENT));
     let Lv = vec3<f32>(0.0, 0.0, 1.0);
     var m = (*ctx).is_active;

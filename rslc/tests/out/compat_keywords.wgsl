@@ -11,12 +11,15 @@ fn sh_keywords__p_displacement(params: u32) -> vec3<f32> {
 fn sh_keywords(ctx: ptr<function, ShadingContext>, params: u32) {
     var p_surface: f32 = sh_keywords__p_surface(params);
     var p_displacement: vec3<f32> = sh_keywords__p_displacement(params);
+    rsl_message_out(ctx, 5u, 425316092u, 1u, vec3<f32>(p_surface));
+    rsl_message_out(ctx, 5u, 2229323734u, 2u, vec3<f32>(p_displacement));
     var a_x: f32 = p_surface;
     var r_light: f32;
     r_light = (2.0 * a_x);
     var l_volume: f32 = r_light;
     var l_imager: f32 = (l_volume + 1.0);
     (*ctx).Ci = (p_displacement * l_imager);
+    rsl_message_out(ctx, 5u, 425316092u, 1u, vec3<f32>(p_surface));
 }
 
 // surface shader 'showsnormal'

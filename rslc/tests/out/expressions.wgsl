@@ -11,6 +11,8 @@ fn sh_expressions__p_tint(params: u32) -> vec3<f32> {
 fn sh_expressions(ctx: ptr<function, ShadingContext>, params: u32) {
     var p_Kd: f32 = sh_expressions__p_Kd(params);
     var p_tint: vec3<f32> = sh_expressions__p_tint(params);
+    rsl_message_out(ctx, 5u, 1257171114u, 1u, vec3<f32>(p_Kd));
+    rsl_message_out(ctx, 5u, 1547034252u, 2u, vec3<f32>(p_tint));
     var l_a: f32 = 1.0;
     var l_b: f32 = 2.0;
     var l_c: f32 = 3.0;

@@ -6,6 +6,7 @@ fn sh_functions__p_Kd(params: u32) -> f32 {
 
 fn sh_functions(ctx: ptr<function, ShadingContext>, params: u32) {
     var p_Kd: f32 = sh_functions__p_Kd(params);
+    rsl_message_out(ctx, 5u, 1257171114u, 1u, vec3<f32>(p_Kd));
     var l_scale: f32 = 2.0;
     var l_r: f32;
     var l_g: f32;

@@ -6,6 +6,7 @@ fn sh_lights__p_Kd(params: u32) -> f32 {
 
 fn sh_lights(ctx: ptr<function, ShadingContext>, params: u32) {
     var p_Kd: f32 = sh_lights__p_Kd(params);
+    rsl_message_out(ctx, 5u, 1257171114u, 1u, vec3<f32>(p_Kd));
     var l_C: vec3<f32> = vec3<f32>(0.0);
     var l_Nf: vec3<f32> = rsl_faceforward(normalize((*ctx).N), (*ctx).I, (*ctx).Ng);
     let t = (*ctx).P;
@@ -84,7 +85,7 @@ fn sh_lights(ctx: ptr<function, ShadingContext>, params: u32) {
         if cm_3 {
             var l_nondiff: f32 = 0.0;
             var lk: array<f32, 16>;
-            let found = rsl_lookup(ctx, 4u, k_3, 0x8fd07ec0u /* "__nondiffuse" */, 0u, &lk);
+            let found = rsl_lookup(ctx, 4u, k_3, 0x8fd07ec0u /* "__nondiffuse" */, 1u, &lk);
             l_nondiff = select(l_nondiff, lk[0], cm_3 & (found != 0.0));
             l_C = select(l_C, (l_C + ((1.0 - l_nondiff) * light_3.Cl)), cm_3);
         }
@@ -107,6 +108,8 @@ fn sh_lightloops__p_dir(params: u32) -> vec3<f32> {
 fn sh_lightloops(ctx: ptr<function, ShadingContext>, params: u32) {
     var p_from: vec3<f32> = sh_lightloops__p_from(params);
     var p_dir: vec3<f32> = sh_lightloops__p_dir(params);
+    rsl_message_out(ctx, 4u, 2513272949u, 3u, vec3<f32>(p_from));
+    rsl_message_out(ctx, 4u, 3915559316u, 3u, vec3<f32>(p_dir));
     (*ctx).light_state = select((*ctx).light_state, RSL_LIGHT_NONE, (*ctx).is_active & ((*ctx).light_state == RSL_LIGHT_AMBIENT));
     let Lv = (*ctx).Ps - p_from;
     var m = (*ctx).is_active;

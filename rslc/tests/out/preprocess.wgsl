@@ -11,6 +11,8 @@ fn sh_preprocess__p_Ks(params: u32) -> f32 {
 fn sh_preprocess(ctx: ptr<function, ShadingContext>, params: u32) {
     var p_Kd: f32 = sh_preprocess__p_Kd(params);
     var p_Ks: f32 = sh_preprocess__p_Ks(params);
+    rsl_message_out(ctx, 5u, 1257171114u, 1u, vec3<f32>(p_Kd));
+    rsl_message_out(ctx, 5u, 1441724923u, 1u, vec3<f32>(p_Ks));
     var l_myvar: f32 = ((p_Kd * p_Kd) + 1.0);
     var l_label: u32 = 0xae907263u /* "Kd + Ks" */;
     var a_c: vec3<f32> = (*ctx).Cs;

@@ -6,6 +6,7 @@ fn sh_statements__p_n(params: u32) -> f32 {
 
 fn sh_statements(ctx: ptr<function, ShadingContext>, params: u32) {
     var p_n: f32 = sh_statements__p_n(params);
+    rsl_message_out(ctx, 5u, 3943445553u, 1u, vec3<f32>(p_n));
     var l_i: f32;
     var l_j: f32;
     var l_sum: f32 = 0.0;

@@ -21,6 +21,10 @@ fn sh_arealight(ctx: ptr<function, ShadingContext>, params: u32) {
     var p_lightcolor: vec3<f32> = sh_arealight__p_lightcolor(params);
     var p_from: vec3<f32> = sh_arealight__p_from(params);
     var p_axis: vec3<f32> = sh_arealight__p_axis(params);
+    rsl_message_out(ctx, 4u, 2237916426u, 1u, vec3<f32>(p_intensity));
+    rsl_message_out(ctx, 4u, 1953294142u, 2u, vec3<f32>(p_lightcolor));
+    rsl_message_out(ctx, 4u, 2513272949u, 3u, vec3<f32>(p_from));
+    rsl_message_out(ctx, 4u, 1831579124u, 3u, vec3<f32>(p_axis));
     (*ctx).light_state = select((*ctx).light_state, RSL_LIGHT_NONE, (*ctx).is_active & ((*ctx).light_state == RSL_LIGHT_AMBIENT));
     let Lv = (*ctx).Ps - p_from;
     var m = (*ctx).is_active & rsl_in_cone(Lv, p_axis, (RSL_PI / 2.0));
@@ -29,4 +33,5 @@ fn sh_arealight(ctx: ptr<function, ShadingContext>, params: u32) {
     if m {
         (*ctx).Cl = select((*ctx).Cl, (((p_intensity * p_lightcolor) * dot(normalize(p_axis), normalize((*ctx).L))) / dot((*ctx).L, (*ctx).L)), m);
     }
+    rsl_message_out(ctx, 4u, 1831579124u, 3u, vec3<f32>(p_axis));
 }

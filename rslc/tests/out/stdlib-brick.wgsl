@@ -41,6 +41,14 @@ fn sh_brick(ctx: ptr<function, ShadingContext>, params: u32) {
     var p_brickheight: f32 = sh_brick__p_brickheight(params);
     var p_mortarthickness: f32 = sh_brick__p_mortarthickness(params);
     var p_variation: f32 = sh_brick__p_variation(params);
+    rsl_message_out(ctx, 5u, 1206838257u, 1u, vec3<f32>(p_Ka));
+    rsl_message_out(ctx, 5u, 1257171114u, 1u, vec3<f32>(p_Kd));
+    rsl_message_out(ctx, 5u, 363088429u, 2u, vec3<f32>(p_brickcolor));
+    rsl_message_out(ctx, 5u, 1952669699u, 2u, vec3<f32>(p_mortarcolor));
+    rsl_message_out(ctx, 5u, 3919300262u, 1u, vec3<f32>(p_brickwidth));
+    rsl_message_out(ctx, 5u, 3039295673u, 1u, vec3<f32>(p_brickheight));
+    rsl_message_out(ctx, 5u, 4210584158u, 1u, vec3<f32>(p_mortarthickness));
+    rsl_message_out(ctx, 5u, 266295870u, 1u, vec3<f32>(p_variation));
     var l_bmwidth: f32 = (p_brickwidth + p_mortarthickness);
     var l_bmheight: f32 = (p_brickheight + p_mortarthickness);
     var l_mwf: f32 = ((p_mortarthickness * 0.5) / l_bmwidth);
@@ -63,4 +71,5 @@ fn sh_brick(ctx: ptr<function, ShadingContext>, params: u32) {
     var l_Nf: vec3<f32> = rsl_faceforward(normalize((*ctx).N), (*ctx).I, (*ctx).Ng);
     (*ctx).Oi = (*ctx).Os;
     (*ctx).Ci = (((*ctx).Os * l_Ct) * ((p_Ka * rsl_ambient(ctx)) + (p_Kd * rsl_diffuse(ctx, l_Nf))));
+    rsl_message_out(ctx, 5u, 1952669699u, 2u, vec3<f32>(p_mortarcolor));
 }

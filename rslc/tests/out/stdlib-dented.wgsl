@@ -16,6 +16,9 @@ fn sh_dented(ctx: ptr<function, ShadingContext>, params: u32) {
     var p_Km: f32 = sh_dented__p_Km(params);
     var p_frequency: f32 = sh_dented__p_frequency(params);
     var p_octaves: f32 = sh_dented__p_octaves(params);
+    rsl_message_out(ctx, 6u, 1139727781u, 1u, vec3<f32>(p_Km));
+    rsl_message_out(ctx, 6u, 800267265u, 1u, vec3<f32>(p_frequency));
+    rsl_message_out(ctx, 6u, 2394890186u, 1u, vec3<f32>(p_octaves));
     var l_size: f32 = 4.0;
     var l_magnitude: f32 = 0.0;
     var l_i: f32;

@@ -21,6 +21,10 @@ fn sh_distantlight(ctx: ptr<function, ShadingContext>, params: u32) {
     var p_lightcolor: vec3<f32> = sh_distantlight__p_lightcolor(params);
     var p_from: vec3<f32> = sh_distantlight__p_from(params);
     var p_to: vec3<f32> = sh_distantlight__p_to(params);
+    rsl_message_out(ctx, 4u, 2237916426u, 1u, vec3<f32>(p_intensity));
+    rsl_message_out(ctx, 4u, 1953294142u, 2u, vec3<f32>(p_lightcolor));
+    rsl_message_out(ctx, 4u, 2513272949u, 3u, vec3<f32>(p_from));
+    rsl_message_out(ctx, 4u, 1111836708u, 3u, vec3<f32>(p_to));
     (*ctx).light_state = select((*ctx).light_state, RSL_LIGHT_NONE, (*ctx).is_active & ((*ctx).light_state == RSL_LIGHT_AMBIENT));
     let Lv = (p_to - p_from);
     var m = (*ctx).is_active;

@@ -31,6 +31,12 @@ fn sh_paintedplastic(ctx: ptr<function, ShadingContext>, params: u32) {
     var p_roughness: f32 = sh_paintedplastic__p_roughness(params);
     var p_specularcolor: vec3<f32> = sh_paintedplastic__p_specularcolor(params);
     var p_texturename: u32 = sh_paintedplastic__p_texturename(params);
+    rsl_message_out(ctx, 5u, 1441724923u, 1u, vec3<f32>(p_Ks));
+    rsl_message_out(ctx, 5u, 1257171114u, 1u, vec3<f32>(p_Kd));
+    rsl_message_out(ctx, 5u, 1206838257u, 1u, vec3<f32>(p_Ka));
+    rsl_message_out(ctx, 5u, 3139841781u, 1u, vec3<f32>(p_roughness));
+    rsl_message_out(ctx, 5u, 31763191u, 2u, vec3<f32>(p_specularcolor));
+    rsl_message_out(ctx, 5u, 3004290287u, 4u, vec3<f32>(bitcast<f32>(p_texturename), 0.0, 0.0));
     var l_Nf: vec3<f32> = rsl_faceforward(normalize((*ctx).N), (*ctx).I, (*ctx).Ng);
     var l_V: vec3<f32> = (-normalize((*ctx).I));
     var l_Ct: vec3<f32> = (*ctx).Cs;
@@ -42,4 +48,5 @@ fn sh_paintedplastic(ctx: ptr<function, ShadingContext>, params: u32) {
     }
     (*ctx).Oi = (*ctx).Os;
     (*ctx).Ci = ((*ctx).Os * ((l_Ct * ((p_Ka * rsl_ambient(ctx)) + (p_Kd * rsl_diffuse(ctx, l_Nf)))) + ((p_specularcolor * p_Ks) * rsl_specular(ctx, l_Nf, l_V, p_roughness))));
+    rsl_message_out(ctx, 5u, 3139841781u, 1u, vec3<f32>(p_roughness));
 }

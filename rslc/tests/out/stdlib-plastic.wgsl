@@ -26,8 +26,14 @@ fn sh_plastic(ctx: ptr<function, ShadingContext>, params: u32) {
     var p_Ka: f32 = sh_plastic__p_Ka(params);
     var p_roughness: f32 = sh_plastic__p_roughness(params);
     var p_specularcolor: vec3<f32> = sh_plastic__p_specularcolor(params);
+    rsl_message_out(ctx, 5u, 1441724923u, 1u, vec3<f32>(p_Ks));
+    rsl_message_out(ctx, 5u, 1257171114u, 1u, vec3<f32>(p_Kd));
+    rsl_message_out(ctx, 5u, 1206838257u, 1u, vec3<f32>(p_Ka));
+    rsl_message_out(ctx, 5u, 3139841781u, 1u, vec3<f32>(p_roughness));
+    rsl_message_out(ctx, 5u, 31763191u, 2u, vec3<f32>(p_specularcolor));
     var l_Nf: vec3<f32> = rsl_faceforward(normalize((*ctx).N), (*ctx).I, (*ctx).Ng);
     var l_V: vec3<f32> = (-normalize((*ctx).I));
     (*ctx).Oi = (*ctx).Os;
     (*ctx).Ci = ((*ctx).Os * (((*ctx).Cs * ((p_Ka * rsl_ambient(ctx)) + (p_Kd * rsl_diffuse(ctx, l_Nf)))) + ((p_specularcolor * p_Ks) * rsl_specular(ctx, l_Nf, l_V, p_roughness))));
+    rsl_message_out(ctx, 5u, 3139841781u, 1u, vec3<f32>(p_roughness));
 }

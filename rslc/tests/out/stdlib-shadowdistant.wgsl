@@ -46,6 +46,15 @@ fn sh_shadowdistant(ctx: ptr<function, ShadingContext>, params: u32) {
     var p_blur: f32 = sh_shadowdistant__p_blur(params);
     var p_bias: f32 = sh_shadowdistant__p_bias(params);
     var p_width: f32 = sh_shadowdistant__p_width(params);
+    rsl_message_out(ctx, 4u, 2237916426u, 1u, vec3<f32>(p_intensity));
+    rsl_message_out(ctx, 4u, 1953294142u, 2u, vec3<f32>(p_lightcolor));
+    rsl_message_out(ctx, 4u, 2513272949u, 3u, vec3<f32>(p_from));
+    rsl_message_out(ctx, 4u, 1111836708u, 3u, vec3<f32>(p_to));
+    rsl_message_out(ctx, 4u, 1401658586u, 4u, vec3<f32>(bitcast<f32>(p_shadowname), 0.0, 0.0));
+    rsl_message_out(ctx, 4u, 1546056636u, 1u, vec3<f32>(p_samples));
+    rsl_message_out(ctx, 4u, 1811665304u, 1u, vec3<f32>(p_blur));
+    rsl_message_out(ctx, 4u, 3125182148u, 1u, vec3<f32>(p_bias));
+    rsl_message_out(ctx, 4u, 2508680735u, 1u, vec3<f32>(p_width));
     (*ctx).light_state = select((*ctx).light_state, RSL_LIGHT_NONE, (*ctx).is_active & ((*ctx).light_state == RSL_LIGHT_AMBIENT));
     let Lv = (p_to - p_from);
     var m = (*ctx).is_active;

@@ -61,6 +61,18 @@ fn sh_shadowspot(ctx: ptr<function, ShadingContext>, params: u32) {
     var p_blur: f32 = sh_shadowspot__p_blur(params);
     var p_bias: f32 = sh_shadowspot__p_bias(params);
     var p_width: f32 = sh_shadowspot__p_width(params);
+    rsl_message_out(ctx, 4u, 2237916426u, 1u, vec3<f32>(p_intensity));
+    rsl_message_out(ctx, 4u, 1953294142u, 2u, vec3<f32>(p_lightcolor));
+    rsl_message_out(ctx, 4u, 2513272949u, 3u, vec3<f32>(p_from));
+    rsl_message_out(ctx, 4u, 1111836708u, 3u, vec3<f32>(p_to));
+    rsl_message_out(ctx, 4u, 2750430025u, 1u, vec3<f32>(p_coneangle));
+    rsl_message_out(ctx, 4u, 568332967u, 1u, vec3<f32>(p_conedeltaangle));
+    rsl_message_out(ctx, 4u, 2126004416u, 1u, vec3<f32>(p_beamdistribution));
+    rsl_message_out(ctx, 4u, 1401658586u, 4u, vec3<f32>(bitcast<f32>(p_shadowname), 0.0, 0.0));
+    rsl_message_out(ctx, 4u, 1546056636u, 1u, vec3<f32>(p_samples));
+    rsl_message_out(ctx, 4u, 1811665304u, 1u, vec3<f32>(p_blur));
+    rsl_message_out(ctx, 4u, 3125182148u, 1u, vec3<f32>(p_bias));
+    rsl_message_out(ctx, 4u, 2508680735u, 1u, vec3<f32>(p_width));
     var l_atten: f32;
     var l_cosangle: f32;
     var l_A: vec3<f32> = ((p_to - p_from) / length((p_to - p_from)));
@@ -84,4 +96,6 @@ fn sh_shadowspot(ctx: ptr<function, ShadingContext>, params: u32) {
         }
         (*ctx).Cl = select((*ctx).Cl, ((l_atten * p_intensity) * p_lightcolor), m);
     }
+    rsl_message_out(ctx, 4u, 2750430025u, 1u, vec3<f32>(p_coneangle));
+    rsl_message_out(ctx, 4u, 2126004416u, 1u, vec3<f32>(p_beamdistribution));
 }

@@ -26,6 +26,11 @@ fn sh_shinymetal(ctx: ptr<function, ShadingContext>, params: u32) {
     var p_Kr: f32 = sh_shinymetal__p_Kr(params);
     var p_roughness: f32 = sh_shinymetal__p_roughness(params);
     var p_texturename: u32 = sh_shinymetal__p_texturename(params);
+    rsl_message_out(ctx, 5u, 1206838257u, 1u, vec3<f32>(p_Ka));
+    rsl_message_out(ctx, 5u, 1441724923u, 1u, vec3<f32>(p_Ks));
+    rsl_message_out(ctx, 5u, 1424947304u, 1u, vec3<f32>(p_Kr));
+    rsl_message_out(ctx, 5u, 3139841781u, 1u, vec3<f32>(p_roughness));
+    rsl_message_out(ctx, 5u, 3004290287u, 4u, vec3<f32>(bitcast<f32>(p_texturename), 0.0, 0.0));
     var l_Nf: vec3<f32> = rsl_faceforward(normalize((*ctx).N), (*ctx).I, (*ctx).Ng);
     var l_V: vec3<f32> = (-normalize((*ctx).I));
     var l_D: vec3<f32> = reflect((*ctx).I, l_Nf);
@@ -41,4 +46,5 @@ fn sh_shinymetal(ctx: ptr<function, ShadingContext>, params: u32) {
     if m_1 {
         (*ctx).Ci = select((*ctx).Ci, (((*ctx).Os * (*ctx).Cs) * ((p_Ka * rsl_ambient(ctx)) + (p_Ks * rsl_specular(ctx, l_Nf, l_V, p_roughness)))), m_1);
     }
+    rsl_message_out(ctx, 5u, 3139841781u, 1u, vec3<f32>(p_roughness));
 }

@@ -36,6 +36,13 @@ fn sh_spotlight(ctx: ptr<function, ShadingContext>, params: u32) {
     var p_coneangle: f32 = sh_spotlight__p_coneangle(params);
     var p_conedeltaangle: f32 = sh_spotlight__p_conedeltaangle(params);
     var p_beamdistribution: f32 = sh_spotlight__p_beamdistribution(params);
+    rsl_message_out(ctx, 4u, 2237916426u, 1u, vec3<f32>(p_intensity));
+    rsl_message_out(ctx, 4u, 1953294142u, 2u, vec3<f32>(p_lightcolor));
+    rsl_message_out(ctx, 4u, 2513272949u, 3u, vec3<f32>(p_from));
+    rsl_message_out(ctx, 4u, 1111836708u, 3u, vec3<f32>(p_to));
+    rsl_message_out(ctx, 4u, 2750430025u, 1u, vec3<f32>(p_coneangle));
+    rsl_message_out(ctx, 4u, 568332967u, 1u, vec3<f32>(p_conedeltaangle));
+    rsl_message_out(ctx, 4u, 2126004416u, 1u, vec3<f32>(p_beamdistribution));
     var l_atten: f32;
     var l_cosangle: f32;
     var l_A: vec3<f32> = ((p_to - p_from) / length((p_to - p_from)));
@@ -50,4 +57,6 @@ fn sh_spotlight(ctx: ptr<function, ShadingContext>, params: u32) {
         l_atten = select(l_atten, (l_atten * rsl_smoothstep(cos(p_coneangle), cos((p_coneangle - p_conedeltaangle)), l_cosangle)), m);
         (*ctx).Cl = select((*ctx).Cl, ((l_atten * p_intensity) * p_lightcolor), m);
     }
+    rsl_message_out(ctx, 4u, 2750430025u, 1u, vec3<f32>(p_coneangle));
+    rsl_message_out(ctx, 4u, 2126004416u, 1u, vec3<f32>(p_beamdistribution));
 }

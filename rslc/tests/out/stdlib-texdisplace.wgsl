@@ -26,6 +26,11 @@ fn sh_texdisplace(ctx: ptr<function, ShadingContext>, params: u32) {
     var p_sscale: f32 = sh_texdisplace__p_sscale(params);
     var p_tscale: f32 = sh_texdisplace__p_tscale(params);
     var p_offset: f32 = sh_texdisplace__p_offset(params);
+    rsl_message_out(ctx, 6u, 1139727781u, 1u, vec3<f32>(p_Km));
+    rsl_message_out(ctx, 6u, 3004290287u, 4u, vec3<f32>(bitcast<f32>(p_texturename), 0.0, 0.0));
+    rsl_message_out(ctx, 6u, 280052408u, 1u, vec3<f32>(p_sscale));
+    rsl_message_out(ctx, 6u, 1150254331u, 1u, vec3<f32>(p_tscale));
+    rsl_message_out(ctx, 6u, 348705738u, 1u, vec3<f32>(p_offset));
     let t = (p_texturename != 0x811c9dc5u /* "" */);
     var m = (*ctx).is_active & t;
     if rsl_wg_any(ctx, m) {

@@ -56,6 +56,17 @@ fn sh_wood2(ctx: ptr<function, ShadingContext>, params: u32) {
     var p_lightwood: vec3<f32> = sh_wood2__p_lightwood(params);
     var p_darkwood: vec3<f32> = sh_wood2__p_darkwood(params);
     var p_specularcolor: vec3<f32> = sh_wood2__p_specularcolor(params);
+    rsl_message_out(ctx, 5u, 1206838257u, 1u, vec3<f32>(p_Ka));
+    rsl_message_out(ctx, 5u, 1257171114u, 1u, vec3<f32>(p_Kd));
+    rsl_message_out(ctx, 5u, 1441724923u, 1u, vec3<f32>(p_Ks));
+    rsl_message_out(ctx, 5u, 3139841781u, 1u, vec3<f32>(p_roughness));
+    rsl_message_out(ctx, 5u, 3366015407u, 1u, vec3<f32>(p_txtscale));
+    rsl_message_out(ctx, 5u, 1874191459u, 1u, vec3<f32>(p_ringscale));
+    rsl_message_out(ctx, 5u, 1929370406u, 1u, vec3<f32>(p_grainscale));
+    rsl_message_out(ctx, 5u, 3431648720u, 1u, vec3<f32>(p_wobble));
+    rsl_message_out(ctx, 5u, 3757983854u, 2u, vec3<f32>(p_lightwood));
+    rsl_message_out(ctx, 5u, 164687080u, 2u, vec3<f32>(p_darkwood));
+    rsl_message_out(ctx, 5u, 31763191u, 2u, vec3<f32>(p_specularcolor));
     var l_PP: vec3<f32> = (rsl_xform_point(rsl_space_to_space(ctx, 0u, 0x355d5568u /* "shader" */), (*ctx).P) * p_txtscale);
     l_PP = (l_PP + (p_wobble * (rsl_noise_v(vec4<f32>(l_PP, 0.0), vec4<f32>(0.0), 3u) - 0.5)));
     var l_r: f32 = (p_ringscale * sqrt((((l_PP).x * (l_PP).x) + ((l_PP).y * (l_PP).y))));
@@ -68,4 +79,7 @@ fn sh_wood2(ctx: ptr<function, ShadingContext>, params: u32) {
     var l_V: vec3<f32> = (-normalize((*ctx).I));
     (*ctx).Oi = (*ctx).Os;
     (*ctx).Ci = ((*ctx).Os * ((l_Ct * ((p_Ka * rsl_ambient(ctx)) + (p_Kd * rsl_diffuse(ctx, l_Nf)))) + ((p_specularcolor * p_Ks) * rsl_specular(ctx, l_Nf, l_V, p_roughness))));
+    rsl_message_out(ctx, 5u, 3139841781u, 1u, vec3<f32>(p_roughness));
+    rsl_message_out(ctx, 5u, 3757983854u, 2u, vec3<f32>(p_lightwood));
+    rsl_message_out(ctx, 5u, 164687080u, 2u, vec3<f32>(p_darkwood));
 }

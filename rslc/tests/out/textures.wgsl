@@ -21,6 +21,10 @@ fn sh_textures(ctx: ptr<function, ShadingContext>, params: u32) {
     var p_env: u32 = sh_textures__p_env(params);
     var p_shad: u32 = sh_textures__p_shad(params);
     var p_blur: f32 = sh_textures__p_blur(params);
+    rsl_message_out(ctx, 5u, 2869024766u, 4u, vec3<f32>(bitcast<f32>(p_tex), 0.0, 0.0));
+    rsl_message_out(ctx, 5u, 2022607796u, 4u, vec3<f32>(bitcast<f32>(p_env), 0.0, 0.0));
+    rsl_message_out(ctx, 5u, 2825548523u, 4u, vec3<f32>(bitcast<f32>(p_shad), 0.0, 0.0));
+    rsl_message_out(ctx, 5u, 1811665304u, 1u, vec3<f32>(p_blur));
     var opts = rsl_tex_opts();
     var l_c: vec3<f32> = rsl_texture(ctx, p_tex, 0u, rsl_st_quad(ctx, (*ctx).s, (*ctx).t), opts).xyz;
     var opts_1 = rsl_tex_opts();

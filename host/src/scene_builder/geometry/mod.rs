@@ -120,6 +120,10 @@ impl Primitive<'_> {
             }),
             trim,
             matte: state.matte,
+            lookups: {
+                let asked = super::attribute_lookups::requested(&self.out.scene.shaders);
+                super::attribute_lookups::lookups(&asked, state, object_to_camera)
+            },
         };
         Ok(self.out.attributes_index(a))
     }

@@ -57,6 +57,11 @@ pub struct ShaderInfo {
     /// The shader's loops (`for`, `while`), by their index in the code's
     /// loop guards (`rsl_loop_over` / `rsl_loop_cut`).
     pub loops: Vec<crate::span::Span>,
+    /// The messages the shader reads: (`"lightsource"`, `"surface"`,
+    /// `"displacement"` or `"atmosphere"`, the parameter's name).
+    pub messages: BTreeSet<(String, String)>,
+    /// The names `attribute()` asks for (constant strings).
+    pub attributes: BTreeSet<String>,
 }
 
 pub struct ShaderOut {

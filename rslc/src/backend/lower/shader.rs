@@ -42,6 +42,8 @@ pub fn lower_shader<'a>(
     let mut accessors = String::new();
     let mut offset = 0u32;
     let mut outputs: Vec<(String, String)> = Vec::new();
+    // parameters offered to message passing: (name, local, RSL_MSG_* type)
+    let mut offered: Vec<(String, String, u32)> = Vec::new();
     l.push_scope(true);
     for p in &sh.params {
         let ty = Type {
@@ -104,6 +106,9 @@ pub fn lower_shader<'a>(
             p.output && ty.array.is_none() && !matches!(ty.base, Base::String | Base::Matrix);
         if exported {
             outputs.push((p.name.name.to_string(), local.clone()));
+        }
+        if let (None, Some(code)) = (ty.array, message_type(ty.base)) {
+            offered.push((p.name.name.to_string(), local.clone(), code));
         }
         match ty.array {
             Some(n) => {
@@ -212,6 +217,14 @@ pub fn lower_shader<'a>(
             (true, true) => "mixed",
         });
     }
+    // Message passing (ABI.md): every parameter is offered as the body
+    // starts (a light's surface() sees the surface's values), and again at
+    // the end where the body may have changed it (a surface's
+    // displacement() sees the displacement's outputs).
+    let kind_word = message_kind(sh.kind);
+    for (name, local, code) in &offered {
+        l.line(message_out(kind_word, name, local, *code));
+    }
     let needs_live = has_nonfinal_return(&sh.body);
     if needs_live {
         let live = l.fresh("live");
@@ -227,6 +240,11 @@ pub fn lower_shader<'a>(
     });
     for s in &sh.body.stmts {
         l.stmt(s);
+    }
+    for (name, local, code) in &offered {
+        if l.assigned.contains(name.as_str()) {
+            l.line(message_out(kind_word, name, local, *code));
+        }
     }
     // the output variable the frame asks for, if it is one of ours (ABI.md)
     for (name, local) in &outputs {
@@ -262,6 +280,38 @@ pub fn lower_shader<'a>(
         info: l.info,
     };
     Ok((out, l.diags))
+}
+
+/// The `RSL_MSG_*` type of a parameter message passing can read (none for
+/// matrices).
+pub(super) fn message_type(base: Base) -> Option<u32> {
+    match base {
+        Base::Float => Some(1),
+        Base::Color => Some(2),
+        Base::Point | Base::Vector | Base::Normal => Some(3),
+        Base::String => Some(4),
+        _ => None,
+    }
+}
+
+/// The lookup that reads a shader's messages: `RSL_LOOKUP_LIGHTSOURCE`
+/// (4) for a light's, `SURFACE` (5), `DISPLACEMENT` (6), `ATMOSPHERE` (7).
+fn message_kind(kind: ShaderKind) -> u32 {
+    match kind {
+        ShaderKind::Light => 4,
+        ShaderKind::Surface => 5,
+        ShaderKind::Displacement => 6,
+        _ => 7,
+    }
+}
+
+fn message_out(kind: u32, name: &str, local: &str, ty: u32) -> String {
+    let h = fnv1a32(name.as_bytes());
+    let value = match ty {
+        4 => format!("vec3<f32>(bitcast<f32>({local}), 0.0, 0.0)"),
+        _ => format!("vec3<f32>({local})"),
+    };
+    format!("rsl_message_out(ctx, {kind}u, {h}u, {ty}u, {value});")
 }
 
 /// Every name assigned or passed to a function anywhere in the shader or

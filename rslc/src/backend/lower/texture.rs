@@ -44,6 +44,55 @@ impl<'a> Lower<'a> {
             }
             (&a[0], None, 1)
         };
+        // message passing: the parameter name must be known when the scene
+        // is linked (the pipeline keeps only the values some shader asks
+        // for), and the type the output variable asks for goes in name2
+        let mut type_word = None;
+        if (4..=7).contains(&what) {
+            let Some(param) = self.const_str(&args[0]) else {
+                self.warn(
+                    args[0].span,
+                    format!("{name}() with a name that is not a constant string always fails"),
+                );
+                return Val::new("0.0", FLOAT);
+            };
+            self.info.messages.insert((name.to_string(), param));
+            let t = self.ty(&args[1]);
+            let code = match t.array {
+                None => shader::message_type(t.base).unwrap_or(0),
+                Some(_) => 0,
+            };
+            type_word = Some(format!("{code}u"));
+        } else if what == 0 {
+            // attribute(): the host publishes the names some shader asks
+            // for, each with its type (a float array's is float's)
+            match self.const_str(&args[0]) {
+                Some(attr) => {
+                    self.info.attributes.insert(attr);
+                }
+                None => {
+                    self.warn(
+                        args[0].span,
+                        "attribute() with a name that is not a constant string always fails",
+                    );
+                    return Val::new("0.0", FLOAT);
+                }
+            }
+            let t = self.ty(&args[1]);
+            let code = match (t.base, t.array) {
+                (Base::Matrix, None) => 5,
+                (Base::Float, _) => 1,
+                (b, None) => shader::message_type(b).unwrap_or(0),
+                _ => 0,
+            };
+            type_word = Some(format!("{code}u"));
+        } else if what >= 8 {
+            self.warn(
+                span,
+                format!("{name}() always fails: interior and exterior volume shaders are not run (they need ray tracing)"),
+            );
+            return Val::new("0.0", FLOAT);
+        }
         let k = if name == "lightsource" {
             match self.light_loops.last() {
                 Some(k) => k.clone(),
@@ -61,7 +110,7 @@ impl<'a> Lower<'a> {
         self.line(format!(
             "let {found} = rsl_lookup(ctx, {what}u, {k}, {}, {}, &{buf});",
             name1.code,
-            name2.map_or("0u".to_string(), |v| v.code.clone())
+            type_word.unwrap_or_else(|| name2.map_or("0u".to_string(), |v| v.code.clone()))
         ));
         if let Some((lv, lt)) = self.lvalue(&args[out]) {
             let value = match lt.base {
