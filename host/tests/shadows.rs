@@ -246,3 +246,50 @@ fn blur_widens_the_penumbra_and_bias_moves_the_test() {
     assert_eq!(short, sharp);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `Option "shadow" "bias"` is the bias of a `shadow()` call that gives
+/// none (a user light: the standard ones pass theirs): past the occluder
+/// it lights everything, as the call's own bias does; PRMan's
+/// `"bias0"`/`"bias1"` give their middle. Without the option the call is
+/// unbiased and the shadow stays.
+#[test]
+fn the_shadow_bias_option_biases_calls_that_give_none() {
+    let dir = temp_dir("shadows-bias-option");
+    std::fs::write(
+        dir.join("plainshadow.sl"),
+        "light plainshadow(float intensity = 1; point from = point \"shader\" (0, 0, 0);\n\
+         point to = point \"shader\" (0, 0, 1); float coneangle = 0.8; string shadowname = \"\";)\n\
+         {\n    illuminate(from, to - from, coneangle) {\n        Cl = intensity / (L . L);\n\
+         \x20       if (shadowname != \"\")\n            Cl *= 1 - shadow(shadowname, Ps);\n    }\n}\n",
+    )
+    .unwrap();
+    let with = |map: &str, option: &str| {
+        let beauty = beauty_pass(map, "")
+            .replace("LightSource \"shadowspot\"", "LightSource \"plainshadow\"")
+            .replace(
+                "FrameBegin 2\n",
+                &format!("FrameBegin 2\nOption \"searchpath\" \"shader\" [\".:@\"]\n{option}\n"),
+            );
+        let rib = if map.is_empty() {
+            beauty
+        } else {
+            format!(
+                "{}{beauty}",
+                depth_pass("Display \"spot.shd\" \"shadow\" \"z\"")
+            )
+        };
+        render(&dir, &rib)
+    };
+    let lit = with("", "");
+    let plain = shadow_fraction(&with("spot.shd", ""), &lit);
+    let shadowed = plain.iter().filter(|&&v| v > 0.9).count();
+    assert!(shadowed > 100, "{shadowed} shadowed pixels without a bias");
+    for option in [
+        "Option \"shadow\" \"float bias\" [2.5]",
+        "Option \"shadow\" \"float bias0\" [2.4] \"float bias1\" [2.6]",
+    ] {
+        let f = shadow_fraction(&with("spot.shd", option), &lit);
+        assert!(f.iter().all(|&v| v.abs() < 1e-3), "{option} left shadow");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -358,6 +358,7 @@ const RSL_HASH_TYPE: u32 = 0x5127f14du;
 const RSL_HASH_EXISTS: u32 = 0x3bbe55bdu;
 const RSL_HASH_TEXTURE: u32 = 0x3c6468f4u;
 const RSL_HASH_SHADOW: u32 = 0x3a43c561u;
+const RSL_HASH_SHADOW_BIAS: u32 = 0x5ba38ff0u;
 
 // The entry `key`, `name` of the table at word `at` (upload_shading.rs
 // lookup_table): 1 and its words in `out`, else 0.

@@ -406,7 +406,8 @@ fn rsl_shadow_project(rows: u32, p: vec3<f32>) -> vec4<f32> {
 // 1 - corner 0 and corner 3 - corner 0 in (s, t) times opts.width, widened
 // by opts.blur (s, t units); it is covered by a k x k grid of samples (k²
 // at least opts.samples, k at most RSL_SHADOW_MAX_SIDE), each a bilinear
-// percentage-closer test of depth - opts.bias. A point behind the light's
+// percentage-closer test of depth - opts.bias (the frame's Option "shadow"
+// "bias", else 0, where the call gives none). A point behind the light's
 // camera, or a map that is missing or not a shadow map, is lit (the host
 // warns for the latter).
 fn rsl_shadow(ctx: ptr<function, ShadingContext>, name: u32, channel: u32, points: RslDirQuad, opts: RslTexOpts) -> f32 {
@@ -434,7 +435,14 @@ fn rsl_shadow(ctx: ptr<function, ShadingContext>, name: u32, channel: u32, point
     let a = (corner[1] - corner[0]) * opts.width;
     let b = (corner[2] - corner[0]) * opts.width;
     let side = clamp(u32(ceil(sqrt(clamp(opts.samples, 1.0, 64.0)) - 1e-3)), 1u, RSL_SHADOW_MAX_SIDE);
-    let z = c.z - opts.bias;
+    var bias = opts.bias;
+    if bias == RSL_TEX_BIAS_UNSET {
+        // Option "shadow" "bias" (upload_shading.rs frame_lookups)
+        var o: array<f32, 16>;
+        let given = rsl_lookup_table(ctx, frame.named_spaces + 2u * frame.named_space_count, RSL_LOOKUP_OPTION, RSL_HASH_SHADOW_BIAS, &o);
+        bias = select(0.0, o[0], given == 1.0);
+    }
+    let z = c.z - bias;
     let size = vec2<f32>(f32(w), f32(h));
     var occluded = 0.0;
     for (var i = 0u; i < RSL_SHADOW_MAX_SIDE * RSL_SHADOW_MAX_SIDE; i++) {

@@ -212,12 +212,13 @@ pub struct Attributes {
     /// What `attribute()` finds: (the `RSL_MSG_*` type, the name's hash,
     /// the value's words: floats' bits, a string's hash), for the names
     /// the scene's shaders ask for (points in camera space).
-    pub lookups: Vec<AttributeLookup>,
+    pub lookups: Vec<LookupValue>,
 }
 
-/// One value `attribute()` finds (see [`Attributes::lookups`]).
+/// One value `attribute()` or `option()` finds (see [`Attributes::lookups`],
+/// [`Scene::option_lookups`]).
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
-pub struct AttributeLookup {
+pub struct LookupValue {
     pub ty: u32,
     pub name: u32,
     pub words: Vec<u32>,
@@ -303,6 +304,10 @@ pub struct Scene {
     /// `instances`, elsewhere, with one copy of their records on the GPU.
     pub prototypes: Vec<Prototype>,
     pub instances: Vec<Instance>,
+    /// What `option()` finds besides the camera's options: the `Option`
+    /// values as `<category>:<name>` (`"shadow:bias"` is also `shadow()`'s
+    /// bias where a call gives none).
+    pub option_lookups: Vec<LookupValue>,
 }
 
 /// Primitives of the scene that are drawn again by [`Instance`]s: they are

@@ -135,8 +135,12 @@ struct RslTexOpts {
     filter_name: u32,
 }
 
+// The bias of a lookup that gives none: shadow() takes the frame's
+// (`Option "shadow" "bias"`, else 0).
+const RSL_TEX_BIAS_UNSET: f32 = -1e30;
+
 fn rsl_tex_opts() -> RslTexOpts {
-    return RslTexOpts(vec2<f32>(0.0), vec2<f32>(1.0), 1.0, 0.0, 0.0, 0u);
+    return RslTexOpts(vec2<f32>(0.0), vec2<f32>(1.0), 1.0, RSL_TEX_BIAS_UNSET, 0.0, 0u);
 }
 
 // ---- workgroup primitives -------------------------------------------------

@@ -10,12 +10,13 @@
 //! strings by hash, points, vectors and normals from the primitive's
 //! object space to camera space). The type a shader's variable asks for
 //! must be the value's (`rsl_lookup`); a float array takes the first
-//! floats of a float array.
+//! floats of a float array. `option()` finds the `Option` values the same
+//! way ([`options`]).
 
 use super::state::GraphicsState;
-use crate::rib::{Type, Values};
+use crate::rib::{ParamList, Type, Values};
 use glam::{DMat4, DVec3};
-use reyes_pipeline::{string_hash, AttributeLookup, ShaderLibrary};
+use reyes_pipeline::{string_hash, LookupValue, ShaderLibrary};
 use std::collections::BTreeSet;
 
 /// The `RSL_MSG_*` type words (shaderlibs/wgsl/context.wgsl).
@@ -40,11 +41,11 @@ pub(super) fn lookups(
     requested: &BTreeSet<&str>,
     state: &GraphicsState,
     object_to_camera: &DMat4,
-) -> Vec<AttributeLookup> {
+) -> Vec<LookupValue> {
     let mut out = Vec::new();
     for &name in requested {
         if let Some((ty, words)) = value(name, state, object_to_camera) {
-            out.push(AttributeLookup {
+            out.push(LookupValue {
                 ty,
                 name: string_hash(name),
                 words,
@@ -75,7 +76,43 @@ fn value(name: &str, state: &GraphicsState, object_to_camera: &DMat4) -> Option<
         return Some((FLOAT, floats([*v])));
     }
     let (_, list) = state.user.iter().find(|(c, _)| c == category)?;
-    let p = list.get(key)?;
+    param_value(list.get(key)?, object_to_camera)
+}
+
+/// What `option()` finds of the `Option` values `options` (category,
+/// values): each as `<category>:<name>`, points as given (camera space).
+/// PRMan's `"shadow" "bias0"`/`"bias1"` range gives `"shadow:bias"` its
+/// middle where no `"bias"` is given.
+pub(super) fn options(options: &[(String, ParamList)]) -> Vec<LookupValue> {
+    let mut out: Vec<LookupValue> = Vec::new();
+    let mut put = |name: String, ty: u32, words: Vec<u32>| {
+        let name = string_hash(&name);
+        out.retain(|l| l.name != name);
+        out.push(LookupValue { ty, name, words });
+    };
+    for (category, list) in options {
+        for p in &list.params {
+            if let Some((ty, words)) = param_value(p, &DMat4::IDENTITY) {
+                put(format!("{category}:{}", p.name), ty, words);
+            }
+        }
+    }
+    let one = |name: &str| {
+        options
+            .iter()
+            .rev()
+            .filter(|(c, _)| c == "shadow")
+            .find_map(|(_, l)| l.get(name).and_then(|p| p.floats()))
+            .and_then(|v| v.first().copied())
+    };
+    if let (None, Some(b0), Some(b1)) = (one("bias"), one("bias0"), one("bias1")) {
+        put("shadow:bias".into(), FLOAT, floats([(b0 + b1) / 2.0]));
+    }
+    out
+}
+
+/// One `Attribute` or `Option` value as a lookup's type and words.
+fn param_value(p: &crate::rib::Param, object_to_camera: &DMat4) -> Option<(u32, Vec<u32>)> {
     let ty = p.decl.ty;
     let words = match &p.values {
         Values::Strings(s) => {

@@ -306,6 +306,7 @@ impl Frame {
         out.scene.spaces.world_to_camera = super::matrix_f32(&self.world_to_camera);
         state.ctm = DMat4::IDENTITY;
         out.scene.camera = self.options.camera(&self.overrides);
+        out.scene.option_lookups = super::attribute_lookups::options(&self.options.user);
         self.frozen = Some(self.options.clone());
         Ok(())
     }

@@ -31,10 +31,10 @@ fn to_f32(m: DMat4) -> [[f32; 4]; 4] {
 }
 
 /// The answers of `option()` and `rendererinfo()` (RISpec 3.2 §15.8),
-/// the same for the whole frame: `count`, then per entry `what`
-/// (`RSL_LOOKUP_*`), the name's hash, the number of floats and the floats
-/// (a string: its hash's bits).
-pub fn frame_lookups(camera: &Camera) -> Vec<u32> {
+/// the same for the whole frame, as a [`lookup_table`]: the camera's
+/// options, the renderer's name and version, and `options` (the scene's
+/// `Option` values; the camera's names win).
+pub fn frame_lookups(camera: &Camera, options: &[crate::LookupValue]) -> Vec<u32> {
     use reyes_shaderlibs::hash::string_hash;
     const OPTION: u32 = 1;
     const RENDERERINFO: u32 = 2;
@@ -69,13 +69,22 @@ pub fn frame_lookups(camera: &Camera) -> Vec<u32> {
             vec![text(env!("CARGO_PKG_VERSION"))],
         ),
     ];
-    lookup_table(entries.into_iter().map(|(what, name, values)| {
-        (
-            what,
-            string_hash(name),
-            values.iter().map(|v| v.to_bits()).collect(),
-        )
-    }))
+    let known: Vec<(u32, u32, Vec<u32>)> = entries
+        .into_iter()
+        .map(|(what, name, values)| {
+            (
+                what,
+                string_hash(name),
+                values.iter().map(|v| v.to_bits()).collect(),
+            )
+        })
+        .collect();
+    let given = options
+        .iter()
+        .filter(|o| !known.iter().any(|k| k.1 == o.name))
+        .map(|o| (OPTION, o.name, o.words.clone()));
+    let given: Vec<_> = given.collect();
+    lookup_table(known.into_iter().chain(given))
 }
 
 /// A table `rsl_lookup` searches (rsl_glue.wgsl `rsl_lookup_table`): the
@@ -173,7 +182,7 @@ pub fn shading_data(scene: &Scene) -> Result<ShadingData, RenderError> {
     }
     let named_spaces = (named_start, scene.spaces.named.len() as u32);
     // right after the named spaces (rsl_glue.wgsl rsl_lookup finds it there)
-    params.extend(frame_lookups(&scene.camera));
+    params.extend(frame_lookups(&scene.camera, &scene.option_lookups));
     // each attribute set's attribute() table, equal ones shared
     let mut tables: std::collections::HashMap<Vec<u32>, u32> = Default::default();
     let mut attribute_lookups = Vec::with_capacity(scene.attributes.len());
@@ -265,6 +274,7 @@ mod lookup_tests {
             ("RSL_HASH_EXISTS", "exists"),
             ("RSL_HASH_TEXTURE", "texture"),
             ("RSL_HASH_SHADOW", "shadow"),
+            ("RSL_HASH_SHADOW_BIAS", "shadow:bias"),
         ] {
             let want = format!(
                 "const {constant}: u32 = {:#010x}u;",
