@@ -888,7 +888,24 @@ fn render_job(
     let result = renderer.render(&job.scene, &settings);
     // Ends (and clears) the bar before anything else is printed.
     renderer.set_progress(None);
-    let frame = result.map_err(|e| render_error(&e))?;
+    let mut frame = result.map_err(|e| render_error(&e))?;
+    // an RSL imager runs over the shaded pixels on the GPU (the standard
+    // ones with the other imaging steps, per display)
+    if let (Some(output::imaging::Imager::Shader(program)), AovArg::Shaded) =
+        (&job.imager, args.aov)
+    {
+        let report = renderer
+            .run_imager(&job.scene, program, &mut frame.image)
+            .map_err(|e| render_error(&e))?;
+        if report.loop_cuts > 0 {
+            eprintln!(
+                "reyes: warning: imager shader {:?}: the loop at {} ran past the loop budget at {} pixels, which left it there",
+                program.code.name,
+                report.cut_loop.as_deref().unwrap_or("?"),
+                report.loop_cuts
+            );
+        }
+    }
     let depth = frame.depth.unwrap_or_default();
     for (spec, path) in &displays {
         if shadow_map::is_depth_map_type(&spec.kind) {

@@ -18,6 +18,9 @@ pub enum ShaderKind {
     /// `Atmosphere` (and `Interior`/`Exterior`): run per grid point after
     /// the surface, on its Ci and Oi.
     Volume,
+    /// `Imager`: run over the final pixels ([`ImagerProgram`]), never in
+    /// a scene's [`ShaderLibrary`].
+    Imager,
 }
 
 /// The type of one parameter word group (an array repeats it).
@@ -170,6 +173,17 @@ pub struct PrimvarBinding {
     /// How the values move with the camera: `Point`, `Vector`, `Normal`
     /// (triples), or `None` (floats and colours).
     pub space: ParamSpace,
+}
+
+/// An RSL imager shader with its parameter values, run over a frame's
+/// final pixels by [`crate::Renderer::run_imager`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct ImagerProgram {
+    pub code: ShaderCode,
+    /// The parameter block (`code.param_words` words).
+    pub params: Vec<u32>,
+    /// The runtime library WGSL its bundle was compiled with.
+    pub runtime: String,
 }
 
 /// The shader code a scene links and the runtime library it needs.

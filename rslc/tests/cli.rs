@@ -142,9 +142,9 @@ fn no_bundle_is_written_on_errors() {
     let root = std::env::temp_dir().join(format!("rslc-bundle-err-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&root);
     let out = root.display().to_string();
-    let (code, _, err) = rslc(&["-o", &out, "tests/diag/backend_unsupported_kinds.sl"]);
+    let (code, _, err) = rslc(&["-o", &out, "tests/diag/backend_runtime_string.sl"]);
     assert_eq!(code, 1);
-    assert!(err.contains("imager shaders are not supported"), "{err}");
+    assert!(err.contains("concat() needs constant arguments"), "{err}");
     assert!(!root.exists());
 }
 

@@ -31,7 +31,7 @@ pub fn value_words(name: &str) -> Option<u32> {
 /// `ShadingContext` under their RSL names (`ctx.P`, ...).
 pub const CONTEXT_GLOBALS: &[&str] = &[
     "P", "N", "Ng", "I", "E", "dPdu", "dPdv", "dPdtime", "Cs", "Os", "Ci", "Oi", "Ps", "L", "Cl",
-    "Ol", "u", "v", "du", "dv", "s", "t", "time", "dtime", "ncomps",
+    "Ol", "u", "v", "du", "dv", "s", "t", "time", "dtime", "ncomps", "alpha",
 ];
 
 /// Globals the pipeline computes only when a shader reads them (a

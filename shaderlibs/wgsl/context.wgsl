@@ -70,6 +70,8 @@ struct ShadingContext {
     time: f32,
     dtime: f32,
     ncomps: f32,
+    // imager shaders: the pixel's alpha (Ci is premultiplied by it)
+    alpha: f32,
     // camera-space clipping planes, for depth()
     near: f32,
     far: f32,

@@ -27,19 +27,33 @@ impl Quantize {
 }
 
 /// The imager shaders run on the final pixels: the standard ones of
-/// prman and Aqsis, done here as their RSL says (user imager shaders are
-/// not run; the build warns).
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// prman and Aqsis, done here as their RSL says, and RSL imager shaders,
+/// which the renderer runs on the GPU ([`reyes_pipeline::Renderer::run_imager`]).
+#[derive(Clone, Debug, PartialEq)]
 pub enum Imager {
     /// `background`: `Ci += (1 - alpha) * background; Oi = alpha = 1`.
     Background([f32; 3]),
     /// `clamptoalpha`: each colour channel clamped to `[0, alpha]` (so
     /// that premultiplied colour stays valid).
     ClampToAlpha,
+    /// An RSL imager shader.
+    Shader(std::sync::Arc<reyes_pipeline::ImagerProgram>),
 }
 
-/// Runs `imager` on every pixel (premultiplied colour, alpha).
+impl Imager {
+    /// Whether `Imager name` is one done here (or none: `""`, `"null"`),
+    /// not an RSL shader.
+    pub fn is_standard(name: &str) -> bool {
+        matches!(name, "" | "null" | "background" | "clamptoalpha")
+    }
+}
+
+/// Runs a standard `imager` on every pixel (premultiplied colour, alpha);
+/// an RSL one was run by the renderer already.
 pub fn run_imager(image: &mut Image, imager: &Imager) {
+    if let Imager::Shader(_) = imager {
+        return;
+    }
     for p in image.rgba.chunks_exact_mut(4) {
         let alpha = p[3];
         match imager {
@@ -54,6 +68,7 @@ pub fn run_imager(image: &mut Image, imager: &Imager) {
                     *c = c.clamp(0.0, alpha.max(0.0));
                 }
             }
+            Imager::Shader(_) => {}
         }
     }
 }

@@ -225,7 +225,14 @@ impl RiTarget for SceneBuilder {
         let Some((options, out)) = self.options(at, "Imager") else {
             return Ok(());
         };
-        options.imager(at, name, params, out)
+        if crate::output::imaging::Imager::is_standard(name) {
+            return options.imager(at, name, params, out);
+        }
+        let (shaders, cx) = self.shaders();
+        let program = shaders.imager(at, name, params, cx)?;
+        self.frame.options.imager =
+            program.map(|p| crate::output::imaging::Imager::Shader(std::sync::Arc::new(p)));
+        Ok(())
     }
     fn exposure(&mut self, at: &Location, gain: f64, gamma: f64) -> RiResult {
         let Some((options, _)) = self.options(at, "Exposure") else {

@@ -407,9 +407,9 @@ impl Options {
         Ok(())
     }
 
-    /// `Imager`: the standard `background` (its colour, default white) and
-    /// `clamptoalpha` run on the final pixels; `""` or `"null"` none; any
-    /// other imager shader is not run (a warning says so).
+    /// `Imager` of a standard imager: `background` (its colour, default
+    /// white) and `clamptoalpha` run on the final pixels; `""` or `"null"`
+    /// none. (The builder makes RSL imager shaders' programs.)
     pub fn imager(
         &mut self,
         at: &Location,

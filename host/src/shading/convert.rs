@@ -21,6 +21,7 @@ pub fn shader_kind(kind: &str) -> Option<ShaderKind> {
         "displacement" => ShaderKind::Displacement,
         "light" => ShaderKind::Light,
         "volume" => ShaderKind::Volume,
+        "imager" => ShaderKind::Imager,
         _ => return None,
     })
 }

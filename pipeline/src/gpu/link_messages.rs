@@ -30,7 +30,7 @@ fn lookup_of(kind: ShaderKind) -> u32 {
         ShaderKind::Light => 4,
         ShaderKind::Surface => 5,
         ShaderKind::Displacement => 6,
-        ShaderKind::Volume => 7,
+        ShaderKind::Volume | ShaderKind::Imager => 7,
     }
 }
 

@@ -6,6 +6,7 @@ pub mod instance_pack;
 // The GPU struct mirrors are data, not GPU code: `crate::layout`, so that
 // `subdiv_gpu` and the CPU side use them without reaching into `gpu`.
 pub use crate::layout;
+pub mod imager;
 pub mod link;
 mod link_messages;
 pub mod pipelines;

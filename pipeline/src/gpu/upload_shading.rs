@@ -103,7 +103,7 @@ pub fn lookup_table(entries: impl IntoIterator<Item = (u32, u32, Vec<u32>)>) -> 
 
 /// Screen → NDC (x right, y down, 0..1 over the screen window) and NDC →
 /// raster (pixels).
-fn screen_to_ndc(camera: &Camera) -> (DMat4, DMat4) {
+pub(super) fn screen_to_ndc(camera: &Camera) -> (DMat4, DMat4) {
     let [l, r, b, t] = camera.screen_window.map(f64::from);
     let ndc = DMat4::from_cols(
         DVec4::new(1.0 / (r - l), 0.0, 0.0, 0.0),
@@ -166,6 +166,7 @@ pub fn shading_data(scene: &Scene) -> Result<ShadingData, RenderError> {
                 ShaderKind::Displacement => 1,
                 ShaderKind::Light => 2,
                 ShaderKind::Volume => 3,
+                ShaderKind::Imager => 4,
             },
             pad: [0; 2],
         });

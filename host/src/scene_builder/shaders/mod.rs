@@ -339,6 +339,34 @@ impl Shaders {
     }
 
     /// `Attribute "displacementbound"`.
+    /// `Imager` with an RSL imager shader (not a standard one): its
+    /// program, or `None` (shaders off, or it could not be had: warned).
+    pub fn imager(
+        &mut self,
+        at: &Location,
+        name: &str,
+        params: &ParamList,
+        cx: Cx,
+    ) -> RiResult<Option<reyes_pipeline::ImagerProgram>> {
+        let Some(mut rsl) = self.rsl.take() else {
+            cx.out.warn(
+                at,
+                format!("imager shader {name:?} is not run: RSL shaders are off"),
+            );
+            return Ok(None);
+        };
+        let wanted = Wanted {
+            request: "Imager",
+            name,
+            params,
+            kind: ShaderKind::Imager,
+            fallback: "the pixels are left as rendered",
+        };
+        let made = rsl.imager(at, &self.lookup(cx.frame, cx.state), &wanted, cx.out);
+        self.rsl = Some(rsl);
+        made
+    }
+
     pub fn displacement_bound_attribute(&mut self, params: &ParamList, cx: Cx) -> RiResult {
         displace::displacement_bound_attribute(params, cx.state, &self.named_spaces, cx.out)
     }

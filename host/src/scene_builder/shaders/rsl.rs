@@ -179,6 +179,13 @@ impl Shading {
     }
 }
 
+/// A resolved shader's code: its index in the scene's library, or (an
+/// imager, never linked into the scene) the code itself.
+enum Code {
+    Index(u32),
+    Unlinked(Box<reyes_pipeline::ShaderCode>),
+}
+
 /// A new instance and what the caller may still need of it.
 pub(super) struct Made {
     pub index: u32,
@@ -192,6 +199,7 @@ fn kind_word(kind: ShaderKind) -> &'static str {
         ShaderKind::Displacement => "displacement",
         ShaderKind::Light => "light",
         ShaderKind::Volume => "volume",
+        ShaderKind::Imager => "imager",
     }
 }
 
@@ -229,12 +237,120 @@ impl Shading {
         wanted: &Wanted,
         out: &mut Output,
     ) -> RiResult<Option<Made>> {
+        let Some((resolved, entry, code)) = self.resolve(at, lookup, wanted, out)? else {
+            return Ok(None);
+        };
+        let Wanted {
+            name, params, kind, ..
+        } = *wanted;
+        let shading = self;
+        let code = match code {
+            Code::Index(i) => i,
+            Code::Unlinked(_) => unreachable!("resolve links every kind but imagers"),
+        };
+        let current = lookup.current;
+        let frames = Frames {
+            current,
+            world_to_camera: lookup.world_to_camera,
+            named: lookup.named,
+        };
+        let filled = fill(name, &entry, params, &frames, at)?;
+        for (key, w) in filled.warnings.clone() {
+            match key {
+                Some(k) => out.warn_once(k, &w.loc, w.message),
+                None => out.warnings.push(w),
+            }
+        }
+        let categories = if kind == ShaderKind::Light {
+            let text = match filled.strings.get("__category") {
+                Some(v) => v.join(","),
+                None => entry.light_categories.join(","),
+            };
+            text.split(',')
+                .map(str::trim)
+                .filter(|c| !c.is_empty())
+                .map(string_hash)
+                .collect()
+        } else {
+            Vec::new()
+        };
+        shading.shader_textures(at, lookup, name, (&entry, &filled, &resolved), out)?;
+        let instance = ShaderInstance {
+            code,
+            params: filled.words.clone(),
+            shader_to_camera: matrix_f32(&current),
+            categories,
+            primvar_params: Vec::new(),
+        };
+        let index = shading.add_instance(instance, out);
+        Ok(Some(Made {
+            index,
+            entry,
+            filled,
+        }))
+    }
+
+    /// `Imager`: the program of the RSL imager shader `name`, run over the
+    /// final pixels (`Ok(None)`: shaders are off, or it could not be had,
+    /// warned). Texture lookups in an imager give their fill value (said).
+    pub fn imager(
+        &mut self,
+        at: &Location,
+        lookup: &Lookup,
+        wanted: &Wanted,
+        out: &mut Output,
+    ) -> RiResult<Option<reyes_pipeline::ImagerProgram>> {
+        let Some((_, entry, code)) = self.resolve(at, lookup, wanted, out)? else {
+            return Ok(None);
+        };
+        let Code::Unlinked(code) = code else {
+            unreachable!("resolve links no imager");
+        };
+        let frames = Frames {
+            current: lookup.current,
+            world_to_camera: lookup.world_to_camera,
+            named: lookup.named,
+        };
+        let filled = fill(wanted.name, &entry, wanted.params, &frames, at)?;
+        for (key, w) in filled.warnings.clone() {
+            match key {
+                Some(k) => out.warn_once(k, &w.loc, w.message),
+                None => out.warnings.push(w),
+            }
+        }
+        if !entry.textures.is_empty() || !entry.texture_parameters.is_empty() {
+            out.warn(
+                at,
+                format!(
+                    "imager shader {:?} looks up textures, which imagers cannot yet: the lookups give their fill value",
+                    wanted.name
+                ),
+            );
+        }
+        Ok(Some(reyes_pipeline::ImagerProgram {
+            code: *code,
+            params: filled.words,
+            runtime: reyes_shaderlibs::runtime::library(),
+        }))
+    }
+
+    /// The bundle entry of the shader `wanted` asks for, checked (kind,
+    /// compiler), its compiler warnings given, and its code: linked into
+    /// the scene's library, or (an imager) not. `Ok(None)`: it could not
+    /// be had (warned).
+    fn resolve(
+        &mut self,
+        at: &Location,
+        lookup: &Lookup,
+        wanted: &Wanted,
+        out: &mut Output,
+    ) -> RiResult<Option<(Resolved, ShaderEntry, Code)>> {
         let Wanted {
             request,
             name,
-            params,
             kind,
             fallback,
+            ..
         } = *wanted;
         let shading = self;
         let key = (name.to_string(), lookup.shader_path.to_vec());
@@ -294,54 +410,21 @@ impl Shading {
                 ),
             );
         }
-        let code = match shading.shader_code_index(&resolved, &entry, out) {
-            Ok(c) => c,
+        let code = if kind == ShaderKind::Imager {
+            convert::shader_code(&resolved.bundle, &entry).map(|c| Code::Unlinked(Box::new(c)))
+        } else {
+            shading
+                .shader_code_index(&resolved, &entry, out)
+                .map(Code::Index)
+        };
+        match code {
+            Ok(c) => Ok(Some((resolved, entry, c))),
             Err(e) => {
                 let message = format!("shader {name:?} ({}): {e}; {fallback}", resolved.origin);
                 out.warn_once(format!("shader {request} {name}"), at, message);
-                return Ok(None);
-            }
-        };
-        let current = lookup.current;
-        let frames = Frames {
-            current,
-            world_to_camera: lookup.world_to_camera,
-            named: lookup.named,
-        };
-        let filled = fill(name, &entry, params, &frames, at)?;
-        for (key, w) in filled.warnings.clone() {
-            match key {
-                Some(k) => out.warn_once(k, &w.loc, w.message),
-                None => out.warnings.push(w),
+                Ok(None)
             }
         }
-        let categories = if kind == ShaderKind::Light {
-            let text = match filled.strings.get("__category") {
-                Some(v) => v.join(","),
-                None => entry.light_categories.join(","),
-            };
-            text.split(',')
-                .map(str::trim)
-                .filter(|c| !c.is_empty())
-                .map(string_hash)
-                .collect()
-        } else {
-            Vec::new()
-        };
-        shading.shader_textures(at, lookup, name, (&entry, &filled, &resolved), out)?;
-        let instance = ShaderInstance {
-            code,
-            params: filled.words.clone(),
-            shader_to_camera: matrix_f32(&current),
-            categories,
-            primvar_params: Vec::new(),
-        };
-        let index = shading.add_instance(instance, out);
-        Ok(Some(Made {
-            index,
-            entry,
-            filled,
-        }))
     }
 
     /// The library index of a shader's code, added on first use.

@@ -9,12 +9,6 @@ pub fn lower_shader<'a>(
     file_fns: &'a HashMap<Sym, Vec<&'a Function>>,
     checked: &'a Checked,
 ) -> Result<(ShaderOut, Vec<Diagnostic>), Vec<Diagnostic>> {
-    if sh.kind == ShaderKind::Imager {
-        return Err(vec![Diagnostic::error(
-            sh.name.span,
-            "imager shaders are not supported: rslc compiles surface, displacement, light and volume shaders",
-        )]);
-    }
     let entry = format!("{NAMESPACE}_{}", sh.name.name);
     let mut l = Lower {
         checked,
@@ -222,6 +216,10 @@ pub fn lower_shader<'a>(
     // the end where the body may have changed it (a surface's
     // displacement() sees the displacement's outputs).
     let kind_word = message_kind(sh.kind);
+    if sh.kind == ShaderKind::Imager {
+        // no shader reads an imager's values
+        offered.clear();
+    }
     for (name, local, code) in &offered {
         l.line(message_out(kind_word, name, local, *code));
     }

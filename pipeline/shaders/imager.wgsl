@@ -1,0 +1,160 @@
+// The imager pass (gpu/imager.rs): an RSL imager shader over the final
+// pixels of a frame, a band of rows per dispatch. Each workgroup is one
+// 16x16 grid of pixels, so derivatives (Du, Dv, area, filter widths) are
+// differences across neighbouring pixels, u fastest, 1 apart.
+//
+// The shader sees Ci (premultiplied colour), Oi (= alpha), alpha, P (the
+// pixel centre in raster space: x + 0.5, y + 0.5, 0), ncomps and
+// time/dtime (0), and leaves Ci and alpha as the pixel. What the pipeline
+// provides the shader (rslc/ABI.md) means here: no lights; the standard
+// spaces (world, screen, NDC, raster to camera; "current" is camera);
+// option() and rendererinfo() as the frame's; texture lookups give their
+// fill value (the host warns); the loop guard of the frame, its cuts
+// counted for the warning.
+
+struct ImagerBand {
+    // world, screen, NDC, raster → camera
+    spaces: array<mat4x4<f32>, 4>,
+    width: u32,
+    rows: u32,
+    // the band's first row in the image
+    row0: u32,
+    // word offset in rsl_params of the frame's option() table
+    table: u32,
+    // iterations an invocation may run (the pipeline's RSL_LOOP_LIMIT)
+    loop_limit: u32,
+    pad0: u32,
+    pad1: u32,
+    pad2: u32,
+}
+
+@group(0) @binding(0) var<storage, read> rsl_params: array<u32>;
+@group(0) @binding(1) var<storage, read_write> pixels: array<vec4<f32>>;
+@group(0) @binding(2) var<uniform> band: ImagerBand;
+// [0]: lanes cut at the loop budget, [1]: 1 + the largest cut loop's index
+@group(0) @binding(3) var<storage, read_write> imager_status: array<atomic<u32>, 2>;
+
+fn rsl_primvar(word: u32, value: f32) -> f32 {
+    return value;
+}
+
+fn rsl_primvar3(word: u32, value: vec3<f32>) -> vec3<f32> {
+    return value;
+}
+
+fn rsl_light_count(ctx: ptr<function, ShadingContext>) -> u32 {
+    return 0u;
+}
+
+fn rsl_light_eval(ctx: ptr<function, ShadingContext>, k: u32, ps: vec3<f32>) -> RslLightSample {
+    return RslLightSample(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), RSL_LIGHT_NONE);
+}
+
+fn rsl_light_matches(ctx: ptr<function, ShadingContext>, k: u32, category: u32) -> bool {
+    return false;
+}
+
+fn rsl_space_matrix(ctx: ptr<function, ShadingContext>, space: u32) -> mat4x4<f32> {
+    switch space {
+        case RSL_HASH_WORLD: {
+            return band.spaces[0];
+        }
+        case RSL_HASH_SCREEN: {
+            return band.spaces[1];
+        }
+        case RSL_HASH_NDC: {
+            return band.spaces[2];
+        }
+        case RSL_HASH_RASTER: {
+            return band.spaces[3];
+        }
+        default: {
+            return rsl_mat_scalar(1.0);
+        }
+    }
+}
+
+fn rsl_texture(ctx: ptr<function, ShadingContext>, name: u32, channel: u32, st: RslQuad, opts: RslTexOpts) -> vec4<f32> {
+    return vec4<f32>(opts.fill);
+}
+
+fn rsl_environment(ctx: ptr<function, ShadingContext>, name: u32, channel: u32, dirs: RslDirQuad, opts: RslTexOpts) -> vec4<f32> {
+    return vec4<f32>(opts.fill);
+}
+
+fn rsl_shadow(ctx: ptr<function, ShadingContext>, name: u32, channel: u32, points: RslDirQuad, opts: RslTexOpts) -> f32 {
+    return 0.0;
+}
+
+// option() and rendererinfo() from the frame's table (upload_shading.rs
+// lookup_table); nothing else is known to an imager.
+fn rsl_lookup(ctx: ptr<function, ShadingContext>, what: u32, k: u32, name: u32, name2: u32, out: ptr<function, array<f32, 16>>) -> f32 {
+    if what != RSL_LOOKUP_OPTION && what != RSL_LOOKUP_RENDERERINFO {
+        return 0.0;
+    }
+    var at = band.table;
+    let n = rsl_params[at];
+    at += 1u;
+    for (var e = 0u; e < n; e++) {
+        (*ctx).iterations += 1u;
+        let count = min(rsl_params[at + 2u], 16u);
+        if rsl_params[at] == what && rsl_params[at + 1u] == name {
+            for (var i = 0u; i < count; i++) {
+                (*out)[i] = bitcast<f32>(rsl_params[at + 3u + i]);
+            }
+            return 1.0;
+        }
+        at += 3u + rsl_params[at + 2u];
+    }
+    return 0.0;
+}
+
+fn rsl_message_out(ctx: ptr<function, ShadingContext>, kind: u32, name: u32, ty: u32, value: vec3<f32>) {
+}
+
+fn rsl_loop_over(ctx: ptr<function, ShadingContext>) -> bool {
+    return (*ctx).iterations >= band.loop_limit;
+}
+
+fn rsl_loop_cut(ctx: ptr<function, ShadingContext>, which: u32) {
+    atomicAdd(&imager_status[0], 1u);
+    atomicMax(&imager_status[1], which + 1u);
+}
+
+@compute @workgroup_size(16, 16)
+fn imager_main(
+    @builtin(global_invocation_id) gid: vec3<u32>,
+    @builtin(local_invocation_id) local: vec3<u32>,
+    @builtin(local_invocation_index) lid: u32,
+) {
+    let live = gid.x < band.width && gid.y < band.rows;
+    let i = gid.y * band.width + gid.x;
+    var px = vec4<f32>(0.0);
+    if live {
+        px = pixels[i];
+    }
+    var c: ShadingContext;
+    c.lane = lid;
+    c.grid_base = 0u;
+    c.nu = 16u;
+    c.nv = 16u;
+    c.iu = local.x;
+    c.iv = local.y;
+    c.is_active = live;
+    c.instance = 0u;
+    c.ncomps = 3.0;
+    c.du = 1.0;
+    c.dv = 1.0;
+    let y = band.row0 + gid.y;
+    c.P = vec3<f32>(f32(gid.x) + 0.5, f32(y) + 0.5, 0.0);
+    c.u = c.P.x;
+    c.v = c.P.y;
+    c.Ci = px.rgb;
+    c.Oi = vec3<f32>(px.a);
+    c.alpha = px.a;
+    c.rng = rsl_hash_u32(gid.x ^ rsl_hash_u32(y ^ 0x5bd1e995u));
+    IMAGER_ENTRY(&c, 0u);
+    if live {
+        pixels[i] = vec4<f32>(c.Ci, c.alpha);
+    }
+}
