@@ -47,6 +47,12 @@ pub enum Command {
     /// Open a window that renders the scene continuously, with camera
     /// controls and hot reload of the RIB.
     View(ViewArgs),
+    /// Make a texture, environment or shadow map file from pictures (as
+    /// txmake or teqser do): a float TIFF this renderer reads.
+    #[command(
+        after_help = "Exit status: 0 done; 1 a file that cannot be read or written; 2 a usage error."
+    )]
+    Maketx(crate::maketx::MaketxArgs),
 }
 
 /// `reyes view`'s flags (the viewer takes them as `view::ViewOptions`).
@@ -964,6 +970,7 @@ pub fn run(cli: &Cli) -> ExitCode {
         Command::Render(args) => render(args),
         Command::Check(args) => check(args),
         Command::View(args) => crate::view::run(&args.options()),
+        Command::Maketx(args) => crate::maketx::run(args),
     }
 }
 

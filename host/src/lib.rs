@@ -2,7 +2,9 @@
 //! the GPU pipeline and writes images. The binary is a thin `cli` wrapper.
 
 pub mod cli;
+pub mod cube_face;
 pub mod display;
+pub mod maketx;
 pub mod output;
 pub mod progress;
 pub mod quality;

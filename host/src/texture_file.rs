@@ -78,7 +78,7 @@ fn unsupported_kind(path: &Path, b: &[u8]) -> String {
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
-    let convert = "convert its source image to TIFF or PNG (`reyes maketx` will do it once it exists; until then e.g. `oiiotool in -o out.tif`)";
+    let convert = "convert its source image to TIFF or PNG (`reyes maketx in.exr out.tif` reads OpenEXR; for other formats e.g. `oiiotool in -o out.tif`)";
     if b.starts_with(&[0x76, 0x2f, 0x31, 0x01]) {
         format!("an OpenEXR file: EXR textures are not read yet; {convert}")
     } else if b.starts_with(&[0xff, 0xd8, 0xff]) {
@@ -198,6 +198,38 @@ fn read_png(bytes: &[u8], name: &str) -> Result<Texture, String> {
         other => (4, other.to_rgba32f().into_raw()),
     };
     Ok(Texture::new(name, w, h, channels, texels))
+}
+
+/// Writes `texture` as a 32-bit float TIFF this renderer reads back as it
+/// is (deflate-compressed; a 4th channel is written as an unspecified
+/// extra sample, which texture lookups read as data). A grey + alpha
+/// texture is written as RGBA (TIFF has no grey + alpha float type here).
+pub fn write_texture(path: &Path, texture: &Texture) -> Result<(), String> {
+    use tiff::encoder::colortype;
+    use tiff::encoder::compression::DeflateLevel;
+    use tiff::encoder::{Compression, TiffEncoder};
+    let at = |e: String| format!("cannot write the texture {}: {e}", path.display());
+    let mut buffer = Cursor::new(Vec::new());
+    let mut encoder = TiffEncoder::new(&mut buffer)
+        .map_err(|e| at(e.to_string()))?
+        .with_compression(Compression::Deflate(DeflateLevel::Balanced));
+    let (w, h) = (texture.width, texture.height);
+    let data = &texture.texels;
+    let written = match texture.channels {
+        1 => encoder.write_image::<colortype::Gray32Float>(w, h, data),
+        3 => encoder.write_image::<colortype::RGB32Float>(w, h, data),
+        4 => encoder.write_image::<colortype::RGBA32Float>(w, h, data),
+        2 => {
+            let rgba: Vec<f32> = data
+                .chunks_exact(2)
+                .flat_map(|p| [p[0], p[0], p[0], p[1]])
+                .collect();
+            encoder.write_image::<colortype::RGBA32Float>(w, h, &rgba)
+        }
+        n => return Err(at(format!("{n} channels (1 to 4 are supported)"))),
+    };
+    written.map_err(|e| at(e.to_string()))?;
+    std::fs::write(path, buffer.into_inner()).map_err(|e| at(e.to_string()))
 }
 
 #[cfg(test)]

@@ -91,10 +91,6 @@ pub const NOT_SUPPORTED: &[(&str, &str)] = &[
         "the current transformation stays affine: use Projection",
     ),
     ("MakeBump", "bump maps are not made (use displacement)"),
-    (
-        "MakeCubeFaceEnvironment",
-        "cube-face environments are not made yet (use a lat-long one)",
-    ),
 ];
 
 /// Archives read inside archives at most (an archive that reads itself
@@ -771,6 +767,28 @@ impl<'a, T: RiTarget + ?Sized> Parser<'a, '_, T> {
                 self.number("a filter width in t")?;
                 let _params = self.params()?;
                 self.target.make_texture(&at, &picture, &texture)
+            }
+            "MakeCubeFaceEnvironment" => {
+                let mut faces: [String; 6] = Default::default();
+                for (face, what) in faces.iter_mut().zip([
+                    "the +x face's picture",
+                    "the -x face's picture",
+                    "the +y face's picture",
+                    "the -y face's picture",
+                    "the +z face's picture",
+                    "the -z face's picture",
+                ]) {
+                    *face = self.string(what)?;
+                }
+                let texture = self.string("a texture file name")?;
+                let fov = self.number("the faces' field of view (degrees)")?;
+                // filter and widths: lookups give their own here
+                self.string("a filter name")?;
+                self.number("a filter width in s")?;
+                self.number("a filter width in t")?;
+                let _params = self.params()?;
+                self.target
+                    .make_cube_face_environment(&at, &faces, &texture, fov)
             }
             "MakeShadow" => {
                 let picture = self.string("a depth map (zfile) name")?;

@@ -408,6 +408,19 @@ pub trait RiTarget {
         let _ = (at, picture, texture);
         Ok(())
     }
+    /// `MakeCubeFaceEnvironment px nx py ny pz nz texture fov ...`: the
+    /// environment to make from six face pictures (names as written) of
+    /// field of view `fov` degrees.
+    fn make_cube_face_environment(
+        &mut self,
+        at: &Location,
+        faces: &[String; 6],
+        texture: &str,
+        fov: f64,
+    ) -> RiResult {
+        let _ = (at, faces, texture, fov);
+        Ok(())
+    }
     /// `MakeShadow "picture" "texture"`: the shadow map to make from a
     /// depth pass's zfile (names as written).
     fn make_shadow(&mut self, at: &Location, picture: &str, texture: &str) -> RiResult {

@@ -395,6 +395,21 @@ impl RiTarget for SceneBuilder {
     fn make_texture(&mut self, at: &Location, picture: &str, texture: &str) -> RiResult {
         super::make_texture::make_texture(&self.frame.options, at, picture, texture)
     }
+    fn make_cube_face_environment(
+        &mut self,
+        at: &Location,
+        faces: &[String; 6],
+        texture: &str,
+        fov: f64,
+    ) -> RiResult {
+        super::make_texture::make_cube_face_environment(
+            &self.frame.options,
+            at,
+            faces,
+            texture,
+            fov,
+        )
+    }
     fn make_shadow(&mut self, at: &Location, picture: &str, texture: &str) -> RiResult {
         if !self.frame.makes_files() {
             return Ok(());

@@ -1,4 +1,5 @@
-//! `MakeTexture`, `MakeLatLongEnvironment` and `MakeShadow`: the texture
+//! `MakeTexture`, `MakeLatLongEnvironment`, `MakeCubeFaceEnvironment` and
+//! `MakeShadow`: the texture
 //! files later requests name, made when the request is read (as the RISpec
 //! has it).
 //! This renderer's texture files are the pictures themselves (TIFF or PNG,
@@ -6,7 +7,9 @@
 //! as a texture and writes its bytes under the texture's name (relative
 //! names: the picture found on the texture searchpath, the texture written
 //! beside the RIB file). The wrap modes, filter and widths are the
-//! lookups' own here. `MakeShadow` turns a depth pass's zfile into a
+//! lookups' own here. `MakeCubeFaceEnvironment` resamples its six faces
+//! into a lat-long environment (`crate::cube_face`), written as a float
+//! TIFF. `MakeShadow` turns a depth pass's zfile into a
 //! shadow map (`crate::shadow_map`), once the passes before it rendered.
 
 use super::options::Options;
@@ -44,6 +47,41 @@ pub(super) fn make_texture(
         )
     })?;
     Ok(())
+}
+
+/// `MakeCubeFaceEnvironment`: the six face pictures (found as
+/// `MakeTexture`'s picture) as the lat-long environment `texture`.
+pub(super) fn make_cube_face_environment(
+    options: &Options,
+    at: &Location,
+    faces: &[String; 6],
+    texture: &str,
+    fov: f64,
+) -> RiResult {
+    let base = &options.base_dir;
+    let mut loaded = Vec::with_capacity(6);
+    for face in faces {
+        let Some(source) = crate::texture_file::resolve_texture(face, &options.texture_path, base)
+        else {
+            return Err(Diagnostic::error(
+                at,
+                format!("cube face picture {face:?} not found (relative names: the texture searchpath, then the RIB file's directory)"),
+            ));
+        };
+        loaded.push(
+            crate::texture_file::load_texture(&source, face)
+                .map_err(|e| Diagnostic::error(at, e))?,
+        );
+    }
+    let faces: [reyes_pipeline::Texture; 6] = loaded.try_into().expect("six faces");
+    let env = crate::cube_face::cube_to_latlong(&faces, fov, texture)
+        .map_err(|e| Diagnostic::error(at, e))?;
+    let target = if Path::new(texture).is_absolute() {
+        Path::new(texture).to_path_buf()
+    } else {
+        base.join(texture)
+    };
+    crate::texture_file::write_texture(&target, &env).map_err(|e| Diagnostic::error(at, e))
 }
 
 /// `MakeShadow`: the zfile `picture` (relative names: the RIB file's
