@@ -138,12 +138,10 @@ fn option_rendererinfo_and_textureinfo_answer() {
         "Surface \"lookups\" \"map\" \"{}\" \"size\" 64",
         map.display()
     ));
-    // the one missing texture it asks about is said to be missing
+    // the missing texture it asks about is what textureinfo() finds out,
+    // no fault: nothing is said
     let warnings: Vec<String> = job.warnings.iter().map(|w| w.render(Some(&src))).collect();
-    assert!(
-        warnings.len() == 1 && warnings[0].contains("\"missing.tif\""),
-        "{warnings:?}"
-    );
+    assert!(warnings.is_empty(), "{warnings:?}");
     for (shading, exec, image) in in_every_mode("lookups", &job.scene) {
         for x in 0..32 {
             let got = image.pixel(x, 2);

@@ -52,6 +52,10 @@ pub struct ShaderEntry {
     /// image rather than a shadow map.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub shadow_parameters: Vec<String>,
+    /// The parameters that name textures `textureinfo()` asks about (a
+    /// texture is loaded for it, and a missing one is no fault).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub probed_parameters: Vec<String>,
     pub needs_derivatives: bool,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub light_type: Option<String>,
@@ -155,6 +159,7 @@ pub fn shader_entry(s: &ShaderOut, source: usize, loops: Vec<String>) -> ShaderE
             .collect(),
         texture_parameters: s.info.texture_params.iter().cloned().collect(),
         shadow_parameters: s.info.shadow_params.iter().cloned().collect(),
+        probed_parameters: s.info.probed_params.iter().cloned().collect(),
         needs_derivatives: s.info.needs_derivatives,
         light_type: s.info.light_type.map(str::to_string),
         light_categories: s.info.light_categories.clone(),

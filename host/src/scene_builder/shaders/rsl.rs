@@ -505,12 +505,26 @@ impl Shading {
         (entry, filled, _): (&ShaderEntry, &Filled, &Resolved),
         out: &mut Output,
     ) -> RiResult {
-        let mut names: Vec<String> = entry.textures.iter().map(|t| t.name.clone()).collect();
+        // (name, whether a missing file is said): textures only
+        // textureinfo() asks about are probes, whose missing file is news
+        // for the shader, not a fault
+        let mut names: Vec<(String, bool)> = entry
+            .textures
+            .iter()
+            .map(|t| (t.name.clone(), t.kind != "textureinfo"))
+            .collect();
+        let strings = |p: &String| filled.strings.get(p).into_iter().flatten().cloned();
         for p in &entry.texture_parameters {
-            names.extend(filled.strings.get(p).into_iter().flatten().cloned());
+            names.extend(strings(p).map(|n| (n, true)));
         }
-        for name in names {
-            self.load_texture_named(at, lookup.texture_path, shader, &name, out)?;
+        for p in &entry.probed_parameters {
+            names.extend(strings(p).map(|n| (n, false)));
+        }
+        // a name also looked up is said
+        names.sort_by(|a, b| a.0.cmp(&b.0).then(b.1.cmp(&a.1)));
+        names.dedup_by(|a, b| a.0 == b.0);
+        for (name, said) in names {
+            self.load_texture_named(at, lookup.texture_path, shader, &name, said, out)?;
         }
         // shadow() of a picture (not a depth map) is unshadowed: say so
         let constant = entry.textures.iter().filter(|t| t.kind == "shadow");
@@ -540,6 +554,7 @@ impl Shading {
         dirs: &[PathBuf],
         shader: &str,
         name: &str,
+        said: bool,
         out: &mut Output,
     ) -> RiResult {
         let shading = self;
@@ -623,7 +638,7 @@ impl Shading {
                 if let Some(path) = &found {
                     shading.candidates.insert(normalize_path(path));
                 }
-                if !shading.depth_pass {
+                if !shading.depth_pass && (said || found.is_some()) {
                     out.warn(at, message);
                 }
                 None

@@ -49,6 +49,8 @@ pub struct ShaderInfo {
     pub textures: BTreeSet<(String, String)>,
     /// Parameters used as texture names.
     pub texture_params: BTreeSet<String>,
+    /// Parameters used as names of textures `textureinfo()` asks about.
+    pub probed_params: BTreeSet<String>,
     /// Those of `texture_params` that `shadow()` reads.
     pub shadow_params: BTreeSet<String>,
     pub needs_derivatives: bool,

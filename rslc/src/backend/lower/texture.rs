@@ -24,15 +24,16 @@ impl<'a> Lower<'a> {
             if a.len() < 3 {
                 return Val::new("0.0", FLOAT);
             }
-            // the texture it asks about is loaded like a lookup's
+            // the texture it asks about is loaded like a lookup's, but a
+            // missing one is what the probe finds out, not a fault
             match self.const_str(&args[0]) {
                 Some(s) => {
-                    self.info.textures.insert(("texture".to_string(), s));
+                    self.info.textures.insert(("textureinfo".to_string(), s));
                 }
                 None => {
                     if let ExprKind::Ident(n) = &args[0].kind {
                         if let Some(Binding { param: Some(p), .. }) = self.lookup(n) {
-                            self.info.texture_params.insert(p);
+                            self.info.probed_params.insert(p);
                         }
                     }
                 }
