@@ -24,6 +24,10 @@ const SHADERS: &[(&str, &str)] = &[
         "imager ramp(float size = 1;)\n{\n    float x = xcomp(P);\n    Ci = color(x / size, Du(x), ycomp(P) / size);\n    alpha = 1;\n}\n",
     ),
     (
+        "plate.sl",
+        "imager plate(string map = \"\"; float size = 1;)\n{\n    color c = texture(map, xcomp(P) / size, ycomp(P) / size);\n    Ci += (1 - alpha) * c;\n    alpha = 1;\n}\n",
+    ),
+    (
         "spin.sl",
         "imager spin()\n{\n    float k = 0;\n    while (k >= 0) {\n        k += 1;\n    }\n    alpha = 0.5;\n}\n",
     ),
@@ -96,6 +100,42 @@ fn imager_p_is_the_raster_position_and_du_spans_one_pixel() {
             close(pixel(&image, x, y), want, &format!("pixel {x} {y}"));
         }
     }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// An imager's texture lookups read the texture it names (a background
+/// plate behind what was rendered): a 4x4-texel map of 2x2 blocks, red,
+/// green / blue, white, seen through the uncovered right half.
+#[test]
+fn an_imager_looks_up_its_textures() {
+    let dir = temp_dir("imager-plate");
+    let blocks = [
+        [1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, 0.0, 1.0],
+        [1.0, 1.0, 1.0],
+    ];
+    let texels = (0..16)
+        .flat_map(|i| blocks[(i / 8) * 2 + (i % 4) / 2])
+        .collect();
+    let map = reyes_pipeline::Texture {
+        name: "plate.tif".into(),
+        width: 4,
+        height: 4,
+        channels: 3,
+        texels,
+        shadow: None,
+    };
+    reyes::texture_file::write_texture(&dir.join("plate.tif"), &map).unwrap();
+    let (image, err) = render(
+        &dir,
+        32,
+        "Imager \"plate\" \"map\" \"plate.tif\" \"size\" 32",
+    );
+    assert!(!err.contains("warning"), "{err}");
+    close(pixel(&image, 24, 8), [0.0, 1.0, 0.0, 1.0], "top right");
+    close(pixel(&image, 24, 24), [1.0, 1.0, 1.0, 1.0], "bottom right");
+    close(pixel(&image, 4, 24), [1.0, 1.0, 1.0, 1.0], "covered");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -8,8 +8,9 @@
 // time/dtime (0), and leaves Ci and alpha as the pixel. What the pipeline
 // provides the shader (rslc/ABI.md) means here: no lights; the standard
 // spaces (world, screen, NDC, raster to camera; "current" is camera);
-// option() and rendererinfo() as the frame's; texture lookups give their
-// fill value (the host warns); the loop guard of the frame, its cuts
+// option(), rendererinfo() and textureinfo() as the frame's; texture,
+// environment and shadow lookups (texture.wgsl, over the scene's textures
+// packed again for the pass); the loop guard of the frame, its cuts
 // counted for the warning.
 
 struct ImagerBand {
@@ -74,24 +75,20 @@ fn rsl_space_matrix(ctx: ptr<function, ShadingContext>, space: u32) -> mat4x4<f3
     }
 }
 
-fn rsl_texture(ctx: ptr<function, ShadingContext>, name: u32, channel: u32, st: RslQuad, opts: RslTexOpts) -> vec4<f32> {
-    return vec4<f32>(opts.fill);
-}
-
-fn rsl_environment(ctx: ptr<function, ShadingContext>, name: u32, channel: u32, dirs: RslDirQuad, opts: RslTexOpts) -> vec4<f32> {
-    return vec4<f32>(opts.fill);
-}
-
-fn rsl_shadow(ctx: ptr<function, ShadingContext>, name: u32, channel: u32, points: RslDirQuad, opts: RslTexOpts) -> f32 {
-    return 0.0;
-}
-
 // option() and rendererinfo() from the frame's table (upload_shading.rs
-// lookup_table); nothing else is known to an imager.
+// lookup_table), textureinfo() from the texture records; nothing else is
+// known to an imager.
 fn rsl_lookup(ctx: ptr<function, ShadingContext>, what: u32, k: u32, name: u32, name2: u32, out: ptr<function, array<f32, 16>>) -> f32 {
+    if what == RSL_LOOKUP_TEXTUREINFO {
+        return rsl_textureinfo(name, name2, out);
+    }
     if what != RSL_LOOKUP_OPTION && what != RSL_LOOKUP_RENDERERINFO {
         return 0.0;
     }
+    return rsl_imager_option(ctx, what, name, out);
+}
+
+fn rsl_imager_option(ctx: ptr<function, ShadingContext>, what: u32, name: u32, out: ptr<function, array<f32, 16>>) -> f32 {
     var at = band.table;
     let n = rsl_params[at];
     at += 1u;
@@ -107,6 +104,13 @@ fn rsl_lookup(ctx: ptr<function, ShadingContext>, what: u32, k: u32, name: u32, 
         at += 3u + rsl_params[at + 2u];
     }
     return 0.0;
+}
+
+// Option "shadow" "bias" for shadow() calls that give none
+fn rsl_shadow_default_bias(ctx: ptr<function, ShadingContext>) -> f32 {
+    var o: array<f32, 16>;
+    let given = rsl_imager_option(ctx, RSL_LOOKUP_OPTION, RSL_HASH_SHADOW_BIAS, &o);
+    return select(0.0, o[0], given == 1.0);
 }
 
 fn rsl_message_out(ctx: ptr<function, ShadingContext>, kind: u32, name: u32, ty: u32, value: vec3<f32>) {

@@ -350,15 +350,6 @@ fn rsl_space_matrix(ctx: ptr<function, ShadingContext>, space: u32) -> mat4x4<f3
 
 // attribute(), option(), rendererinfo(), ...: nothing is published yet, so
 // every query answers "not found" (RISpec: the output is left unchanged).
-// Hashes of the data names textureinfo() answers (string_hash; the test
-// `lookup_hashes_are_the_strings` in pipeline/src/gpu/upload_shading.rs).
-const RSL_HASH_RESOLUTION: u32 = 0x1d215c8fu;
-const RSL_HASH_CHANNELS: u32 = 0xfbe86875u;
-const RSL_HASH_TYPE: u32 = 0x5127f14du;
-const RSL_HASH_EXISTS: u32 = 0x3bbe55bdu;
-const RSL_HASH_TEXTURE: u32 = 0x3c6468f4u;
-const RSL_HASH_SHADOW: u32 = 0x3a43c561u;
-const RSL_HASH_SHADOW_BIAS: u32 = 0x5ba38ff0u;
 
 // The entry `key`, `name` of the table at word `at` (upload_shading.rs
 // lookup_table): 1 and its words in `out`, else 0.
@@ -378,6 +369,14 @@ fn rsl_lookup_table(ctx: ptr<function, ShadingContext>, at0: u32, key: u32, name
         at += 3u + rsl_params[at + 2u];
     }
     return 0.0;
+}
+
+// The bias of a shadow() call that gives none: Option "shadow" "bias"
+// (upload_shading.rs frame_lookups), else 0.
+fn rsl_shadow_default_bias(ctx: ptr<function, ShadingContext>) -> f32 {
+    var o: array<f32, 16>;
+    let given = rsl_lookup_table(ctx, frame.named_spaces + 2u * frame.named_space_count, RSL_LOOKUP_OPTION, RSL_HASH_SHADOW_BIAS, &o);
+    return select(0.0, o[0], given == 1.0);
 }
 
 // attribute(), option(), rendererinfo(), textureinfo(), ... (rslc/ABI.md):
@@ -410,29 +409,7 @@ fn rsl_lookup(ctx: ptr<function, ShadingContext>, what: u32, k: u32, name: u32, 
         return rsl_lookup_table(ctx, rsl_material().lookups, what | (name2 << 8u), name, out);
     }
     if what == RSL_LOOKUP_TEXTUREINFO {
-        let rec = rsl_tex_find(name);
-        if !rec.found {
-            return 0.0;
-        }
-        switch name2 {
-            case RSL_HASH_RESOLUTION: {
-                (*out)[0] = rec.size.x;
-                (*out)[1] = rec.size.y;
-            }
-            case RSL_HASH_CHANNELS: {
-                (*out)[0] = f32(rec.channels);
-            }
-            case RSL_HASH_TYPE: {
-                (*out)[0] = bitcast<f32>(select(RSL_HASH_TEXTURE, RSL_HASH_SHADOW, rec.format == RSL_TEX_FORMAT_DEPTH));
-            }
-            case RSL_HASH_EXISTS: {
-                (*out)[0] = 1.0;
-            }
-            default: {
-                return 0.0;
-            }
-        }
-        return 1.0;
+        return rsl_textureinfo(name, name2, out);
     }
     return 0.0;
 }

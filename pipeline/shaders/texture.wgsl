@@ -437,10 +437,7 @@ fn rsl_shadow(ctx: ptr<function, ShadingContext>, name: u32, channel: u32, point
     let side = clamp(u32(ceil(sqrt(clamp(opts.samples, 1.0, 64.0)) - 1e-3)), 1u, RSL_SHADOW_MAX_SIDE);
     var bias = opts.bias;
     if bias == RSL_TEX_BIAS_UNSET {
-        // Option "shadow" "bias" (upload_shading.rs frame_lookups)
-        var o: array<f32, 16>;
-        let given = rsl_lookup_table(ctx, frame.named_spaces + 2u * frame.named_space_count, RSL_LOOKUP_OPTION, RSL_HASH_SHADOW_BIAS, &o);
-        bias = select(0.0, o[0], given == 1.0);
+        bias = rsl_shadow_default_bias(ctx);
     }
     let z = c.z - bias;
     let size = vec2<f32>(f32(w), f32(h));
@@ -461,4 +458,42 @@ fn rsl_shadow(ctx: ptr<function, ShadingContext>, name: u32, channel: u32, point
     }
     (*ctx).iterations += side * side * 4u;
     return occluded / f32(side * side);
+}
+
+// Hashes of the data names textureinfo() answers (string_hash; the test
+// `lookup_hashes_are_the_strings` in pipeline/src/gpu/upload_shading.rs).
+const RSL_HASH_RESOLUTION: u32 = 0x1d215c8fu;
+const RSL_HASH_CHANNELS: u32 = 0xfbe86875u;
+const RSL_HASH_TYPE: u32 = 0x5127f14du;
+const RSL_HASH_EXISTS: u32 = 0x3bbe55bdu;
+const RSL_HASH_TEXTURE: u32 = 0x3c6468f4u;
+const RSL_HASH_SHADOW: u32 = 0x3a43c561u;
+const RSL_HASH_SHADOW_BIAS: u32 = 0x5ba38ff0u;
+
+// textureinfo(): what the texture record `name` says of `data` (its
+// name's hash) into `out`: 1 when known, else 0.
+fn rsl_textureinfo(name: u32, data: u32, out: ptr<function, array<f32, 16>>) -> f32 {
+    let rec = rsl_tex_find(name);
+    if !rec.found {
+        return 0.0;
+    }
+    switch data {
+        case RSL_HASH_RESOLUTION: {
+            (*out)[0] = rec.size.x;
+            (*out)[1] = rec.size.y;
+        }
+        case RSL_HASH_CHANNELS: {
+            (*out)[0] = f32(rec.channels);
+        }
+        case RSL_HASH_TYPE: {
+            (*out)[0] = bitcast<f32>(select(RSL_HASH_TEXTURE, RSL_HASH_SHADOW, rec.format == RSL_TEX_FORMAT_DEPTH));
+        }
+        case RSL_HASH_EXISTS: {
+            (*out)[0] = 1.0;
+        }
+        default: {
+            return 0.0;
+        }
+    }
+    return 1.0;
 }

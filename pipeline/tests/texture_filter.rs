@@ -420,6 +420,9 @@ fn rsl_space_matrix(ctx: ptr<function, ShadingContext>, space: u32) -> mat4x4<f3
     return mat4x4<f32>(vec4<f32>(1.0, 0.0, 0.0, 0.0), vec4<f32>(0.0, 1.0, 0.0, 0.0),
                        vec4<f32>(0.0, 0.0, 1.0, 0.0), vec4<f32>(0.0, 0.0, 0.0, 1.0));
 }
+fn rsl_shadow_default_bias(ctx: ptr<function, ShadingContext>) -> f32 {
+    return 0.0;
+}
 ";
 
 fn module_source(entry: &str) -> String {

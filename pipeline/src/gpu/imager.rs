@@ -54,6 +54,8 @@ pub fn module_source(program: &ImagerProgram) -> String {
     }
     out.push_str("// ---- imager.wgsl\n");
     out.push_str(&GLUE.replace("IMAGER_ENTRY", &program.code.entry));
+    out.push_str("\n// ---- texture.wgsl\n");
+    out.push_str(super::link::TEXTURE_WGSL);
     out.push_str("\n// ---- the imager shader\n");
     out.push_str(&program.code.wgsl);
     out
@@ -128,6 +130,8 @@ impl Renderer {
                 entry(1, storage(false)),
                 entry(2, wgpu::BufferBindingType::Uniform),
                 entry(3, storage(false)),
+                entry(16, storage(true)),
+                entry(17, storage(true)),
             ],
         });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -184,6 +188,23 @@ impl Renderer {
             usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
+        // the scene's textures, as the render packs them
+        let (textures, _) = crate::texture::pack_within(
+            &scene.textures,
+            scene.spaces.camera_to_world(),
+            ctx.max_binding_bytes(),
+        );
+        let words = |v: &[u32]| if v.is_empty() { vec![0] } else { v.to_vec() };
+        let table_buf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("imager texture table"),
+            contents: bytemuck::cast_slice(&words(&textures.table)),
+            usage: wgpu::BufferUsages::STORAGE,
+        });
+        let texels_buf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("imager texels"),
+            contents: bytemuck::cast_slice(&words(&textures.texels)),
+            usage: wgpu::BufferUsages::STORAGE,
+        });
         let loop_limit = if ctx.is_cpu() { 12_000 } else { 1 << 24 };
         let floats_per_row = width as usize * 4;
         let mut row0 = 0u32;
@@ -225,6 +246,14 @@ impl Renderer {
                     wgpu::BindGroupEntry {
                         binding: 3,
                         resource: status.as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 16,
+                        resource: table_buf.as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 17,
+                        resource: texels_buf.as_entire_binding(),
                     },
                 ],
             });

@@ -35,7 +35,7 @@ pub fn builtin_runtime() -> String {
 }
 
 /// Texture lookups (`rsl_texture`, `rsl_environment`, `rsl_shadow`).
-const TEXTURE_WGSL: &str = include_str!("../../shaders/texture.wgsl");
+pub(super) const TEXTURE_WGSL: &str = include_str!("../../shaders/texture.wgsl");
 
 /// Everything the stage modules get in RSL mode: the runtime library, the
 /// pipeline's glue and texture lookups, and the generated dispatch.

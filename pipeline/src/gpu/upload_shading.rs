@@ -264,10 +264,10 @@ mod tests {
 
 #[cfg(test)]
 mod lookup_tests {
-    /// rsl_glue.wgsl's RSL_HASH_* constants are the hashes of their names.
+    /// texture.wgsl's RSL_HASH_* constants are the hashes of their names.
     #[test]
     fn lookup_hashes_are_the_strings() {
-        let glue = crate::gpu::shaders::RSL_GLUE;
+        let glue = super::super::link::TEXTURE_WGSL;
         for (constant, text) in [
             ("RSL_HASH_RESOLUTION", "resolution"),
             ("RSL_HASH_CHANNELS", "channels"),

@@ -292,7 +292,7 @@ impl Shading {
 
     /// `Imager`: the program of the RSL imager shader `name`, run over the
     /// final pixels (`Ok(None)`: shaders are off, or it could not be had,
-    /// warned). Texture lookups in an imager give their fill value (said).
+    /// warned); its textures are loaded into the scene's.
     pub fn imager(
         &mut self,
         at: &Location,
@@ -300,7 +300,7 @@ impl Shading {
         wanted: &Wanted,
         out: &mut Output,
     ) -> RiResult<Option<reyes_pipeline::ImagerProgram>> {
-        let Some((_, entry, code)) = self.resolve(at, lookup, wanted, out)? else {
+        let Some((resolved, entry, code)) = self.resolve(at, lookup, wanted, out)? else {
             return Ok(None);
         };
         let Code::Unlinked(code) = code else {
@@ -318,15 +318,8 @@ impl Shading {
                 None => out.warnings.push(w),
             }
         }
-        if !entry.textures.is_empty() || !entry.texture_parameters.is_empty() {
-            out.warn(
-                at,
-                format!(
-                    "imager shader {:?} looks up textures, which imagers cannot yet: the lookups give their fill value",
-                    wanted.name
-                ),
-            );
-        }
+        // its textures go with the scene's (the pass packs them again)
+        self.shader_textures(at, lookup, wanted.name, (&entry, &filled, &resolved), out)?;
         Ok(Some(reyes_pipeline::ImagerProgram {
             code: *code,
             params: filled.words,
