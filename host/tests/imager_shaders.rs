@@ -1,8 +1,10 @@
 //! RSL imager shaders as a user runs them (`reyes render`, on the GPU:
 //! lavapipe in CI): `Imager "name" ...` with a shader on the searchpath
 //! runs over the final pixels, before exposure and quantization, with
-//! Ci (premultiplied), alpha and P (the pixel centre in raster space);
-//! derivatives are across neighbouring pixels. Checked against closed
+//! Ci (premultiplied), Oi and alpha, P (the pixel's raster position) and
+//! s, t (its centre), as Aqsis gives them; the pixel's alpha is the
+//! shader's alpha, or the mean of its Oi where it sets only that (as Aqsis
+//! takes it); derivatives are across neighbouring pixels. Checked against closed
 //! forms per pixel, in bands (a frame taller than a workgroup), and a
 //! runaway loop ends with a warning, the image written.
 
@@ -21,11 +23,15 @@ const SHADERS: &[(&str, &str)] = &[
     ),
     (
         "ramp.sl",
-        "imager ramp(float size = 1;)\n{\n    float x = xcomp(P);\n    Ci = color(x / size, Du(x), ycomp(P) / size);\n    alpha = 1;\n}\n",
+        "imager ramp(float size = 1;)\n{\n    float x = xcomp(P);\n    Ci = color(x / size, Du(x), t / size);\n    alpha = 1;\n}\n",
     ),
     (
         "plate.sl",
         "imager plate(string map = \"\"; float size = 1;)\n{\n    color c = texture(map, xcomp(P) / size, ycomp(P) / size);\n    Ci += (1 - alpha) * c;\n    alpha = 1;\n}\n",
+    ),
+    (
+        "sky.sl",
+        "imager sky(color skycolor = 1;)\n{\n    Ci += (1 - Oi) * skycolor;\n    Oi = 1;\n}\n",
     ),
     (
         "spin.sl",
@@ -92,14 +98,25 @@ fn an_imager_shader_runs_over_the_final_pixels() {
 #[test]
 fn imager_p_is_the_raster_position_and_du_spans_one_pixel() {
     let dir = temp_dir("imager-ramp");
-    // 40 rows: three bands of 16-row workgroups, the last one partial
+    // 40 rows: three rows of 16x16 workgroups, the last one partial
     let (image, _) = render(&dir, 40, "Imager \"ramp\" \"size\" 40");
     for y in [0usize, 15, 16, 39] {
         for x in [0usize, 1, 17, 39] {
-            let want = [(x as f32 + 0.5) / 40.0, 1.0, (y as f32 + 0.5) / 40.0, 1.0];
+            let want = [x as f32 / 40.0, 1.0, (y as f32 + 0.5) / 40.0, 1.0];
             close(pixel(&image, x, y), want, &format!("pixel {x} {y}"));
         }
     }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// An imager that sets only Oi (Aqsis's `fakesky`, `bluescreen`) gives
+/// the pixels the mean of its Oi as their alpha.
+#[test]
+fn an_imager_that_sets_only_oi_gives_its_mean_as_alpha() {
+    let dir = temp_dir("imager-sky");
+    let (image, _) = render(&dir, 16, "Imager \"sky\" \"skycolor\" [0.2 0.4 0.6]");
+    close(pixel(&image, 12, 3), [0.2, 0.4, 0.6, 1.0], "background");
+    close(pixel(&image, 3, 3), [1.0, 1.0, 1.0, 1.0], "covered");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -187,7 +204,7 @@ fn bands_of_rows_give_the_whole_image() {
     assert_eq!(whole.rgba, banded.rgba);
     close(
         pixel(&banded, 7, 41),
-        [7.5 / 50.0, 1.0, 41.5 / 50.0, 1.0],
+        [7.0 / 50.0, 1.0, 41.5 / 50.0, 1.0],
         "pixel 7 41",
     );
     std::fs::remove_dir_all(&dir).unwrap();

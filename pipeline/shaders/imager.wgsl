@@ -4,8 +4,11 @@
 // differences across neighbouring pixels, u fastest, 1 apart.
 //
 // The shader sees Ci (premultiplied colour), Oi (= alpha), alpha, P (the
-// pixel centre in raster space: x + 0.5, y + 0.5, 0), ncomps and
-// time/dtime (0), and leaves Ci and alpha as the pixel. What the pipeline
+// pixel's raster position x, y, 0, as Aqsis gives it), s and t (the pixel
+// centre x + 0.5, y + 0.5), ncomps and time/dtime (0). It leaves Ci as the
+// pixel's colour and, as its alpha, its alpha where it assigns that, else
+// the mean of its Oi where it assigns that (Aqsis, 3delight and BMRT take
+// that), else the pixel's own (IMAGER_WRITES_*, gpu/imager.rs). What the pipeline
 // provides the shader (rslc/ABI.md) means here: no lights; the standard
 // spaces (world, screen, NDC, raster to camera; "current" is camera);
 // option(), rendererinfo() and textureinfo() as the frame's; texture,
@@ -150,15 +153,23 @@ fn imager_main(
     c.du = 1.0;
     c.dv = 1.0;
     let y = band.row0 + gid.y;
-    c.P = vec3<f32>(f32(gid.x) + 0.5, f32(y) + 0.5, 0.0);
-    c.u = c.P.x;
-    c.v = c.P.y;
+    c.P = vec3<f32>(f32(gid.x), f32(y), 0.0);
+    c.s = f32(gid.x) + 0.5;
+    c.t = f32(y) + 0.5;
+    c.u = c.s;
+    c.v = c.t;
     c.Ci = px.rgb;
     c.Oi = vec3<f32>(px.a);
     c.alpha = px.a;
     c.rng = rsl_hash_u32(gid.x ^ rsl_hash_u32(y ^ 0x5bd1e995u));
     IMAGER_ENTRY(&c, 0u);
+    var alpha = px.a;
+    if IMAGER_WRITES_ALPHA {
+        alpha = c.alpha;
+    } else if IMAGER_WRITES_OI {
+        alpha = (c.Oi.x + c.Oi.y + c.Oi.z) / 3.0;
+    }
     if live {
-        pixels[i] = vec4<f32>(c.Ci, c.alpha);
+        pixels[i] = vec4<f32>(c.Ci, alpha);
     }
 }

@@ -184,6 +184,12 @@ pub struct ImagerProgram {
     pub params: Vec<u32>,
     /// The runtime library WGSL its bundle was compiled with.
     pub runtime: String,
+    /// Whether the shader assigns `alpha`, and `Oi`: the pixel's alpha is
+    /// the shader's `alpha` where it assigns it, else the mean of its `Oi`
+    /// where it assigns that (as Aqsis, 3delight and BMRT take it), else
+    /// the rendered one.
+    pub writes_alpha: bool,
+    pub writes_oi: bool,
 }
 
 /// The shader code a scene links and the runtime library it needs.

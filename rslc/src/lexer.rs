@@ -76,6 +76,23 @@ mod tests {
         );
     }
 
+    /// C's number suffixes, as aqsl reads them (COMPAT.md): kept in the
+    /// spelling, ignored by the value.
+    #[test]
+    fn numbers_take_c_suffixes() {
+        assert_eq!(
+            kinds("0.0f 2.5L .5F 1e3f 7u 3L 0x1Fu"),
+            ["0.0f", "2.5L", ".5F", "1e3f", "7u", "3L", "0x1Fu"]
+                .map(|n| Tok::Number(n.into()))
+                .to_vec()
+        );
+        // an integer takes no float suffix: `1f` is a number and a name
+        assert_eq!(
+            kinds("1f"),
+            vec![Tok::Number("1".into()), Tok::Ident(Sym::from("f"))]
+        );
+    }
+
     #[test]
     fn operators_longest_match() {
         assert_eq!(

@@ -114,9 +114,14 @@ pub enum Tok {
 
     // Literals. Numbers keep their spelling: the preprocessor needs it for
     // `#` and `##`, `#if` reads them as integers, the parser as floats.
-    #[regex(r"[0-9]+\.?[0-9]*([eE][+-]?[0-9]+)?", |l| Sym::from(l.slice()))]
-    #[regex(r"\.[0-9]+([eE][+-]?[0-9]+)?", |l| Sym::from(l.slice()))]
-    #[regex(r"0[xX][0-9a-fA-F]+", |l| Sym::from(l.slice()))]
+    // C's suffixes are accepted as aqsl accepts them (COMPAT.md): `f`, `F`,
+    // `l`, `L` on floats, `u`, `U`, `l`, `L` on integers; they change
+    // nothing (`number_value`).
+    #[regex(r"[0-9]+[uUlL]*", |l| Sym::from(l.slice()))]
+    #[regex(r"[0-9]+\.[0-9]*([eE][+-]?[0-9]+)?[fFlL]?", |l| Sym::from(l.slice()))]
+    #[regex(r"[0-9]+[eE][+-]?[0-9]+[fFlL]?", |l| Sym::from(l.slice()))]
+    #[regex(r"\.[0-9]+([eE][+-]?[0-9]+)?[fFlL]?", |l| Sym::from(l.slice()))]
+    #[regex(r"0[xX][0-9a-fA-F]+[uUlL]*", |l| Sym::from(l.slice()))]
     Number(Sym),
     #[regex(r#""([^"\\\n]|\\[^\n])*""#, string_value)]
     Str(Sym),

@@ -52,6 +52,11 @@ pub fn module_source(program: &ImagerProgram) -> String {
             crate::shading::string_hash(name)
         );
     }
+    let _ = writeln!(
+        out,
+        "const IMAGER_WRITES_ALPHA: bool = {};\nconst IMAGER_WRITES_OI: bool = {};",
+        program.writes_alpha, program.writes_oi
+    );
     out.push_str("// ---- imager.wgsl\n");
     out.push_str(&GLUE.replace("IMAGER_ENTRY", &program.code.entry));
     out.push_str("\n// ---- texture.wgsl\n");

@@ -51,9 +51,12 @@ pub(super) fn ident<'a>(sp: Spans<'a>) -> impl Parser<'a, In<'a>, Ident, Extra<'
 /// preprocessor allows it in `#if` and macros may carry it here.
 pub(super) fn number_value(text: &str) -> Option<f64> {
     if let Some(hex) = text.strip_prefix("0x").or_else(|| text.strip_prefix("0X")) {
+        let hex = hex.trim_end_matches(['u', 'U', 'l', 'L']);
         return u64::from_str_radix(hex, 16).ok().map(|v| v as f64);
     }
-    text.parse::<f64>().ok().filter(|v| v.is_finite())
+    // C's suffixes (token.rs) change nothing
+    let digits = text.trim_end_matches(['f', 'F', 'l', 'L', 'u', 'U']);
+    digits.parse::<f64>().ok().filter(|v| v.is_finite())
 }
 
 fn binary<'a, P, O>(

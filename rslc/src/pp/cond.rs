@@ -195,6 +195,8 @@ impl Eval<'_> {
 }
 
 fn parse_int(text: &str) -> Option<i64> {
+    // C's integer suffixes (token.rs) change nothing
+    let text = text.trim_end_matches(['u', 'U', 'l', 'L']);
     if let Some(hex) = text.strip_prefix("0x").or_else(|| text.strip_prefix("0X")) {
         return u64::from_str_radix(hex, 16).ok().map(|v| v as i64);
     }

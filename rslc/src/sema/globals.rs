@@ -110,6 +110,9 @@ const VOLUME: &[Global] = &[
 
 const IMAGER: &[Global] = &[
     g("P", P, Y, false),
+    // the pixel centre, as Aqsis gives imagers (COMPAT.md)
+    g("s", F, Y, false),
+    g("t", F, Y, false),
     g("Ci", C, Y, true),
     g("Oi", C, Y, true),
     g("alpha", F, Y, true),

@@ -24,3 +24,9 @@ surface expressions(float Kd = 0.5; color tint = color "rgb" (1, 0.5, 0.25);)
     Ci = tint * Kd * (Cs + 0.1) * r * f * comp(m, 0, 0) * comp(ident, 1, 1) + h;
     P += p;
 }
+
+// C's number suffixes, as aqsl accepts them (COMPAT.md)
+surface suffixes(float a = 0.5f; float b = 2L;)
+{
+    Ci = a * 1.0f + b * .25F + 1e-1f + 0x10u * 0;
+}

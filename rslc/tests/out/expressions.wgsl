@@ -42,3 +42,21 @@ fn sh_expressions(ctx: ptr<function, ShadingContext>, params: u32) {
     (*ctx).Ci = (((((((p_tint * p_Kd) * ((*ctx).Cs + 0.1)) * l_r) * l_f) * rsl_mcomp(l_m, 0.0, 0.0)) * rsl_mcomp(l_ident, 1.0, 1.0)) + l_h);
     (*ctx).P = ((*ctx).P + l_p);
 }
+
+// surface shader 'suffixes'
+
+fn sh_suffixes__p_a(params: u32) -> f32 {
+    return rsl_param_f32(params + 0u);
+}
+
+fn sh_suffixes__p_b(params: u32) -> f32 {
+    return rsl_param_f32(params + 1u);
+}
+
+fn sh_suffixes(ctx: ptr<function, ShadingContext>, params: u32) {
+    var p_a: f32 = sh_suffixes__p_a(params);
+    var p_b: f32 = sh_suffixes__p_b(params);
+    rsl_message_out(ctx, 5u, 3826002220u, 1u, vec3<f32>(p_a));
+    rsl_message_out(ctx, 5u, 3876335077u, 1u, vec3<f32>(p_b));
+    (*ctx).Ci = vec3<f32>(((((p_a * 1.0) + (p_b * 0.25)) + 0.1) + (16.0 * 0.0)));
+}

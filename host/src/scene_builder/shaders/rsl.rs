@@ -320,10 +320,13 @@ impl Shading {
         }
         // its textures go with the scene's (the pass packs them again)
         self.shader_textures(at, lookup, wanted.name, (&entry, &filled, &resolved), out)?;
+        let writes = |g: &str| entry.globals_written.iter().any(|w| w == g);
         Ok(Some(reyes_pipeline::ImagerProgram {
             code: *code,
             params: filled.words,
             runtime: reyes_shaderlibs::runtime::library(),
+            writes_alpha: writes("alpha"),
+            writes_oi: writes("Oi"),
         }))
     }
 
