@@ -162,6 +162,7 @@ fn imager_main(
     c.Oi = vec3<f32>(px.a);
     c.alpha = px.a;
     c.rng = rsl_hash_u32(gid.x ^ rsl_hash_u32(y ^ 0x5bd1e995u));
+    c.grid_rng = rsl_hash_u32((gid.x / 16u) ^ rsl_hash_u32((y / 16u) ^ 0x68bc21ebu));
     IMAGER_ENTRY(&c, 0u);
     var alpha = px.a;
     if IMAGER_WRITES_ALPHA {

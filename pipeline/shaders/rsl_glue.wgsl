@@ -520,6 +520,8 @@ fn rsl_context(lid: u32, live: bool, grid_base: u32, nu: u32, nv: u32, i: u32, k
     c.s = st.x;
     c.t = st.y;
     c.rng = pcg(patch_seed(it.patch_index) ^ pcg(bitcast<u32>(c.u) ^ pcg(bitcast<u32>(c.v))));
+    // the same for every point of the grid: its work item's
+    c.grid_rng = pcg(patch_seed(it.patch_index) ^ pcg(bitcast<u32>(it.u0) ^ pcg(bitcast<u32>(it.v0) ^ 0x68bc21ebu)));
     // the shader output parameter a variable pass records (rslc/ABI.md)
     c.aov_name = select(0u, frame.variable_name, frame.raster_pass == RASTER_VARIABLE && frame.variable == VAR_SHADER);
     return c;

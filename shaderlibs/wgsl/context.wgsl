@@ -91,6 +91,9 @@ struct ShadingContext {
     light_state: u32,
     // random() state; seed it per point
     rng: u32,
+    // the state of random() stored in uniform variables: one sequence per
+    // grid, so seed it the same for every point of a grid
+    grid_rng: u32,
     // loop iterations run by the shader (added to, never reset)
     iterations: u32,
     // the output variable the frame records (the hash of an output
@@ -319,6 +322,19 @@ fn rsl_random_v(ctx: ptr<function, ShadingContext>) -> vec3<f32> {
     let x = rsl_random_f(ctx);
     let y = rsl_random_f(ctx);
     return vec3<f32>(x, y, rsl_random_f(ctx));
+}
+
+// random() stored in a uniform variable: the grid's sequence (every point
+// of the grid calls it alike, in uniform control flow).
+fn rsl_random_grid_f(ctx: ptr<function, ShadingContext>) -> f32 {
+    (*ctx).grid_rng = rsl_hash_u32((*ctx).grid_rng ^ 0x9e3779b9u);
+    return f32((*ctx).grid_rng >> 8u) * (1.0 / 16777216.0);
+}
+
+fn rsl_random_grid_v(ctx: ptr<function, ShadingContext>) -> vec3<f32> {
+    let x = rsl_random_grid_f(ctx);
+    let y = rsl_random_grid_f(ctx);
+    return vec3<f32>(x, y, rsl_random_grid_f(ctx));
 }
 
 fn rsl_depth(ctx: ptr<function, ShadingContext>, p: vec3<f32>) -> f32 {

@@ -209,6 +209,34 @@ fn attribute_finds_the_primitives_attributes() {
     }
 }
 
+/// `random()` stored in a uniform variable is one number per grid, in a
+/// varying one one per point (`tests/shading/shaders/gridrandom.sl`): at
+/// ShadingRate 0.25 a grid covers about 5x5 pixels of the 32x4 strip, so
+/// the pixels show nearly as many greens as there are pixels but only as
+/// many reds as grids (18 when this was written), and more than a few.
+#[test]
+fn random_in_a_uniform_variable_is_one_number_per_grid() {
+    let (src, job) = strip("ShadingRate 0.25\nSurface \"gridrandom\"");
+    let warnings: Vec<String> = job.warnings.iter().map(|w| w.render(Some(&src))).collect();
+    assert!(warnings.is_empty(), "{warnings:?}");
+    for (shading, exec, image) in in_every_mode("gridrandom", &job.scene) {
+        let distinct = |k: usize| {
+            let mut v: Vec<u32> = (0..4)
+                .flat_map(|y| (0..32).map(move |x| (x, y)))
+                .map(|(x, y)| image.pixel(x, y)[k].to_bits())
+                .collect();
+            v.sort_unstable();
+            v.dedup();
+            v.len()
+        };
+        let (reds, greens) = (distinct(0), distinct(1));
+        assert!(
+            reds >= 4 && reds * 4 <= greens && greens >= 100,
+            "{shading:?} {exec:?}: {reds} reds, {greens} greens"
+        );
+    }
+}
+
 /// The standard headers are on the default include path: a shader using
 /// `noises.h`, `patterns.h` and `material.h` compiles and draws its
 /// antialiased stripes (`tests/shading/shaders/headers.sl`), a noise that

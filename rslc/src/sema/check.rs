@@ -47,6 +47,10 @@ pub struct Checker {
     pub(super) types: Vec<Fact>,
     /// The parameter types of the built-in overload each call resolved to.
     call_params: Vec<CallParams>,
+    /// Checking the value stored in a variable declared `uniform`: there
+    /// `random()` is uniform, one number per grid (prman's and aqsl's
+    /// `uniform color c = color(random(), random(), random())`; COMPAT.md).
+    pub(super) uniform_context: bool,
 }
 
 pub(super) fn type_of(ts: &TypeSpec, array: &Option<ArrayDim>) -> Type {
@@ -72,6 +76,7 @@ impl Checker {
             warn_unused: true,
             types: Vec::new(),
             call_params: Vec::new(),
+            uniform_context: false,
         }
     }
 
@@ -528,7 +533,10 @@ impl Checker {
                 used: false,
             };
             if let Some(init) = &v.init {
+                let uniform = d.ty.detail == Some(Var::Uniform);
+                let saved = std::mem::replace(&mut self.uniform_context, uniform);
                 let (vt, vv) = self.init_expr(init, ty);
+                self.uniform_context = saved;
                 self.expect_convertible(
                     vt,
                     ty,

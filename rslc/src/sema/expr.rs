@@ -433,7 +433,8 @@ impl Checker {
                 self.write_target(a, Var::Varying, "an output argument");
             }
         }
-        let v = if c.always_varying {
+        let uniform_random = self.uniform_context && &*name.name == "random";
+        let v = if c.always_varying && !uniform_random {
             Var::Varying
         } else {
             c.ret_detail.map_or(var, |d| d.join(var))
@@ -519,7 +520,10 @@ impl Checker {
 
     fn assign(&mut self, op: AssignOp, target: &Expr, value: &Expr, span: Span) -> (Type, Var) {
         let (tt, _) = self.peek_target(target);
+        let uniform = self.declared_uniform(target);
+        let saved = std::mem::replace(&mut self.uniform_context, uniform);
         let (vt, vv) = self.expr(value, if tt.is_error() { None } else { Some(tt.base) });
+        self.uniform_context = saved;
         let result = match op {
             AssignOp::Assign => vt,
             _ => {
@@ -564,6 +568,18 @@ impl Checker {
     }
 
     /// The type of an assignment target without marking it used.
+    /// Whether `target` is (an element of) a variable declared `uniform`.
+    fn declared_uniform(&mut self, target: &Expr) -> bool {
+        match &target.kind {
+            ExprKind::Ident(name) => matches!(
+                self.frame().find(name),
+                Some(Symbol::Var(v)) if v.detail == Some(Var::Uniform)
+            ),
+            ExprKind::Index { base, .. } => self.declared_uniform(base),
+            _ => false,
+        }
+    }
+
     fn peek_target(&mut self, target: &Expr) -> (Type, Var) {
         match &target.kind {
             ExprKind::Ident(name) => match self.frame().find(name) {

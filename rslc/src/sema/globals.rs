@@ -67,6 +67,8 @@ const LIGHT: &[Global] = &[
     // Written by ambient lights (`L = 0`), set by illuminate/solar.
     g("L", V, Y, true),
     g("Ps", P, Y, false),
+    // the normal at Ps (prman's and Aqsis's; COMPAT.md)
+    g("Ns", N, Y, false),
     g("E", P, U, false),
     g("ncomps", F, U, false),
     g("time", F, U, false),

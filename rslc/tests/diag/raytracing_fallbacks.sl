@@ -23,3 +23,11 @@ surface aoplastic(float samples = 16;)
     Ci = Cs * (1 - occ) * through + indirect + mirrored + baked + got + misses / samples;
     Oi = Os;
 }
+
+// Aqsis's forms: occlusion from a map, bake to a file
+surface aqsisbake()
+{
+    float occ = occlusion("occ.map", P, N, 16);
+    bake("out.bake", s, t, occ);
+    Ci = 1 - occ;
+}

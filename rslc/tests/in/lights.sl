@@ -18,6 +18,14 @@ surface lights(float Kd = 1;)
     Ci = C * Kd;
 }
 
+// Ns: the normal of the surface point being lit (prman's, Aqsis's)
+light facing(float intensity = 1;)
+{
+    solar() {
+        Cl = intensity * max(0, Ns . vector(0, 0, -1));
+    }
+}
+
 light lightloops(point from = point "shader" (0, 0, 0); vector dir = vector "shader" (0, 0, 1);)
 {
     illuminate(from)

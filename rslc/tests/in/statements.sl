@@ -25,3 +25,12 @@ surface statements(float n = 4;)
     }
     Oi = 1;
 }
+
+// random() stored in a uniform variable: one number per grid (COMPAT.md)
+surface gridcolour()
+{
+    uniform color c = color(random(), random(), random());
+    uniform float k;
+    k = random();
+    Ci = c * k * random();
+}

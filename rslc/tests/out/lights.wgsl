@@ -95,6 +95,25 @@ fn sh_lights(ctx: ptr<function, ShadingContext>, params: u32) {
     (*ctx).Ci = (l_C * p_Kd);
 }
 
+// light shader 'facing'
+
+fn sh_facing__p_intensity(params: u32) -> f32 {
+    return rsl_param_f32(params + 0u);
+}
+
+fn sh_facing(ctx: ptr<function, ShadingContext>, params: u32) {
+    var p_intensity: f32 = sh_facing__p_intensity(params);
+    rsl_message_out(ctx, 4u, 2237916426u, 1u, vec3<f32>(p_intensity));
+    (*ctx).light_state = select((*ctx).light_state, RSL_LIGHT_NONE, (*ctx).is_active & ((*ctx).light_state == RSL_LIGHT_AMBIENT));
+    let Lv = (-(*ctx).N);
+    var m = (*ctx).is_active;
+    (*ctx).L = select((*ctx).L, Lv, m);
+    (*ctx).light_state = select((*ctx).light_state, RSL_LIGHT_LIT, m);
+    if m {
+        (*ctx).Cl = select((*ctx).Cl, vec3<f32>((p_intensity * max(0.0, dot((*ctx).N, vec3<f32>(0.0, 0.0, (-1.0)))))), m);
+    }
+}
+
 // light shader 'lightloops'
 
 fn sh_lightloops__p_from(params: u32) -> vec3<f32> {

@@ -92,3 +92,12 @@ fn sh_statements(ctx: ptr<function, ShadingContext>, params: u32) {
     }
     (*ctx).Oi = vec3<f32>(1.0);
 }
+
+// surface shader 'gridcolour'
+
+fn sh_gridcolour(ctx: ptr<function, ShadingContext>, params: u32) {
+    var l_c: vec3<f32> = vec3<f32>(rsl_random_grid_f(ctx), rsl_random_grid_f(ctx), rsl_random_grid_f(ctx));
+    var l_k: f32;
+    l_k = rsl_random_grid_f(ctx);
+    (*ctx).Ci = ((l_c * l_k) * rsl_random_v(ctx));
+}

@@ -203,6 +203,8 @@ impl<'a> Lower<'a> {
             return Some(Val::new("RSL_PI", FLOAT));
         }
         let g = globals::lookup(Some(self.kind), name)?;
+        // a light's Ns is the surface normal at Ps: the context's N there
+        let name = if name == "Ns" && !write { "N" } else { name };
         if !ctx_field(name) {
             self.error(
                 span,

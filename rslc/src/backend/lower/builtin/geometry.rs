@@ -12,6 +12,7 @@ impl<'a> Lower<'a> {
             a,
             ty,
             span,
+            ..
         } = *c;
         let at = |i: usize| a.get(i).map_or(Type::ERROR, |v| v.ty);
         Some(match (name, a.len()) {

@@ -12,6 +12,7 @@ impl<'a> Lower<'a> {
             a,
             ty,
             span,
+            uniform,
         } = *c;
         let at = |i: usize| a.get(i).map_or(Type::ERROR, |v| v.ty);
         let triple_ret = ty.base.is_triple();
@@ -125,10 +126,16 @@ impl<'a> Lower<'a> {
             }
             ("noise" | "pnoise" | "cellnoise", _) => self.noise(name, a, ty),
             ("random", 0) => {
-                if triple_ret {
-                    Val::new("rsl_random_v(ctx)", ty)
+                // stored in a uniform variable: one number per grid
+                let f = if uniform {
+                    "rsl_random_grid"
                 } else {
-                    Val::new("rsl_random_f(ctx)", FLOAT)
+                    "rsl_random"
+                };
+                if triple_ret {
+                    Val::new(format!("{f}_v(ctx)"), ty)
+                } else {
+                    Val::new(format!("{f}_f(ctx)"), FLOAT)
                 }
             }
             ("spline", _) => self.spline(args, a, ty, span),

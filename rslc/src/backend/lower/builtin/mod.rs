@@ -17,6 +17,9 @@ pub(super) struct BuiltinCall<'c> {
     pub a: &'c [Val],
     pub ty: Type,
     pub span: Span,
+    /// The checker typed the call uniform (`random()` stored in a uniform
+    /// variable: one value per grid).
+    pub uniform: bool,
 }
 
 impl<'a> Lower<'a> {
@@ -60,12 +63,17 @@ impl<'a> Lower<'a> {
         }
         let a = self.args(args);
         let a = self.promote_to_signature(id, a);
+        let uniform = self
+            .checked
+            .type_of(id)
+            .is_some_and(|(_, v)| v == crate::sema::types::Var::Uniform);
         let call = BuiltinCall {
             name,
             args,
             a: &a,
             ty,
             span,
+            uniform,
         };
         if let Some(v) = self.math(&call) {
             return v;

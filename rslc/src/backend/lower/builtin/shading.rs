@@ -37,7 +37,8 @@ impl<'a> Lower<'a> {
                 COLOR,
             ),
             (
-                "trace" | "occlusion" | "indirectdiffuse" | "transmission" | "bake3d" | "texture3d",
+                "trace" | "occlusion" | "indirectdiffuse" | "transmission" | "bake3d" | "bake"
+                | "texture3d",
                 _,
             ) => {
                 let (value, ty, what) = match name {
@@ -54,6 +55,7 @@ impl<'a> Lower<'a> {
                         "1 (all light passes: no ray is traced)",
                     ),
                     "bake3d" => ("0.0", FLOAT, "0 and writes no point cloud"),
+                    "bake" => ("0.0", VOID, "nothing and writes no bake file"),
                     _ => (
                         "0.0",
                         FLOAT,
