@@ -165,9 +165,12 @@ impl Checker {
                 for a in args {
                     self.expr(a, None);
                 }
+                // a colour where the context wants one; a float elsewhere,
+                // points included (a float converts to a point, a colour
+                // does not: `P += Km * texture(map) * N`)
                 let ret = match (kind, want) {
                     (TextureKind::Shadow, _) => Base::Float,
-                    (_, Some(w)) if w.is_triple() => Base::Color,
+                    (_, Some(Base::Color)) => Base::Color,
                     _ => Base::Float,
                 };
                 (Type::scalar(ret), Var::Varying)
@@ -474,7 +477,15 @@ impl Checker {
         if a.array.is_some() || b.array.is_some() {
             return bad(self);
         }
-        let (x, y) = (a.base, b.base);
+        // in arithmetic a relation is the float 1 or 0 (COMPAT.md)
+        let as_float = |t: Base| {
+            if arith && t == Base::Bool {
+                Base::Float
+            } else {
+                t
+            }
+        };
+        let (x, y) = (as_float(a.base), as_float(b.base));
         let result = match op {
             Add | Sub | Mul | Div => match (x, y) {
                 (Base::Float, Base::Float) => Base::Float,

@@ -64,8 +64,9 @@ pub fn conversion_cost(from: Type, to: Type) -> Option<u32> {
         // matrix (times the identity).
         (Base::Float, t) if t.is_triple() || t == Base::Matrix => Some(1),
         (f, t) if f.is_spatial() && t.is_spatial() => Some(1),
-        // Relations can be used where a float is wanted only as a
-        // condition; see `condition` in the checker.
+        // A relation is a float, 1 or 0, where a float is wanted (as aqsl
+        // and prman take it: `sopacity * (sbias != -1)`; COMPAT.md).
+        (Base::Bool, Base::Float) => Some(1),
         _ => None,
     }
 }
@@ -92,6 +93,10 @@ mod tests {
         assert_eq!(conversion_cost(C, P), None);
         assert_eq!(conversion_cost(C, F), None);
         assert_eq!(conversion_cost(S, F), None);
+        // a relation is a float (COMPAT.md), not a colour
+        let r = Type::scalar(Base::Bool);
+        assert_eq!(conversion_cost(r, F), Some(1));
+        assert_eq!(conversion_cost(r, C), None);
         let arr3 = Type {
             base: Base::Float,
             array: Some(3),

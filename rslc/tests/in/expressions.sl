@@ -30,3 +30,12 @@ surface suffixes(float a = 0.5f; float b = 2L;)
 {
     Ci = a * 1.0f + b * .25F + 1e-1f + 0x10u * 0;
 }
+
+// A relation is the float 1 or 0 in arithmetic and where a float is wanted
+// (aqsl's and prman's reading; COMPAT.md)
+surface relations(float bias = -1; float opacity = 0.5;)
+{
+    float gate = opacity * (bias != -1);
+    float up = s > 0.5;
+    Ci = gate + up;
+}

@@ -12,3 +12,11 @@ surface textures(string tex = "grid.tx", env = "sky.env", shad = "";
     printf("%s %f\n", msg, red + g);
     Ci = c;
 }
+
+// texture() takes its type from what it is used with: a float beside a
+// point or normal (a colour would not convert)
+displacement gouged(float Km = 0.1; string map = "";)
+{
+    P += -Km * texture(map) * normalize(N);
+    N = calculatenormal(P) * (1 + raylevel() + isshadowray());
+}

@@ -60,3 +60,23 @@ fn sh_suffixes(ctx: ptr<function, ShadingContext>, params: u32) {
     rsl_message_out(ctx, 5u, 3876335077u, 1u, vec3<f32>(p_b));
     (*ctx).Ci = vec3<f32>(((((p_a * 1.0) + (p_b * 0.25)) + 0.1) + (16.0 * 0.0)));
 }
+
+// surface shader 'relations'
+
+fn sh_relations__p_bias(params: u32) -> f32 {
+    return rsl_param_f32(params + 0u);
+}
+
+fn sh_relations__p_opacity(params: u32) -> f32 {
+    return rsl_param_f32(params + 1u);
+}
+
+fn sh_relations(ctx: ptr<function, ShadingContext>, params: u32) {
+    var p_bias: f32 = sh_relations__p_bias(params);
+    var p_opacity: f32 = sh_relations__p_opacity(params);
+    rsl_message_out(ctx, 5u, 3125182148u, 1u, vec3<f32>(p_bias));
+    rsl_message_out(ctx, 5u, 3334659430u, 1u, vec3<f32>(p_opacity));
+    var l_gate: f32 = (p_opacity * rsl_bool_f((p_bias != (-1.0))));
+    var l_up: f32 = rsl_bool_f(((*ctx).s > 0.5));
+    (*ctx).Ci = vec3<f32>((l_gate + l_up));
+}

@@ -44,3 +44,23 @@ fn sh_textures(ctx: ptr<function, ShadingContext>, params: u32) {
     var l_msg: u32 = 0x8b0192fau;
     (*ctx).Ci = l_c;
 }
+
+// displacement shader 'gouged'
+
+fn sh_gouged__p_Km(params: u32) -> f32 {
+    return rsl_param_f32(params + 0u);
+}
+
+fn sh_gouged__p_map(params: u32) -> u32 {
+    return rsl_params[params + 1u];
+}
+
+fn sh_gouged(ctx: ptr<function, ShadingContext>, params: u32) {
+    var p_Km: f32 = sh_gouged__p_Km(params);
+    var p_map: u32 = sh_gouged__p_map(params);
+    rsl_message_out(ctx, 6u, 1139727781u, 1u, vec3<f32>(p_Km));
+    rsl_message_out(ctx, 6u, 3751997361u, 4u, vec3<f32>(bitcast<f32>(p_map), 0.0, 0.0));
+    var opts = rsl_tex_opts();
+    (*ctx).P = ((*ctx).P + (((-p_Km) * rsl_texture(ctx, p_map, 0u, rsl_st_quad(ctx, (*ctx).s, (*ctx).t), opts).x) * normalize((*ctx).N)));
+    (*ctx).N = (rsl_calculatenormal(ctx, (*ctx).P) * ((1.0 + 0.0) + 0.0));
+}

@@ -140,6 +140,17 @@ impl<'a> Lower<'a> {
 
     pub(super) fn binop(&mut self, op: BinaryOp, a: Val, b: Val, ty: Type) -> Val {
         use BinaryOp::*;
+        // in arithmetic a relation is the float 1 or 0 (COMPAT.md)
+        let (a, b) = match op {
+            Add | Sub | Mul | Div => {
+                let float = |s: &Self, v: Val| match v.ty.base {
+                    Base::Bool => Val::new(s.f(&v), FLOAT),
+                    _ => v,
+                };
+                (float(self, a), float(self, b))
+            }
+            _ => (a, b),
+        };
         let (x, y) = (a.ty.base, b.ty.base);
         match op {
             Add | Sub | Mul | Div => {

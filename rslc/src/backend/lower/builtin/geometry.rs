@@ -115,6 +115,9 @@ impl<'a> Lower<'a> {
                 }
             }
             ("depth", 1) => Val::new(format!("rsl_depth(ctx, {})", a[0].code), FLOAT),
+            // prman's ray queries: every point here is seen by a camera
+            // ray (depth 0), none by a shadow ray
+            ("raylevel" | "isshadowray", 0) => Val::new("0.0", FLOAT),
             ("calculatenormal", 1) => {
                 self.deriv(span, "calculatenormal");
                 Val::new(format!("rsl_calculatenormal(ctx, {})", a[0].code), ty)
