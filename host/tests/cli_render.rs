@@ -309,8 +309,8 @@ fn additional_displays_and_depth() {
 }
 
 /// `Imager "background"` fills what the surfaces leave uncovered (alpha
-/// 1 after it); `clamptoalpha` keeps colour within alpha; another imager
-/// shader is warned about and not run.
+/// 1 after it); `clamptoalpha` keeps colour within alpha; an imager shader
+/// not on the searchpath is said to be missing, and the pixels stay.
 #[test]
 fn the_standard_imagers_run_on_the_final_pixels() {
     let dir = temp_dir("imager");
@@ -342,9 +342,11 @@ fn the_standard_imagers_run_on_the_final_pixels() {
         .rgba
         .chunks_exact(4)
         .all(|p| p[..3].iter().all(|&c| c <= p[3] && c >= 0.0)));
+    // an imager shader that is not on the searchpath: said, and the
+    // pixels are left as rendered
     let (other, err) = render("Imager \"vignette\" \"float amount\" 1");
     assert!(
-        err.contains("imager shader \"vignette\" is not run"),
+        err.contains("shader \"vignette\" not found") && err.contains("left as rendered"),
         "{err}"
     );
     assert_eq!(other.rgba, plain.rgba);
