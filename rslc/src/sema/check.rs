@@ -599,6 +599,12 @@ impl Checker {
                         used: true,
                     }
                 }
+                // a global of other shader kinds (`extern point Ps` in a
+                // surface's helper shared with lights): declaring it is
+                // harmless, as in prman; a use is an error that says so
+                None if self.kind.is_some() && globals::lookup(None, name).is_some() => {
+                    return;
+                }
                 None => {
                     self.error(
                         v.name.span,
