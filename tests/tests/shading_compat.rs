@@ -237,6 +237,33 @@ fn random_in_a_uniform_variable_is_one_number_per_grid() {
     }
 }
 
+/// A light loop in a function that declares the light's `L` and `Cl`
+/// `extern` (Advanced RenderMan's `LocIllum*` helpers) sees the light of
+/// each iteration, as the loop written in the shader does
+/// (`tests/shading/shaders/externlight.sl`); it saw the unset globals,
+/// a black image, before.
+#[test]
+fn extern_light_globals_in_a_function_light_loop_are_the_lights() {
+    let light = "LightSource \"distantlight\" 1 \"from\" [0 0 0] \"to\" [0.3 0.2 1]\n";
+    let render_with = |inline: u32| {
+        let (src, job) = strip(&format!(
+            "{light}Surface \"externlight\" \"inline\" {inline}"
+        ));
+        let warnings: Vec<String> = job.warnings.iter().map(|w| w.render(Some(&src))).collect();
+        assert!(warnings.is_empty(), "{warnings:?}");
+        in_every_mode("externlight", &job.scene)
+            .map(|(_, _, image)| image)
+            .collect::<Vec<_>>()
+    };
+    let (function, inline) = (render_with(0), render_with(1));
+    for (f, i) in function.iter().zip(&inline) {
+        assert_eq!(f.rgba, i.rgba);
+        // lit: the light falls on the strip at about 17 degrees
+        let p = f.pixel(16, 2);
+        assert!(p[0] > 0.9 && p[0] < 1.0, "{p:?}");
+    }
+}
+
 /// The standard headers are on the default include path: a shader using
 /// `noises.h`, `patterns.h` and `material.h` compiles and draws its
 /// antialiased stripes (`tests/shading/shaders/headers.sl`), a noise that

@@ -38,3 +38,21 @@ light lightloops(point from = point "shader" (0, 0, 0); vector dir = vector "sha
     solar(dir, 0.1)
         Cl = 0.25;
 }
+
+// A light loop in a function: `extern` L and Cl are the loop's light
+color lightloop(normal n;)
+{
+    color C = 0;
+    extern point P;
+    illuminance (P, n, PI / 2) {
+        extern vector L;
+        extern color Cl;
+        C += Cl * (n . normalize(L));
+    }
+    return C;
+}
+
+surface usesloop()
+{
+    Ci = lightloop(normalize(N));
+}

@@ -162,3 +162,33 @@ fn sh_lightloops(ctx: ptr<function, ShadingContext>, params: u32) {
         (*ctx).Cl = select((*ctx).Cl, vec3<f32>(0.25), m_3);
     }
 }
+
+// surface shader 'usesloop'
+
+fn sh_usesloop(ctx: ptr<function, ShadingContext>, params: u32) {
+    var a_n: vec3<f32> = normalize((*ctx).N);
+    var r_lightloop: vec3<f32>;
+    var l_C: vec3<f32> = vec3<f32>(0.0);
+    let t = (*ctx).P;
+    let t_1 = (RSL_PI / 2.0);
+    let nl = select(0u, rsl_light_count(ctx), (*ctx).is_active);
+    let nlmax = rsl_wg_max(ctx, nl);
+    var lm = (*ctx).is_active;
+    var k = 0u;
+    loop {
+        if k >= nlmax { break; }
+        var light = RslLightSample(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), RSL_LIGHT_NONE);
+        if lm & (k < nl) {
+            light = rsl_light_eval(ctx, k, t);
+        }
+        let Lsurf = -light.L;
+        var cm = lm & (light.state == RSL_LIGHT_LIT) & rsl_in_cone(Lsurf, a_n, t_1);
+        if cm {
+            l_C = select(l_C, (l_C + (light.Cl * dot(a_n, normalize(Lsurf)))), cm);
+        }
+        k += 1u;
+        (*ctx).iterations += 1u;
+    }
+    r_lightloop = l_C;
+    (*ctx).Ci = r_lightloop;
+}

@@ -112,15 +112,23 @@ impl<'a> Lower<'a> {
                 array: v.array.as_ref().map(|a| a.len.unwrap_or(0)),
             };
             if d.is_extern {
-                let b = self.lookup_extern(&v.name.name).or_else(|| {
-                    self.global(&v.name.name, v.name.span, false)
-                        .map(|g| Binding {
-                            code: g.code,
-                            ty: g.ty,
-                            param: None,
-                            konst: None,
-                        })
-                });
+                // Inside an illuminance body, L, Cl and Ol are the light's
+                // (the loop sets those globals: `extern vector L` in a
+                // function's light loop, Advanced RenderMan's LocIllum*)
+                let light_global =
+                    !self.light_loops.is_empty() && matches!(&*v.name.name, "L" | "Cl" | "Ol");
+                let from_loop = light_global.then(|| self.lookup(&v.name.name)).flatten();
+                let b = from_loop
+                    .or_else(|| self.lookup_extern(&v.name.name))
+                    .or_else(|| {
+                        self.global(&v.name.name, v.name.span, false)
+                            .map(|g| Binding {
+                                code: g.code,
+                                ty: g.ty,
+                                param: None,
+                                konst: None,
+                            })
+                    });
                 if let Some(b) = b {
                     // Writes through an extern global are recorded at use.
                     if let Some(g) = b.code.strip_prefix("(*ctx).") {
