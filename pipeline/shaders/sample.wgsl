@@ -90,8 +90,19 @@ fn trim_keeps(mat: Material, uv: vec2<f32>) -> TrimTest {
 // (and counted) so that one loop stays bounded.
 const MAX_SAMPLES_PER_MICROPOLYGON: u32 = 1024u;
 
-fn edge(a: vec2<f32>, b: vec2<f32>, p: vec2<f32>) -> f32 {
+fn edge_raw(a: vec2<f32>, b: vec2<f32>, p: vec2<f32>) -> f32 {
     return (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x);
+}
+
+// The edge function of a to b at p, exactly antisymmetric: edge(b, a, p)
+// is -edge(a, b, p) to the bit, however the compiler fuses the products
+// (GPU compilers make fused multiply-adds, so the two orders could round
+// apart and a sample on an edge two triangles share fall in neither).
+fn edge(a: vec2<f32>, b: vec2<f32>, p: vec2<f32>) -> f32 {
+    if a.x < b.x || (a.x == b.x && a.y < b.y) {
+        return edge_raw(a, b, p);
+    }
+    return -edge_raw(b, a, p);
 }
 
 // The variable pass's values (3 words per sample), and (64-bit path) a
@@ -155,9 +166,11 @@ fn sample_triangle(index: u32, seed: u32, solid: u32, trim: u32, matte: bool, p:
     if abs(area) < 1e-20 {
         return false;
     }
+    // each weight from its own edge, so that the diagonal the quad's two
+    // triangles share is one number, negated: a sample on it falls in one
     let w0 = edge(b.xy, c.xy, p) / area;
     let w1 = edge(c.xy, a.xy, p) / area;
-    let w2 = 1.0 - w0 - w1;
+    let w2 = edge(a.xy, b.xy, p) / area;
     if w0 < 0.0 || w1 < 0.0 || w2 < 0.0 {
         return false;
     }
