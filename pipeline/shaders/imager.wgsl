@@ -92,21 +92,7 @@ fn rsl_lookup(ctx: ptr<function, ShadingContext>, what: u32, k: u32, name: u32, 
 }
 
 fn rsl_imager_option(ctx: ptr<function, ShadingContext>, what: u32, name: u32, out: ptr<function, array<f32, 16>>) -> f32 {
-    var at = band.table;
-    let n = rsl_params[at];
-    at += 1u;
-    for (var e = 0u; e < n; e++) {
-        (*ctx).iterations += 1u;
-        let count = min(rsl_params[at + 2u], 16u);
-        if rsl_params[at] == what && rsl_params[at + 1u] == name {
-            for (var i = 0u; i < count; i++) {
-                (*out)[i] = bitcast<f32>(rsl_params[at + 3u + i]);
-            }
-            return 1.0;
-        }
-        at += 3u + rsl_params[at + 2u];
-    }
-    return 0.0;
+    return rsl_lookup_table(ctx, band.table, what, name, out);
 }
 
 // Option "shadow" "bias" for shadow() calls that give none

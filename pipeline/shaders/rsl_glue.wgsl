@@ -351,25 +351,6 @@ fn rsl_space_matrix(ctx: ptr<function, ShadingContext>, space: u32) -> mat4x4<f3
 // attribute(), option(), rendererinfo(), ...: nothing is published yet, so
 // every query answers "not found" (RISpec: the output is left unchanged).
 
-// The entry `key`, `name` of the table at word `at` (upload_shading.rs
-// lookup_table): 1 and its words in `out`, else 0.
-fn rsl_lookup_table(ctx: ptr<function, ShadingContext>, at0: u32, key: u32, name: u32, out: ptr<function, array<f32, 16>>) -> f32 {
-    var at = at0;
-    let n = rsl_params[at];
-    at += 1u;
-    for (var e = 0u; e < n; e++) {
-        (*ctx).iterations += 1u;
-        let count = min(rsl_params[at + 2u], 16u);
-        if rsl_params[at] == key && rsl_params[at + 1u] == name {
-            for (var i = 0u; i < count; i++) {
-                (*out)[i] = bitcast<f32>(rsl_params[at + 3u + i]);
-            }
-            return 1.0;
-        }
-        at += 3u + rsl_params[at + 2u];
-    }
-    return 0.0;
-}
 
 // The bias of a shadow() call that gives none: Option "shadow" "bias"
 // (upload_shading.rs frame_lookups), else 0.

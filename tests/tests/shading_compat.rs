@@ -47,6 +47,21 @@ fn in_every_mode<'s>(
     })
 }
 
+/// A shader whose every check is a colour channel that is 1 where the
+/// check held: white across the strip's middle row in every mode.
+fn every_check_holds(what: &'static str, scene: &reyes_pipeline::Scene) {
+    for (shading, exec, image) in in_every_mode(what, scene) {
+        for x in 0..32 {
+            let got = image.pixel(x, 2);
+            assert_eq!(
+                &got[..3],
+                &[1.0, 1.0, 1.0],
+                "{shading:?} {exec:?}: pixel {x}: {got:?}"
+            );
+        }
+    }
+}
+
 const MODES: [(Shading, Exec); 4] = [
     (Shading::Link, Exec::Megakernel),
     (Shading::Link, Exec::Multipass),
@@ -142,16 +157,7 @@ fn option_rendererinfo_and_textureinfo_answer() {
     // no fault: nothing is said
     let warnings: Vec<String> = job.warnings.iter().map(|w| w.render(Some(&src))).collect();
     assert!(warnings.is_empty(), "{warnings:?}");
-    for (shading, exec, image) in in_every_mode("lookups", &job.scene) {
-        for x in 0..32 {
-            let got = image.pixel(x, 2);
-            assert_eq!(
-                &got[..3],
-                &[1.0, 1.0, 1.0],
-                "{shading:?} {exec:?}: pixel {x}: {got:?}"
-            );
-        }
-    }
+    every_check_holds("lookups", &job.scene);
 }
 
 /// Message passing (`tests/shading/shaders/msg*.sl`): a surface reads the
@@ -169,16 +175,7 @@ fn message_passing_reads_the_other_shaders_values() {
     );
     let warnings: Vec<String> = job.warnings.iter().map(|w| w.render(Some(&src))).collect();
     assert!(warnings.is_empty(), "{warnings:?}");
-    for (shading, exec, image) in in_every_mode("messages", &job.scene) {
-        for x in 0..32 {
-            let got = image.pixel(x, 2);
-            assert_eq!(
-                &got[..3],
-                &[1.0, 1.0, 1.0],
-                "{shading:?} {exec:?}: pixel {x}: {got:?}"
-            );
-        }
-    }
+    every_check_holds("messages", &job.scene);
 }
 
 /// `attribute()` finds the primitive's attributes under the RISpec's names
@@ -197,16 +194,7 @@ fn attribute_finds_the_primitives_attributes() {
     );
     let warnings: Vec<String> = job.warnings.iter().map(|w| w.render(Some(&src))).collect();
     assert!(warnings.is_empty(), "{warnings:?}");
-    for (shading, exec, image) in in_every_mode("attributes", &job.scene) {
-        for x in 0..32 {
-            let got = image.pixel(x, 2);
-            assert_eq!(
-                &got[..3],
-                &[1.0, 1.0, 1.0],
-                "{shading:?} {exec:?}: pixel {x}: {got:?}"
-            );
-        }
-    }
+    every_check_holds("attributes", &job.scene);
 }
 
 /// `random()` stored in a uniform variable is one number per grid, in a

@@ -61,6 +61,8 @@ pub fn module_source(program: &ImagerProgram) -> String {
     out.push_str(&GLUE.replace("IMAGER_ENTRY", &program.code.entry));
     out.push_str("\n// ---- texture.wgsl\n");
     out.push_str(super::link::TEXTURE_WGSL);
+    out.push_str("\n// ---- lookup_table.wgsl\n");
+    out.push_str(super::link::LOOKUP_TABLE_WGSL);
     out.push_str("\n// ---- the imager shader\n");
     out.push_str(&program.code.wgsl);
     out

@@ -11,7 +11,8 @@
 //!   instances, and only the globals the scene's shaders read computed.
 //!
 //! The text is appended to the megakernel and multipass modules together
-//! with the runtime library (`shaderlibs/wgsl`), `shaders/rsl_glue.wgsl` and
+//! with the runtime library (`shaderlibs/wgsl`), `shaders/rsl_glue.wgsl`,
+//! `shaders/lookup_table.wgsl` and
 //! `shaders/texture.wgsl`.
 
 use crate::shading::{ParamSlot, ParamSpace, ParamType, ShaderKind, ShaderLibrary};
@@ -37,6 +38,10 @@ pub fn builtin_runtime() -> String {
 /// Texture lookups (`rsl_texture`, `rsl_environment`, `rsl_shadow`).
 pub(super) const TEXTURE_WGSL: &str = include_str!("../../shaders/texture.wgsl");
 
+/// The lookup tables' search (`rsl_lookup_table`), shared with the imager
+/// pass.
+pub(super) const LOOKUP_TABLE_WGSL: &str = include_str!("../../shaders/lookup_table.wgsl");
+
 /// Everything the stage modules get in RSL mode: the runtime library, the
 /// pipeline's glue and texture lookups, and the generated dispatch.
 pub fn chunk(library: &ShaderLibrary, mode: LinkMode) -> String {
@@ -58,6 +63,8 @@ pub fn chunk(library: &ShaderLibrary, mode: LinkMode) -> String {
     out.push_str(super::shaders::RSL_GLUE);
     out.push_str("\n// ---- texture.wgsl\n");
     out.push_str(TEXTURE_WGSL);
+    out.push_str("\n// ---- lookup_table.wgsl\n");
+    out.push_str(LOOKUP_TABLE_WGSL);
     out.push_str(&generate(library, mode));
     out
 }
