@@ -199,6 +199,23 @@ mod tests {
         let (f, [_, v]) = face_coordinates(DVec3::new(0.0, 1.0, -0.3), 90.0);
         assert_eq!(f, 2);
         assert!(v < 0.5);
+        // looking along -y, +z is up and +x right
+        let (f, [u, v]) = face_coordinates(DVec3::new(0.2, -1.0, 0.3), 90.0);
+        assert_eq!(f, 3);
+        assert!(u > 0.5 && v < 0.5, "{u} {v}");
+        // looking along +x, -z is right and +y up; along -x, +z is right
+        let (f, [u, v]) = face_coordinates(DVec3::new(1.0, 0.2, -0.3), 90.0);
+        assert_eq!(f, 0);
+        assert!(u > 0.5 && v < 0.5, "{u} {v}");
+        let (f, [u, _]) = face_coordinates(DVec3::new(-1.0, 0.0, 0.3), 90.0);
+        assert_eq!(f, 1);
+        assert!(u > 0.5, "{u}");
+        // exact places: 45 degrees off the axis is the face's edge
+        let (_, [u, v]) = face_coordinates(DVec3::new(1.0, 0.0, -1.0), 90.0);
+        assert!(
+            (u - 1.0).abs() < 1e-12 && (v - 0.5).abs() < 1e-12,
+            "{u} {v}"
+        );
     }
 
     #[test]

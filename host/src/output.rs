@@ -229,15 +229,15 @@ fn write_exr(path: &Path, image: &Image, channels: Channels, float: bool) -> Res
     exr_file::write_channels(path, image.width, image.height, list, pixel)
 }
 
-/// Reads a PNG, TIFF (8-bit, 16-bit or float; grey, grey+alpha, RGB or
-/// RGBA) or EXR (R, G, B, A or Y) into a premultiplied [`Image`]. Integer
-/// samples map to [0, 1]; grey fills all three colour channels; a file
-/// without alpha is opaque.
 /// Reads the OpenEXR file at `path`, whatever its name.
 pub fn read_exr(path: &Path) -> Result<Image, String> {
     exr_file::read(path).map_err(|e| format!("{}: {e}", path.display()))
 }
 
+/// Reads a PNG, TIFF (8-bit, 16-bit or float; grey, grey+alpha, RGB or
+/// RGBA) or EXR (R, G, B, A or Y) into a premultiplied [`Image`]. Integer
+/// samples map to [0, 1]; grey fills all three colour channels; a file
+/// without alpha is opaque.
 pub fn read_image(path: &Path) -> Result<Image, String> {
     let result = match Format::of(path)? {
         Format::Png => png_file::read(path),

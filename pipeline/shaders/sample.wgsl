@@ -94,10 +94,14 @@ fn edge_raw(a: vec2<f32>, b: vec2<f32>, p: vec2<f32>) -> f32 {
     return (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x);
 }
 
-// The edge function of a to b at p, exactly antisymmetric: edge(b, a, p)
-// is -edge(a, b, p) to the bit, however the compiler fuses the products
-// (GPU compilers make fused multiply-adds, so the two orders could round
-// apart and a sample on an edge two triangles share fall in neither).
+// The edge function of a to b at p, antisymmetric by construction: both
+// orders evaluate the one expression on the same operands, so where the
+// compiler evaluates it alike, edge(b, a, p) is -edge(a, b, p) to the bit
+// (the orders written out rounded apart under fused multiply-adds, and a
+// sample on an edge two triangles share fell in neither). WGSL cannot
+// forbid contraction, so this is not a guarantee: samples exactly on edges
+// still miss on an H200 with jitter off (tests/tests/coverage_edges.rs);
+// snapping to a fixed-point grid with integer edge functions would be.
 fn edge(a: vec2<f32>, b: vec2<f32>, p: vec2<f32>) -> f32 {
     if a.x < b.x || (a.x == b.x && a.y < b.y) {
         return edge_raw(a, b, p);
@@ -166,8 +170,8 @@ fn sample_triangle(index: u32, seed: u32, solid: u32, trim: u32, matte: bool, p:
     if abs(area) < 1e-20 {
         return false;
     }
-    // each weight from its own edge, so that the diagonal the quad's two
-    // triangles share is one number, negated: a sample on it falls in one
+    // each weight from its own edge, so that an edge two triangles share
+    // is one number, negated, in both (not a remainder 1 - w0 - w1)
     let w0 = edge(b.xy, c.xy, p) / area;
     let w1 = edge(c.xy, a.xy, p) / area;
     let w2 = edge(a.xy, b.xy, p) / area;

@@ -211,7 +211,9 @@ pub struct Attributes {
     pub matte: bool,
     /// What `attribute()` finds: (the `RSL_MSG_*` type, the name's hash,
     /// the value's words: floats' bits, a string's hash), for the names
-    /// the scene's shaders ask for (points in camera space).
+    /// the scene's shaders ask for. Points, vectors and normals are in
+    /// object space (`space`), moved by `object_to_camera` when uploaded,
+    /// so that instances and camera moves move them too.
     pub lookups: Vec<LookupValue>,
 }
 
@@ -222,6 +224,8 @@ pub struct LookupValue {
     pub ty: u32,
     pub name: u32,
     pub words: Vec<u32>,
+    /// How a triple follows its space to camera space (`None`: it does not).
+    pub space: crate::ParamSpace,
 }
 
 impl Default for Attributes {

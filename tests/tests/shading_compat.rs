@@ -170,8 +170,8 @@ fn option_rendererinfo_and_textureinfo_answer() {
 fn message_passing_reads_the_other_shaders_values() {
     let (src, job) = strip(
         "LightSource \"msglight\" 1 \"__nonspecular\" 0.25\nLightSource \"distantlight\" 2\n\
-         Atmosphere \"msgatmo\" \"density\" 0.3\nDisplacement \"msgdisp\"\n\
-         Surface \"msgsurf\" \"Kd\" 0.6 \"density\" 0.3",
+         Atmosphere \"msgatmo\" \"density\" 0.7\nDisplacement \"msgdisp\"\n\
+         Surface \"msgsurf\" \"Kd\" 0.6 \"density\" 0.3 \"atmodensity\" 0.7",
     );
     let warnings: Vec<String> = job.warnings.iter().map(|w| w.render(Some(&src))).collect();
     assert!(warnings.is_empty(), "{warnings:?}");

@@ -8,15 +8,14 @@
 //! for every value an `Attribute` request gave (`"identifier:name"`,
 //! `"user:..."`, `"displacementbound:sphere"`, ...; integers as floats,
 //! strings by hash, points, vectors and normals from the primitive's
-//! object space to camera space). The type a shader's variable asks for
+//! object space to camera space when the scene is uploaded). The type a shader's variable asks for
 //! must be the value's (`rsl_lookup`); a float array takes the first
 //! floats of a float array. `option()` finds the `Option` values the same
 //! way ([`options`]).
 
 use super::state::GraphicsState;
 use crate::rib::{ParamList, Type, Values};
-use glam::{DMat4, DVec3};
-use reyes_pipeline::{string_hash, LookupValue, ShaderLibrary};
+use reyes_pipeline::{string_hash, LookupValue, ParamSpace, ShaderLibrary};
 use std::collections::BTreeSet;
 
 /// The `RSL_MSG_*` type words (shaderlibs/wgsl/context.wgsl).
@@ -35,20 +34,18 @@ pub(super) fn requested(library: &ShaderLibrary) -> BTreeSet<&str> {
         .collect()
 }
 
-/// The values of `state` under the `requested` names, for a primitive
-/// whose object space is `object_to_camera`.
-pub(super) fn lookups(
-    requested: &BTreeSet<&str>,
-    state: &GraphicsState,
-    object_to_camera: &DMat4,
-) -> Vec<LookupValue> {
+/// The values of `state` under the `requested` names (points, vectors and
+/// normals in the primitive's object space, tagged: the upload moves them
+/// with the attribute entry's object space, instances included).
+pub(super) fn lookups(requested: &BTreeSet<&str>, state: &GraphicsState) -> Vec<LookupValue> {
     let mut out = Vec::new();
     for &name in requested {
-        if let Some((ty, words)) = value(name, state, object_to_camera) {
+        if let Some((ty, words, space)) = value(name, state) {
             out.push(LookupValue {
                 ty,
                 name: string_hash(name),
                 words,
+                space,
             });
         }
     }
@@ -59,11 +56,14 @@ fn floats(v: impl IntoIterator<Item = f64>) -> Vec<u32> {
     v.into_iter().map(|x| (x as f32).to_bits()).collect()
 }
 
-fn value(name: &str, state: &GraphicsState, object_to_camera: &DMat4) -> Option<(u32, Vec<u32>)> {
+type Value = (u32, Vec<u32>, ParamSpace);
+
+fn value(name: &str, state: &GraphicsState) -> Option<Value> {
+    let plain = |ty, words| Some((ty, words, ParamSpace::None));
     match name {
-        "ShadingRate" => return Some((FLOAT, floats([state.shading_rate]))),
-        "Sides" => return Some((FLOAT, floats([f64::from(state.sides)]))),
-        "Matte" => return Some((FLOAT, floats([f64::from(u8::from(state.matte))]))),
+        "ShadingRate" => return plain(FLOAT, floats([state.shading_rate])),
+        "Sides" => return plain(FLOAT, floats([f64::from(state.sides)])),
+        "Matte" => return plain(FLOAT, floats([f64::from(u8::from(state.matte))])),
         _ => {}
     }
     let (category, key) = name.split_once(':')?;
@@ -73,14 +73,14 @@ fn value(name: &str, state: &GraphicsState, object_to_camera: &DMat4) -> Option<
             .iter()
             .rev()
             .find(|(t, _)| t.eq_ignore_ascii_case(key))?;
-        return Some((FLOAT, floats([*v])));
+        return plain(FLOAT, floats([*v]));
     }
     let (_, list) = state.user.iter().find(|(c, _)| c == category)?;
-    param_value(list.get(key)?, object_to_camera)
+    param_value(list.get(key)?)
 }
 
 /// What `option()` finds of the `Option` values `options` (category,
-/// values): each as `<category>:<name>`, points as given (camera space).
+/// values): each as `<category>:<name>`, points as given.
 /// PRMan's `"shadow" "bias0"`/`"bias1"` range gives `"shadow:bias"` its
 /// middle where no `"bias"` is given.
 pub(super) fn options(options: &[(String, ParamList)]) -> Vec<LookupValue> {
@@ -88,11 +88,16 @@ pub(super) fn options(options: &[(String, ParamList)]) -> Vec<LookupValue> {
     let mut put = |name: String, ty: u32, words: Vec<u32>| {
         let name = string_hash(&name);
         out.retain(|l| l.name != name);
-        out.push(LookupValue { ty, name, words });
+        out.push(LookupValue {
+            ty,
+            name,
+            words,
+            space: ParamSpace::None,
+        });
     };
     for (category, list) in options {
         for p in &list.params {
-            if let Some((ty, words)) = param_value(p, &DMat4::IDENTITY) {
+            if let Some((ty, words, _)) = param_value(p) {
                 put(format!("{category}:{}", p.name), ty, words);
             }
         }
@@ -111,35 +116,26 @@ pub(super) fn options(options: &[(String, ParamList)]) -> Vec<LookupValue> {
     out
 }
 
-/// One `Attribute` or `Option` value as a lookup's type and words.
-fn param_value(p: &crate::rib::Param, object_to_camera: &DMat4) -> Option<(u32, Vec<u32>)> {
+/// One `Attribute` or `Option` value as a lookup's type, words and space.
+fn param_value(p: &crate::rib::Param) -> Option<Value> {
     let ty = p.decl.ty;
     let words = match &p.values {
         Values::Strings(s) => {
-            return (ty == Type::String && s.len() == 1).then(|| (STRING, vec![string_hash(&s[0])]))
+            return (ty == Type::String && s.len() == 1)
+                .then(|| (STRING, vec![string_hash(&s[0])], ParamSpace::None))
         }
         Values::Floats(v) => v.clone(),
         Values::Integers(v) => v.iter().map(|&i| f64::from(i)).collect(),
     };
-    let triple = |w: &[f64]| DVec3::new(w[0], w[1], w[2]);
+    let n = words.len();
     Some(match ty {
-        Type::Float | Type::Integer => (FLOAT, floats(words)),
-        Type::Color if words.len() == 3 => (COLOR, floats(words)),
-        Type::Point if words.len() == 3 => {
-            let p = object_to_camera.transform_point3(triple(&words));
-            (POINT, floats(p.to_array()))
-        }
-        Type::Vector if words.len() == 3 => {
-            let v = object_to_camera.transform_vector3(triple(&words));
-            (POINT, floats(v.to_array()))
-        }
-        Type::Normal if words.len() == 3 => {
-            let m = object_to_camera.inverse().transpose();
-            let n = m.transform_vector3(triple(&words));
-            (POINT, floats(n.to_array()))
-        }
+        Type::Float | Type::Integer => (FLOAT, floats(words), ParamSpace::None),
+        Type::Color if n == 3 => (COLOR, floats(words), ParamSpace::None),
+        Type::Point if n == 3 => (POINT, floats(words), ParamSpace::Point),
+        Type::Vector if n == 3 => (POINT, floats(words), ParamSpace::Vector),
+        Type::Normal if n == 3 => (POINT, floats(words), ParamSpace::Normal),
         // RSL matrices are row-major words (rslc/ABI.md), as RIB writes them
-        Type::Matrix if words.len() == 16 => (MATRIX, floats(words)),
+        Type::Matrix if n == 16 => (MATRIX, floats(words), ParamSpace::None),
         _ => return None,
     })
 }

@@ -402,12 +402,16 @@ impl RiTarget for SceneBuilder {
         texture: &str,
         fov: f64,
     ) -> RiResult {
+        if !self.frame.makes_files() {
+            return Ok(());
+        }
         super::make_texture::make_cube_face_environment(
             &self.frame.options,
             at,
             faces,
             texture,
             fov,
+            &mut self.out,
         )
     }
     fn make_shadow(&mut self, at: &Location, picture: &str, texture: &str) -> RiResult {

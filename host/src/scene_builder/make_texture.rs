@@ -50,23 +50,28 @@ pub(super) fn make_texture(
 }
 
 /// `MakeCubeFaceEnvironment`: the six face pictures (found as
-/// `MakeTexture`'s picture) as the lat-long environment `texture`.
+/// `MakeTexture`'s picture) as the lat-long environment `texture`; a face
+/// not there yet (frames before may render it) is a warning.
 pub(super) fn make_cube_face_environment(
     options: &Options,
     at: &Location,
     faces: &[String; 6],
     texture: &str,
     fov: f64,
+    out: &mut Output,
 ) -> RiResult {
     let base = &options.base_dir;
     let mut loaded = Vec::with_capacity(6);
     for face in faces {
         let Some(source) = crate::texture_file::resolve_texture(face, &options.texture_path, base)
         else {
-            return Err(Diagnostic::error(
+            // the frames before this request may render the faces: as
+            // MakeShadow's depth map, a face not there yet is a warning
+            out.warn(
                 at,
-                format!("cube face picture {face:?} not found (relative names: the texture searchpath, then the RIB file's directory)"),
-            ));
+                format!("environment {texture:?} not made: its cube face picture {face:?} is not there (relative names: the texture searchpath, then the RIB file's directory; frames before this request may render it); lookups of it give their fill value"),
+            );
+            return Ok(());
         };
         loaded.push(
             crate::texture_file::load_texture(&source, face)

@@ -107,7 +107,15 @@ pub(super) fn attributes_key(a: &Attributes) -> Vec<u32> {
         None => [0, 0],
     });
     for l in lookups {
-        key.extend([l.ty, l.name, l.words.len() as u32]);
+        use reyes_pipeline::ParamSpace;
+        let space = match l.space {
+            ParamSpace::None => 0,
+            ParamSpace::Point => 1,
+            ParamSpace::Vector => 2,
+            ParamSpace::Normal => 3,
+            ParamSpace::Matrix => 4,
+        };
+        key.extend([l.ty, l.name, space, l.words.len() as u32]);
         key.extend(&l.words);
     }
     key

@@ -87,6 +87,27 @@ pub fn frame_lookups(camera: &Camera, options: &[crate::LookupValue]) -> Vec<u32
     lookup_table(known.into_iter().chain(given))
 }
 
+/// A lookup value's words in camera space: a point, vector or normal
+/// moved from object space by `object_to_camera` (column-stored).
+fn to_camera(l: &crate::LookupValue, object_to_camera: &[[f32; 4]; 4]) -> Vec<u32> {
+    use crate::ParamSpace;
+    if l.space == ParamSpace::None || l.words.len() != 3 {
+        return l.words.clone();
+    }
+    let m = glam::DMat4::from_cols_array_2d(&object_to_camera.map(|c| c.map(f64::from)));
+    let v = glam::DVec3::from_array([0, 1, 2].map(|i| f64::from(f32::from_bits(l.words[i]))));
+    let moved = match l.space {
+        ParamSpace::Point => m.transform_point3(v),
+        ParamSpace::Normal => m.inverse().transpose().transform_vector3(v),
+        _ => m.transform_vector3(v),
+    };
+    moved
+        .to_array()
+        .iter()
+        .map(|x| (*x as f32).to_bits())
+        .collect()
+}
+
 /// A table `rsl_lookup` searches (rsl_glue.wgsl `rsl_lookup_table`): the
 /// entry count, then per entry its selector word (`RSL_LOOKUP_*`, with an
 /// attribute's `RSL_MSG_*` type in bits 8..16), the name's hash, the word
@@ -191,7 +212,7 @@ pub fn shading_data(scene: &Scene) -> Result<ShadingData, RenderError> {
         let table = lookup_table(
             a.lookups
                 .iter()
-                .map(|l| (l.ty << 8, l.name, l.words.clone())),
+                .map(|l| (l.ty << 8, l.name, to_camera(l, &a.object_to_camera))),
         );
         let at = *tables.entry(table).or_insert_with_key(|t| {
             let at = params.len() as u32;

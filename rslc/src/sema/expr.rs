@@ -209,7 +209,13 @@ impl Checker {
                         );
                     }
                 }
-                let (from, v) = self.expr(expr, Some(to));
+                // a texture cast to a triple (`vector texture(map)`) is
+                // the colour lookup, its components copied
+                let hint = match &expr.kind {
+                    ExprKind::Texture { .. } if to.is_triple() => Base::Color,
+                    _ => to,
+                };
+                let (from, v) = self.expr(expr, Some(hint));
                 // Explicit casts between triples copy the components: a
                 // point-like cast to color (`color(N)`, the debugging idiom)
                 // and back, as other RenderMan compilers allow (COMPAT.md);
@@ -436,7 +442,10 @@ impl Checker {
                 self.write_target(a, Var::Varying, "an output argument");
             }
         }
-        let uniform_random = self.uniform_context && &*name.name == "random";
+        // (under a varying condition the variable turns varying, and a
+        // grid sequence advanced by some points only would drift apart)
+        let uniform_random =
+            self.uniform_context && &*name.name == "random" && self.frame().varying == 0;
         let v = if c.always_varying && !uniform_random {
             Var::Varying
         } else {

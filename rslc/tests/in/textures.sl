@@ -20,3 +20,9 @@ displacement gouged(float Km = 0.1; string map = "";)
     P += -Km * texture(map) * normalize(N);
     N = calculatenormal(P) * (1 + raylevel() + isshadowray());
 }
+
+// cast to a triple, a texture is its colour (components copied)
+displacement castmap(string map = "";)
+{
+    P += vector texture(map) * 0.1;
+}

@@ -64,3 +64,16 @@ fn sh_gouged(ctx: ptr<function, ShadingContext>, params: u32) {
     (*ctx).P = ((*ctx).P + (((-p_Km) * rsl_texture(ctx, p_map, 0u, rsl_st_quad(ctx, (*ctx).s, (*ctx).t), opts).x) * normalize((*ctx).N)));
     (*ctx).N = (rsl_calculatenormal(ctx, (*ctx).P) * ((1.0 + 0.0) + 0.0));
 }
+
+// displacement shader 'castmap'
+
+fn sh_castmap__p_map(params: u32) -> u32 {
+    return rsl_params[params + 0u];
+}
+
+fn sh_castmap(ctx: ptr<function, ShadingContext>, params: u32) {
+    var p_map: u32 = sh_castmap__p_map(params);
+    rsl_message_out(ctx, 6u, 3751997361u, 4u, vec3<f32>(bitcast<f32>(p_map), 0.0, 0.0));
+    var opts = rsl_tex_opts();
+    (*ctx).P = ((*ctx).P + (rsl_texture(ctx, p_map, 0u, rsl_st_quad(ctx, (*ctx).s, (*ctx).t), opts).xyz * 0.1));
+}

@@ -4,10 +4,12 @@
  *      displacement lacks fails;
  * green: of the lights, exactly one has `__nonspecular` (0.25 as given)
  *      and its output `seen` is this shader's Kd;
- * blue: atmosphere("density") is the atmosphere's (given) density.
+ * blue: atmosphere("density") is the atmosphere's (given) density,
+ *       `atmodensity`, not this shader's own `density`.
  * The output `result` is 0.5 for the atmosphere to read with surface(). */
 surface
-msgsurf(float Kd = 0.75; float density = 0; output varying float result = 0;)
+msgsurf(float Kd = 0.75; float density = 0; float atmodensity = 0;
+        output varying float result = 0;)
 {
     float b = -1;
     float okb = displacement("bumpval", b);
@@ -30,7 +32,7 @@ msgsurf(float Kd = 0.75; float density = 0; output varying float result = 0;)
     float green = (found == 1 && ns == 0.25 && seen == Kd) ? 1 : 0;
     float d = -1;
     float okd = atmosphere("density", d);
-    float blue = (okd == 1 && d == density) ? 1 : 0;
+    float blue = (okd == 1 && d == atmodensity && d != density) ? 1 : 0;
     Ci = color(red, green, blue);
     Oi = 1;
     result = 0.5;

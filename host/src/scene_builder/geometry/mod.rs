@@ -120,9 +120,19 @@ impl Primitive<'_> {
             }),
             trim,
             matte: state.matte,
-            lookups: {
+            // per primitive: nothing to build unless a shader asks
+            lookups: if self
+                .out
+                .scene
+                .shaders
+                .shaders
+                .iter()
+                .all(|c| c.attributes.is_empty())
+            {
+                Vec::new()
+            } else {
                 let asked = super::attribute_lookups::requested(&self.out.scene.shaders);
-                super::attribute_lookups::lookups(&asked, state, object_to_camera)
+                super::attribute_lookups::lookups(&asked, state)
             },
         };
         Ok(self.out.attributes_index(a))

@@ -38,6 +38,9 @@ pub(super) struct Shading {
     default_surface: Option<Option<u32>>,
     /// Texture names → index into `Scene::textures`, `None` if not loaded.
     textures: HashMap<String, Option<u32>>,
+    /// Textures only `textureinfo()` probes asked for and that were
+    /// missing (not said): a later lookup of one loads it again and says.
+    quiet_misses: BTreeSet<String>,
     /// The viewer's strict mode, if on.
     strict: Option<Strict>,
     /// Building a depth pass: textures it does not find (the shadow maps
@@ -58,6 +61,7 @@ impl Shading {
             instances: HashMap::new(),
             default_surface: None,
             textures: HashMap::new(),
+            quiet_misses: BTreeSet::new(),
             strict: None,
             depth_pass: false,
             dependencies: BTreeSet::new(),
@@ -554,6 +558,9 @@ impl Shading {
         out: &mut Output,
     ) -> RiResult {
         let shading = self;
+        if said && shading.quiet_misses.remove(name) {
+            shading.textures.remove(name);
+        }
         if name.is_empty() || shading.textures.contains_key(name) {
             return Ok(());
         }
@@ -636,6 +643,8 @@ impl Shading {
                 }
                 if !shading.depth_pass && (said || found.is_some()) {
                     out.warn(at, message);
+                } else if !said {
+                    shading.quiet_misses.insert(name.to_string());
                 }
                 None
             }
