@@ -57,6 +57,30 @@ pub const STANDARD_SPACES: [(&str, &str); 8] = [
     ("current", "RSL_HASH_CURRENT"),
 ];
 
+/// `rsl_lookup`'s selectors (`RSL_LOOKUP_*` in `context.wgsl`): which
+/// lookup a call is, and for message passing which shader's values a
+/// lookup reads.
+pub const LOOKUP_ATTRIBUTE: u32 = 0;
+pub const LOOKUP_OPTION: u32 = 1;
+pub const LOOKUP_RENDERERINFO: u32 = 2;
+pub const LOOKUP_TEXTUREINFO: u32 = 3;
+pub const LOOKUP_LIGHTSOURCE: u32 = 4;
+pub const LOOKUP_SURFACE: u32 = 5;
+pub const LOOKUP_DISPLACEMENT: u32 = 6;
+pub const LOOKUP_ATMOSPHERE: u32 = 7;
+pub const LOOKUP_INCIDENT: u32 = 8;
+pub const LOOKUP_OPPOSITE: u32 = 9;
+
+/// The types of message-passing and `attribute()` values (`RSL_MSG_*` in
+/// `context.wgsl`): point, vector and normal are one; 0 is a type no
+/// value has.
+pub const MSG_FLOAT: u32 = 1;
+pub const MSG_COLOR: u32 = 2;
+pub const MSG_POINT: u32 = 3;
+pub const MSG_STRING: u32 = 4;
+/// `attribute()` only.
+pub const MSG_MATRIX: u32 = 5;
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -92,6 +116,36 @@ mod tests {
         }
         for (g, _) in OPTIONAL_GLOBALS {
             assert!(CONTEXT_GLOBALS.contains(&g), "{g}");
+        }
+    }
+
+    /// The lookup selectors and value types are the runtime library's.
+    #[test]
+    fn lookup_and_message_codes_are_the_runtime_librarys() {
+        let text = crate::runtime::FILES
+            .iter()
+            .find(|(name, _)| *name == "context.wgsl")
+            .expect("context.wgsl")
+            .1;
+        for (name, value) in [
+            ("RSL_LOOKUP_ATTRIBUTE", LOOKUP_ATTRIBUTE),
+            ("RSL_LOOKUP_OPTION", LOOKUP_OPTION),
+            ("RSL_LOOKUP_RENDERERINFO", LOOKUP_RENDERERINFO),
+            ("RSL_LOOKUP_TEXTUREINFO", LOOKUP_TEXTUREINFO),
+            ("RSL_LOOKUP_LIGHTSOURCE", LOOKUP_LIGHTSOURCE),
+            ("RSL_LOOKUP_SURFACE", LOOKUP_SURFACE),
+            ("RSL_LOOKUP_DISPLACEMENT", LOOKUP_DISPLACEMENT),
+            ("RSL_LOOKUP_ATMOSPHERE", LOOKUP_ATMOSPHERE),
+            ("RSL_LOOKUP_INCIDENT", LOOKUP_INCIDENT),
+            ("RSL_LOOKUP_OPPOSITE", LOOKUP_OPPOSITE),
+            ("RSL_MSG_FLOAT", MSG_FLOAT),
+            ("RSL_MSG_COLOR", MSG_COLOR),
+            ("RSL_MSG_POINT", MSG_POINT),
+            ("RSL_MSG_STRING", MSG_STRING),
+            ("RSL_MSG_MATRIX", MSG_MATRIX),
+        ] {
+            let want = format!("const {name}: u32 = {value}u;");
+            assert!(text.contains(&want), "{want}");
         }
     }
 

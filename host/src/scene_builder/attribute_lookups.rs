@@ -18,12 +18,10 @@ use crate::rib::{ParamList, Type, Values};
 use reyes_pipeline::{string_hash, LookupValue, ParamSpace, ShaderLibrary};
 use std::collections::BTreeSet;
 
-/// The `RSL_MSG_*` type words (shaderlibs/wgsl/context.wgsl).
-const FLOAT: u32 = 1;
-const COLOR: u32 = 2;
-const POINT: u32 = 3;
-const STRING: u32 = 4;
-const MATRIX: u32 = 5;
+use reyes_shaderlibs::abi::{
+    MSG_COLOR as COLOR, MSG_FLOAT as FLOAT, MSG_MATRIX as MATRIX, MSG_POINT as POINT,
+    MSG_STRING as STRING,
+};
 
 /// The names `library`'s shaders ask `attribute()` for.
 pub(super) fn requested(library: &ShaderLibrary) -> BTreeSet<&str> {

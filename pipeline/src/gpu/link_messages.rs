@@ -21,16 +21,17 @@
 use super::link::{rename, LinkMode};
 use crate::shading::string_hash;
 use crate::shading::{ParamSpace, ParamType, ShaderKind, ShaderLibrary};
+use reyes_shaderlibs::abi;
 use std::collections::BTreeSet;
 use std::fmt::Write;
 
 /// The `RSL_LOOKUP_*` selector that reads messages of shaders of `kind`.
 fn lookup_of(kind: ShaderKind) -> u32 {
     match kind {
-        ShaderKind::Light => 4,
-        ShaderKind::Surface => 5,
-        ShaderKind::Displacement => 6,
-        ShaderKind::Volume | ShaderKind::Imager => 7,
+        ShaderKind::Light => abi::LOOKUP_LIGHTSOURCE,
+        ShaderKind::Surface => abi::LOOKUP_SURFACE,
+        ShaderKind::Displacement => abi::LOOKUP_DISPLACEMENT,
+        ShaderKind::Volume | ShaderKind::Imager => abi::LOOKUP_ATMOSPHERE,
     }
 }
 
@@ -44,9 +45,9 @@ pub fn slots(library: &ShaderLibrary) -> Vec<(ShaderKind, String)> {
         .map(|(k, n)| (lookup_of(*k), n.as_str()))
         .collect();
     let kind = |w: u32| match w {
-        4 => ShaderKind::Light,
-        5 => ShaderKind::Surface,
-        6 => ShaderKind::Displacement,
+        abi::LOOKUP_LIGHTSOURCE => ShaderKind::Light,
+        abi::LOOKUP_SURFACE => ShaderKind::Surface,
+        abi::LOOKUP_DISPLACEMENT => ShaderKind::Displacement,
         _ => ShaderKind::Volume,
     };
     set.into_iter()
@@ -57,10 +58,10 @@ pub fn slots(library: &ShaderLibrary) -> Vec<(ShaderKind, String)> {
 /// The `RSL_MSG_*` type of a parameter slot (none for matrices).
 fn message_type(ty: ParamType, space: ParamSpace) -> Option<u32> {
     match (ty, space) {
-        (ParamType::Float, _) => Some(1),
-        (ParamType::Triple, ParamSpace::None) => Some(2),
-        (ParamType::Triple, _) => Some(3),
-        (ParamType::String, _) => Some(4),
+        (ParamType::Float, _) => Some(abi::MSG_FLOAT),
+        (ParamType::Triple, ParamSpace::None) => Some(abi::MSG_COLOR),
+        (ParamType::Triple, _) => Some(abi::MSG_POINT),
+        (ParamType::String, _) => Some(abi::MSG_STRING),
         (ParamType::Matrix, _) => None,
     }
 }

@@ -35,9 +35,8 @@ fn to_f32(m: DMat4) -> [[f32; 4]; 4] {
 /// options, the renderer's name and version, and `options` (the scene's
 /// `Option` values; the camera's names win).
 pub fn frame_lookups(camera: &Camera, options: &[crate::LookupValue]) -> Vec<u32> {
+    use reyes_shaderlibs::abi::{LOOKUP_OPTION as OPTION, LOOKUP_RENDERERINFO as RENDERERINFO};
     use reyes_shaderlibs::hash::string_hash;
-    const OPTION: u32 = 1;
-    const RENDERERINFO: u32 = 2;
     let [w, h] = camera.resolution.map(|x| x as f32);
     let format = vec![w, h, camera.pixel_aspect];
     let text = |s: &str| f32::from_bits(string_hash(s));

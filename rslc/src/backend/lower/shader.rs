@@ -283,30 +283,34 @@ pub fn lower_shader<'a>(
 /// The `RSL_MSG_*` type of a parameter message passing can read (none for
 /// matrices).
 pub(super) fn message_type(base: Base) -> Option<u32> {
+    use reyes_shaderlibs::abi;
     match base {
-        Base::Float => Some(1),
-        Base::Color => Some(2),
-        Base::Point | Base::Vector | Base::Normal => Some(3),
-        Base::String => Some(4),
+        Base::Float => Some(abi::MSG_FLOAT),
+        Base::Color => Some(abi::MSG_COLOR),
+        Base::Point | Base::Vector | Base::Normal => Some(abi::MSG_POINT),
+        Base::String => Some(abi::MSG_STRING),
         _ => None,
     }
 }
 
 /// The lookup that reads a shader's messages: `RSL_LOOKUP_LIGHTSOURCE`
-/// (4) for a light's, `SURFACE` (5), `DISPLACEMENT` (6), `ATMOSPHERE` (7).
+/// for a light's, `_SURFACE`, `_DISPLACEMENT`, `_ATMOSPHERE`.
 fn message_kind(kind: ShaderKind) -> u32 {
+    use reyes_shaderlibs::abi;
     match kind {
-        ShaderKind::Light => 4,
-        ShaderKind::Surface => 5,
-        ShaderKind::Displacement => 6,
-        _ => 7,
+        ShaderKind::Light => abi::LOOKUP_LIGHTSOURCE,
+        ShaderKind::Surface => abi::LOOKUP_SURFACE,
+        ShaderKind::Displacement => abi::LOOKUP_DISPLACEMENT,
+        _ => abi::LOOKUP_ATMOSPHERE,
     }
 }
 
 fn message_out(kind: u32, name: &str, local: &str, ty: u32) -> String {
     let h = fnv1a32(name.as_bytes());
     let value = match ty {
-        4 => format!("vec3<f32>(bitcast<f32>({local}), 0.0, 0.0)"),
+        reyes_shaderlibs::abi::MSG_STRING => {
+            format!("vec3<f32>(bitcast<f32>({local}), 0.0, 0.0)")
+        }
         _ => format!("vec3<f32>({local})"),
     };
     format!("rsl_message_out(ctx, {kind}u, {h}u, {ty}u, {value});")

@@ -8,17 +8,18 @@ impl<'a> Lower<'a> {
     /// attribute(), option(), lightsource(), ...: the pipeline's rsl_lookup
     /// fills up to 16 floats; the output argument is written when found.
     pub(super) fn lookup_call(&mut self, name: &str, args: &[Expr], a: &[Val], span: Span) -> Val {
+        use reyes_shaderlibs::abi;
         let what = match name {
-            "attribute" => 0,
-            "option" => 1,
-            "rendererinfo" => 2,
-            "textureinfo" => 3,
-            "lightsource" => 4,
-            "surface" => 5,
-            "displacement" => 6,
-            "atmosphere" => 7,
-            "incident" => 8,
-            _ => 9,
+            "attribute" => abi::LOOKUP_ATTRIBUTE,
+            "option" => abi::LOOKUP_OPTION,
+            "rendererinfo" => abi::LOOKUP_RENDERERINFO,
+            "textureinfo" => abi::LOOKUP_TEXTUREINFO,
+            "lightsource" => abi::LOOKUP_LIGHTSOURCE,
+            "surface" => abi::LOOKUP_SURFACE,
+            "displacement" => abi::LOOKUP_DISPLACEMENT,
+            "atmosphere" => abi::LOOKUP_ATMOSPHERE,
+            "incident" => abi::LOOKUP_INCIDENT,
+            _ => abi::LOOKUP_OPPOSITE,
         };
         let (name1, name2, out) = if name == "textureinfo" {
             if a.len() < 3 {
@@ -49,7 +50,7 @@ impl<'a> Lower<'a> {
         // is linked (the pipeline keeps only the values some shader asks
         // for), and the type the output variable asks for goes in name2
         let mut type_word = None;
-        if (4..=7).contains(&what) {
+        if (abi::LOOKUP_LIGHTSOURCE..=abi::LOOKUP_ATMOSPHERE).contains(&what) {
             let Some(param) = self.const_str(&args[0]) else {
                 self.warn(
                     args[0].span,
@@ -64,7 +65,7 @@ impl<'a> Lower<'a> {
                 Some(_) => 0,
             };
             type_word = Some(format!("{code}u"));
-        } else if what == 0 {
+        } else if what == abi::LOOKUP_ATTRIBUTE {
             // attribute(): the host publishes the names some shader asks
             // for, each with its type (a float array's is float's)
             match self.const_str(&args[0]) {
@@ -81,13 +82,13 @@ impl<'a> Lower<'a> {
             }
             let t = self.ty(&args[1]);
             let code = match (t.base, t.array) {
-                (Base::Matrix, None) => 5,
-                (Base::Float, _) => 1,
+                (Base::Matrix, None) => abi::MSG_MATRIX,
+                (Base::Float, _) => abi::MSG_FLOAT,
                 (b, None) => shader::message_type(b).unwrap_or(0),
                 _ => 0,
             };
             type_word = Some(format!("{code}u"));
-        } else if what >= 8 {
+        } else if what >= abi::LOOKUP_INCIDENT {
             self.warn(
                 span,
                 format!("{name}() always fails: interior and exterior volume shaders are not run (they need ray tracing)"),
