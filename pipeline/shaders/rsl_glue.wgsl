@@ -69,12 +69,20 @@ var<private> rsl_patch: u32;
 var<private> rsl_lane_uv: vec2<f32>;
 
 // The lane's primitive-variable bindings (the patch's `primvars`: 0 none)
-// and its interpolation weights: 4 bilinear, and 16 bicubic (weighted by
+// and its interpolation weights: 4 bilinear, then 16 bicubic (weighted by
 // the control points' w and normalised on rational patches) or a Bezier
-// net's up to 64. Set once per lane by rsl_primvar_setup, so a parameter
-// read costs a search and a short loop only where something is bound.
+// net's Bernstein weights along u (32) and v (32), which a read multiplies
+// (rsl_primvar_value). Set once per lane by rsl_primvar_setup, so a
+// parameter read costs a search and a short loop only where something is
+// bound.
 var<private> rsl_lane_primvars: u32;
 var<private> rsl_lane_weights: array<f32, 68>;
+const RSL_NET_BU: u32 = 4u;
+const RSL_NET_BV: u32 = 36u;
+// On a net: (degree u, degree v, the block's first control weight or 0
+// when polynomial, 1); w = 0 elsewhere. And 1 / Σ B w on a rational net.
+var<private> rsl_lane_net: vec4<u32>;
+var<private> rsl_lane_net_scale: f32;
 // A table patch's channels at the lane (vertex-class variables refined
 // with a subdivision mesh, subdiv.wgsl table_channel).
 var<private> rsl_lane_channels: array<vec3<f32>, MAX_PRIMVAR_CHANNELS>;
@@ -94,18 +102,17 @@ const PRIMVAR_CHANNEL: u32 = 0x80000000u;
 // variables feed where its record cannot hold them: Cs, Os, s, t.
 const PRIMVAR_GLOBAL_WORD: u32 = 0xffffff00u;
 
-// The Bernstein polynomials of degree `p` (<= 7) at t, in b[0..p].
-fn bernstein_of_degree(p: u32, t: f32) -> array<f32, 8> {
-    var b: array<f32, 8>;
-    b[0] = 1.0;
+// The Bernstein polynomials of degree `p` (<= 31, a NuPatch of order 32:
+// bezier_net.rs MAX_NET_DEGREE) at t, into rsl_lane_weights from `at`.
+fn rsl_lane_bernstein(at: u32, p: u32, t: f32) {
+    rsl_lane_weights[at] = 1.0;
     for (var j = 1u; j <= p; j++) {
-        b[j] = t * b[j - 1u];
+        rsl_lane_weights[at + j] = t * rsl_lane_weights[at + j - 1u];
         for (var i = j - 1u; i > 0u; i--) {
-            b[i] = (1.0 - t) * b[i] + t * b[i - 1u];
+            rsl_lane_weights[at + i] = (1.0 - t) * rsl_lane_weights[at + i] + t * rsl_lane_weights[at + i - 1u];
         }
-        b[0] = (1.0 - t) * b[0];
+        rsl_lane_weights[at] = (1.0 - t) * rsl_lane_weights[at];
     }
-    return b;
 }
 
 // A table root's bindings (a subdivision face, a Bezier net) also reach
@@ -132,24 +139,19 @@ fn rsl_primvar_table_setup(pi: u32, pa: Patch, base: u32, n: u32, i: u32, k: u32
     }
     let pu = degrees & 0xffu;
     let pv = (degrees >> 8u) & 0xffu;
-    let bu = bernstein_of_degree(pu, uv.x);
-    let bv = bernstein_of_degree(pv, uv.y);
-    let controls = (pu + 1u) * (pv + 1u);
-    rsl_primvar_cost += 2u * controls + (pu + 1u) * (pu + 1u) + (pv + 1u) * (pv + 1u);
+    rsl_lane_bernstein(RSL_NET_BU, pu, uv.x);
+    rsl_lane_bernstein(RSL_NET_BV, pv, uv.y);
+    rsl_primvar_cost += (pu + 1u) * (pu + 1u) + (pv + 1u) * (pv + 1u);
     let rational = (degrees >> 16u) != 0u;
-    var total = 0.0;
-    for (var c = 0u; c < controls; c++) {
-        var w = bu[c % (pu + 1u)] * bv[c / (pu + 1u)];
-        if rational {
-            w *= bitcast<f32>(rsl_params[base + 5u + c]);
-        }
-        rsl_lane_weights[4u + c] = w;
-        total += w;
-    }
+    rsl_lane_net = vec4<u32>(pu, pv, select(0u, base + 5u, rational), 1u);
+    rsl_lane_net_scale = 1.0;
     if rational {
-        for (var c = 0u; c < controls; c++) {
-            rsl_lane_weights[4u + c] /= total;
+        var total = 0.0;
+        for (var c = 0u; c < (pu + 1u) * (pv + 1u); c++) {
+            total += rsl_lane_weights[RSL_NET_BU + c % (pu + 1u)] * rsl_lane_weights[RSL_NET_BV + c / (pu + 1u)] * bitcast<f32>(rsl_params[base + 5u + c]);
         }
+        rsl_lane_net_scale = 1.0 / total;
+        rsl_primvar_cost += (pu + 1u) * (pv + 1u);
     }
 }
 
@@ -159,6 +161,7 @@ fn rsl_primvar_setup(pi: u32, live: bool, n: u32, i: u32, k: u32) {
     // SCENE_PRIMVARS false (gpu/shaders.rs): every read below folds to its
     // plain value
     rsl_lane_primvars = select(0u, patches[patch_record(pi)].primvars, live && SCENE_PRIMVARS);
+    rsl_lane_net = vec4<u32>(0u);
     rsl_primvar_cost = 0u;
     if rsl_lane_primvars == 0u {
         return;
@@ -220,9 +223,20 @@ fn rsl_primvar_find(word: u32) -> vec2<u32> {
 // keeps the shading code small.
 fn rsl_primvar_value(v: u32, size: u32) -> f32 {
     let first = select(0u, 4u, size != 4u);
+    let net = size != 4u && rsl_lane_net.w != 0u;
+    let row = rsl_lane_net.x + 1u;
     var sum = 0.0;
     for (var k = 0u; k < size; k++) {
-        sum += rsl_lane_weights[first + k] * bitcast<f32>(rsl_params[v + k]);
+        var w = rsl_lane_weights[first + k];
+        if net {
+            // a net's control value k: Bernstein weights along u and v,
+            // times its control weight over Σ B w where rational
+            w = rsl_lane_weights[RSL_NET_BU + k % row] * rsl_lane_weights[RSL_NET_BV + k / row];
+            if rsl_lane_net.z != 0u {
+                w *= bitcast<f32>(rsl_params[rsl_lane_net.z + k]) * rsl_lane_net_scale;
+            }
+        }
+        sum += w * bitcast<f32>(rsl_params[v + k]);
     }
     return sum;
 }

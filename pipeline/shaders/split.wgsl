@@ -40,8 +40,17 @@ fn split_batch(lid: u32, first: u32, count: u32) -> u32 {
     var q_out = 0u;
     var n_out = 0u;
     let kind = decision & 7u;
+    // a Bezier net splits over as many steps as its order needs
+    // (bezier_net.wgsl): its first reserves the pools, its last emits
+    var net = NetSplit(false, 0u, 0u, true);
+    if live && kind == BOUND_SPLIT4 {
+        net = net_split_plan(it, patches[patch_record(it.patch_index)]);
+    }
+    // the stages' counts count a net's split once
+    let fresh = net.first == 0u;
+    let once = select(0u, 1u, fresh);
     if live {
-        count_stat(ST_BOUNDS, 1u);
+        count_stat(ST_BOUNDS, once);
         if kind == BOUND_SPLIT_U || kind == BOUND_SPLIT_V {
             q_out = Q_SPLIT;
             n_out = 2u;
@@ -49,8 +58,8 @@ fn split_batch(lid: u32, first: u32, count: u32) -> u32 {
         } else if kind == BOUND_SPLIT4 {
             q_out = Q_SPLIT;
             n_out = 4u;
-            count_stat(ST_SPLITS, 1u);
-            count_stat(ST_TABLE_SPLITS, 1u);
+            count_stat(ST_SPLITS, once);
+            count_stat(ST_TABLE_SPLITS, once);
         } else if kind == BOUND_DICE16 {
             q_out = Q_DICE16;
             n_out = 1u;
@@ -68,17 +77,28 @@ fn split_batch(lid: u32, first: u32, count: u32) -> u32 {
     }
     let convert = frame.subdiv_convert != 0u;
     var points = 0u;
-    if n_out == 4u {
+    if n_out == 4u && fresh {
         points = table_child_points(it.patch_index, convert);
     }
-    let pool = pool_reserve(lid, select(0u, 4u, n_out == 4u), points);
-    let first_out = emit_reserve(lid, q_out, n_out);
+    var pool = pool_reserve(lid, select(0u, 4u, n_out == 4u && fresh), points);
+    // A full pool drops the children (dead items keep the queue protocol)
+    // and asks for a re-run with larger pools.
+    let fits = !fresh || (pool.x + 4u <= frame.patch_capacity && pool.y + points <= frame.point_capacity);
+    if !fresh {
+        pool = net_split_pools(it);
+    }
     var cost = 56u;
-    if n_out == 4u {
+    if net.is_net && fits {
+        cost += net_split_units(it.patch_index, pool.y, net.first, net.to);
+        if !net.last {
+            n_out = 1u;
+        }
+    }
+    let first_out = emit_reserve(lid, q_out, n_out);
+    if n_out == 1u && net.is_net && !net.last {
+        emit_store(q_out, first_out, net_split_pending(it, net.to, pool));
+    } else if n_out == 4u {
         let info = split_info(it, decision);
-        // A full pool drops the children (dead items keep the queue
-        // protocol) and asks for a re-run with larger pools.
-        let fits = pool.x + 4u <= frame.patch_capacity && pool.y + points <= frame.point_capacity;
         var ring = pool.y;
         for (var c = 0u; c < 4u; c++) {
             var child = WorkItem(pool.x + c, info, 0.0, 1.0, 0.0, 1.0);

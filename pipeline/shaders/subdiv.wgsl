@@ -292,7 +292,10 @@ fn write_table_child(pi: u32, c: u32, index: u32, ring: u32, convert: bool) -> u
         // values stay in the prototype's space)
         let channels = patch_channels(pa.flags);
         child.flags = pa.flags & (PATCH_CHANNELS_MASK << PATCH_CHANNELS_SHIFT);
-        for (var ch = 0u; ch <= channels; ch++) {
+        // a Bezier net's children have their rings already
+        // (bezier_net.wgsl net_split_units)
+        let rows = select(channels + 1u, 0u, pa.kind == PATCH_TABLE_BEZIER);
+        for (var ch = 0u; ch < rows; ch++) {
             var at = subdiv_tables[cfg + CFG_ROWS + c];
             for (var j = 0u; j < m; j++) {
                 let r = apply_row(at, pa.ring + n * ch);

@@ -2,12 +2,14 @@
 //! (the knot spans of a `NuPatch` of order above 4), polynomial or
 //! rational: the scene's record, the f64 reference evaluation, and the
 //! tables that carry them through the GPU's table-patch path
-//! (`subdiv.wgsl`) exactly. The control net is the patch's ring; a child is
-//! a de Casteljau quarter of it (each child point a fixed combination of
-//! the parent's), and the dice rows are the Bernstein weights and their
-//! derivatives at the grid's points — the same linear maps the
-//! subdivision configurations use, so splitting and dicing need no code of
-//! their own. Rational nets go through in homogeneous coordinates.
+//! (`subdiv.wgsl`) exactly. The control net is the patch's ring, and the
+//! dice rows are the Bernstein weights and their derivatives at the grid's
+//! points, as the subdivision configurations have them. A child is a de
+//! Casteljau quarter of its parent, computed separably on the GPU
+//! (`bezier_net.wgsl`, mirrored by [`split_quarter`]): each row halved
+//! along s, then each column along t, in units of bounded cost, so a net
+//! of high order splits over several steps. Rational nets go through in
+//! homogeneous coordinates.
 //!
 //! Ring order of a (p, q) net: its corners (0, 0), (p, 0), (p, q), (0, q)
 //! first (the table path sizes a patch by them), then the other points row
@@ -17,14 +19,16 @@
 
 use crate::layout::PATCH_TABLE_BEZIER;
 use crate::subdiv_gpu::tables::{
-    push_point_row, push_row, PointRows, Row, CFG_BEZIER, CFG_CHILD, CFG_DICE, CFG_KIND, CFG_N,
-    CFG_ROWS, CFG_WORDS, NO_TABLE, TABLE_DICE_POINTS,
+    push_point_row, PointRows, Row, CFG_BEZIER, CFG_CHILD, CFG_DICE, CFG_KIND, CFG_N, CFG_ROWS,
+    CFG_WORDS, NO_TABLE, TABLE_DICE_POINTS,
 };
 use std::collections::BTreeMap;
 
-/// The highest degree a net may have in a direction (order 8): a net has
-/// at most 64 points, which keeps a split within the loop budget.
-pub const MAX_NET_DEGREE: u32 = 7;
+/// The highest degree a net may have in a direction (order 32): the
+/// shading glue keeps a lane's Bernstein weights of a net's primitive
+/// variables in 32 + 32 private floats (`rsl_glue.wgsl`). Splits cost
+/// O(n³) per child, in steps of bounded cost, so they set no limit.
+pub const MAX_NET_DEGREE: u32 = 31;
 
 /// A Bezier patch of degrees `degree` over its control net.
 #[derive(Clone, Debug, PartialEq)]
@@ -153,30 +157,9 @@ fn bernstein(n: usize, t: f64) -> (Vec<f64>, Vec<f64>) {
     (b, d)
 }
 
-/// The control values of the half [0, 0.5] (`upper` false) or [0.5, 1] of
-/// a Bezier curve with control values `c`.
-fn half(c: &[f64], upper: bool) -> Vec<f64> {
-    let n = c.len();
-    let mut d = c.to_vec();
-    let mut left = vec![d[0]];
-    let mut right = vec![d[n - 1]];
-    for k in 1..n {
-        for i in 0..n - k {
-            d[i] = 0.5 * (d[i] + d[i + 1]);
-        }
-        left.push(d[0]);
-        right.push(d[n - 1 - k]);
-    }
-    right.reverse();
-    if upper {
-        right
-    } else {
-        left
-    }
-}
-
 /// Own (s, t) of a child turned `c` quarter turns, in its quadrant of the
 /// parent's own square (`subdiv.wgsl`'s `own_to_box`).
+#[cfg(test)]
 fn turned(c: usize, s: f64, t: f64) -> (f64, f64) {
     match c % 4 {
         1 => (1.0 - t, s),
@@ -186,43 +169,77 @@ fn turned(c: usize, s: f64, t: f64) -> (f64, f64) {
     }
 }
 
-/// Child `c`'s ring as rows over the ring of a (p, q) net.
-fn child_rows(p: usize, q: usize, c: usize) -> Vec<Row> {
-    let parent = ring_order(p, q);
-    let n = parent.len();
-    let index = |i: usize, j: usize| j * (p + 1) + i;
-    // the quadrant's net (parent orientation) for each parent point
-    let (upper_s, upper_t) = (c == 1 || c == 2, c >= 2);
-    let quadrant: Vec<Vec<f64>> = parent
-        .iter()
-        .map(|&(pi, pj)| {
-            let mut grid = vec![0.0; n];
-            grid[index(pi, pj)] = 1.0;
-            let rows: Vec<Vec<f64>> = (0..=q)
-                .map(|j| half(&grid[j * (p + 1)..(j + 1) * (p + 1)], upper_s))
-                .collect();
-            let mut out = vec![0.0; n];
-            for i in 0..=p {
-                let column: Vec<f64> = rows.iter().map(|r| r[i]).collect();
-                for (j, v) in half(&column, upper_t).into_iter().enumerate() {
-                    out[index(i, j)] = v;
+/// Ring index of point (i, j) of a (p, q) net (`bezier_net.wgsl`'s
+/// `net_ring_index`; the inverse of [`ring_order`]).
+fn ring_index(p: usize, q: usize, i: usize, j: usize) -> usize {
+    if (i == 0 || i == p) && (j == 0 || j == q) {
+        return match (i == p, j == q) {
+            (false, false) => 0,
+            (true, false) => 1,
+            (true, true) => 2,
+            (false, true) => 3,
+        };
+    }
+    let l = j * (p + 1) + i;
+    let before = 1 + usize::from(l > p) + usize::from(l > q * (p + 1));
+    4 + l - before
+}
+
+/// Where child `c` of a (p, q) net keeps point (a, b) of its quadrant, in
+/// the parent's own frame (`net_child_index`).
+fn child_index(p: usize, q: usize, c: usize, a: usize, b: usize) -> usize {
+    match c {
+        1 => ring_index(q, p, b, p - a),
+        2 => ring_index(p, q, p - a, q - b),
+        3 => ring_index(q, p, q - b, a),
+        _ => ring_index(p, q, a, b),
+    }
+}
+
+/// Child `c`'s ring (homogeneous, ring order) from its parent's: the CPU
+/// version of `bezier_net.wgsl`'s split, the same f32 operations in the
+/// same order (rows halved along s, then columns along t, relative to the
+/// parent's first point).
+pub fn split_quarter(ring: &[[f32; 4]], p: usize, q: usize, c: usize) -> Vec<[f32; 4]> {
+    let origin = ring[0];
+    let sub = |x: [f32; 4], y: [f32; 4]| -> [f32; 4] { std::array::from_fn(|k| x[k] - y[k]) };
+    let mid =
+        |x: [f32; 4], y: [f32; 4]| -> [f32; 4] { std::array::from_fn(|k| 0.5 * (x[k] + y[k])) };
+    let mut out = vec![[0.0; 4]; ring.len()];
+    let at = |a: usize, b: usize| child_index(p, q, c, a, b);
+    for j in 0..=q {
+        for a in 0..=p {
+            out[at(a, j)] = sub(ring[ring_index(p, q, a, j)], origin);
+        }
+        for k in 1..=p {
+            if c == 1 || c == 2 {
+                for a in 0..=p - k {
+                    out[at(a, j)] = mid(out[at(a, j)], out[at(a + 1, j)]);
+                }
+            } else {
+                for a in (k..=p).rev() {
+                    out[at(a, j)] = mid(out[at(a - 1, j)], out[at(a, j)]);
                 }
             }
-            out
-        })
-        .collect();
-    let (pc, qc) = if c % 2 == 1 { (q, p) } else { (p, q) };
-    ring_order(pc, qc)
-        .into_iter()
-        .map(|(i, j)| {
-            let (x, y) = turned(c, i as f64 / pc as f64, j as f64 / qc as f64);
-            let (a, b) = (
-                (x * p as f64).round() as usize,
-                (y * q as f64).round() as usize,
-            );
-            quadrant.iter().map(|w| w[index(a, b)]).collect()
-        })
-        .collect()
+        }
+    }
+    for i in 0..=p {
+        for k in 1..=q {
+            if c >= 2 {
+                for b in 0..=q - k {
+                    out[at(i, b)] = mid(out[at(i, b)], out[at(i, b + 1)]);
+                }
+            } else {
+                for b in (k..=q).rev() {
+                    out[at(i, b)] = mid(out[at(i, b - 1)], out[at(i, b)]);
+                }
+            }
+        }
+        for b in 0..=q {
+            out[at(i, b)] = std::array::from_fn(|k| out[at(i, b)][k] + origin[k]);
+        }
+    }
+    out
 }
 
 /// Position, ∂/∂s, ∂/∂t rows at (s, t) of a (p, q) net, over its ring.
@@ -272,13 +289,11 @@ pub fn net_tables(degrees: &[[u32; 2]], base: u32) -> (Vec<u32>, BTreeMap<[u32; 
                 push_point_row(&mut w, &rows);
             }
         }
+        // no child rows: bezier_net.wgsl splits a net by its degrees
+        w[h + CFG_ROWS] = (p | q << 16) as u32;
         for c in 0..4 {
             let child = if c % 2 == 1 { [q, p] } else { [p, q] };
             w[h + CFG_CHILD + c] = offset[&child.map(|d| d as u32)];
-            w[h + CFG_ROWS + c] = at(&w);
-            for row in child_rows(p, q, c) {
-                push_row(&mut w, &row);
-            }
             w[h + CFG_BEZIER + c] = NO_TABLE;
         }
     }
@@ -360,28 +375,73 @@ mod tests {
 
     /// Each child's ring is the net of its quarter, in its own turned frame:
     /// evaluating the child at its own (s, t) gives the parent's surface at
-    /// the matching point.
+    /// the matching point, for low and high orders (order 32 along u).
     #[test]
     fn children_are_the_quarters_in_their_turned_frames() {
-        let (p, q) = (5u32, 3u32);
-        let n = net(p, q, 11);
-        let ring = ring_points(&n);
-        for c in 0..4 {
-            let rows = child_rows(p as usize, q as usize, c);
-            let child_ring: Vec<[f32; 4]> = rows
-                .iter()
-                .map(|r| apply(r, &ring).map(|x| x as f32))
-                .collect();
-            let (pc, qc) = if c % 2 == 1 { (q, p) } else { (p, q) };
-            for (s, t) in [(0.0, 0.0), (0.25, 0.6), (1.0, 1.0)] {
-                let pr = point_rows(pc as usize, qc as usize, s, t);
-                let got = project(apply(&pr[0], &child_ring));
-                let corner = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)][c];
-                let (x, y) = turned(c, s, t);
-                let want = n.eval(0.5 * (corner.0 + x), 0.5 * (corner.1 + y));
-                for k in 0..3 {
-                    assert!((got[k] - want[k]).abs() < 1e-4, "child {c} at {s},{t}");
+        for (p, q) in [(5u32, 3u32), (12, 9), (31, 2)] {
+            let n = net(p, q, 11 + p);
+            let ring = ring_points(&n);
+            for c in 0..4 {
+                let (pc, qc) = if c % 2 == 1 { (q, p) } else { (p, q) };
+                let child_ring = split_quarter(&ring, p as usize, q as usize, c);
+                // the child's ring as a net of its own, u fastest
+                let mut points = vec![[0.0f32; 4]; child_ring.len()];
+                for (k, &(i, j)) in ring_order(pc as usize, qc as usize).iter().enumerate() {
+                    let h = child_ring[k];
+                    points[j * (pc as usize + 1) + i] =
+                        [h[0] / h[3], h[1] / h[3], h[2] / h[3], h[3]];
                 }
+                let child = BezierNet {
+                    degree: [pc, qc],
+                    points,
+                    ..net(pc, qc, 1)
+                };
+                for (s, t) in [(0.0, 0.0), (0.25, 0.6), (1.0, 1.0), (0.9, 0.1)] {
+                    let got = child.eval(s, t);
+                    let corner = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)][c];
+                    let (x, y) = turned(c, s, t);
+                    let want = n.eval(0.5 * (corner.0 + x), 0.5 * (corner.1 + y));
+                    for k in 0..3 {
+                        assert!(
+                            (got[k] - want[k]).abs() < 1e-4,
+                            "{p}x{q} child {c} at {s},{t}: {got:?} {want:?}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    /// Siblings share their edges bit for bit (no cracks between them).
+    #[test]
+    fn siblings_share_their_edges_exactly() {
+        let (p, q) = (9usize, 6usize);
+        let ring = ring_points(&net(p as u32, q as u32, 5));
+        let kids: Vec<_> = (0..4).map(|c| split_quarter(&ring, p, q, c)).collect();
+        // children 0 and 1 meet at s = 1/2: child 0's (p, b), child 1's (0, b)
+        for b in 0..=q {
+            assert_eq!(
+                kids[0][child_index(p, q, 0, p, b)],
+                kids[1][child_index(p, q, 1, 0, b)]
+            );
+            assert_eq!(
+                kids[3][child_index(p, q, 3, p, b)],
+                kids[2][child_index(p, q, 2, 0, b)]
+            );
+        }
+        for a in 0..=p {
+            assert_eq!(
+                kids[0][child_index(p, q, 0, a, q)],
+                kids[3][child_index(p, q, 3, a, 0)]
+            );
+        }
+    }
+
+    #[test]
+    fn ring_index_inverts_ring_order() {
+        for (p, q) in [(1, 1), (4, 2), (7, 7), (31, 3)] {
+            for (k, &(i, j)) in ring_order(p, q).iter().enumerate() {
+                assert_eq!(ring_index(p, q, i, j), k, "{p}x{q} ({i}, {j})");
             }
         }
     }
@@ -396,8 +456,10 @@ mod tests {
         assert_eq!(words[h + CFG_CHILD + 1], offsets[&[2, 4]]);
         assert_eq!(words[h + CFG_CHILD + 2], offsets[&[4, 2]]);
         assert_eq!(words[h + CFG_BEZIER], NO_TABLE);
+        // bezier_net.wgsl reads the degrees where child rows would be
+        assert_eq!(words[h + CFG_ROWS], 4 | 2 << 16);
         let bad = BezierNet {
-            degree: [8, 2],
+            degree: [32, 2],
             ..net(4, 2, 1)
         };
         assert!(bad.check().is_err());

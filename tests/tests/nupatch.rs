@@ -242,13 +242,25 @@ fn arcs(quarters: &[[[f64; 3]; 3]], degree: usize) -> (Vec<[f64; 4]>, Vec<f64>) 
     (points, knots)
 }
 
-/// The sphere of radius 1.8 at z = 5 as a NuPatch of orders 5 x 6 (its
-/// quarter arcs degree-raised, exactly): the spans become Bezier nets the
-/// GPU splits and dices through tables in homogeneous coordinates; every
-/// diced point lies on the sphere, the silhouette is the disc, and both
-/// executors agree.
+/// The sphere of radius 1.8 at z = 5 as a NuPatch of orders 5 x 6, 12 x 9
+/// and 32 x 17 (its quarter arcs degree-raised, exactly): the spans become
+/// Bezier nets the GPU splits (`bezier_net.wgsl`, the high orders over
+/// several steps) and dices through tables in homogeneous coordinates;
+/// every diced point lies on the sphere, the silhouette is the disc, and
+/// both executors agree.
 #[test]
 fn a_high_order_rational_sphere_is_round() {
+    for (order_u, order_v) in [(5, 6), (12, 9), (32, 17)] {
+        let s = scene(&rational_sphere(order_u, order_v));
+        assert_eq!(s.bezier_nets.len(), 8);
+        assert!(s.patches.is_empty());
+        check_sphere(&format!("order {order_u} x {order_v} sphere"), &s);
+    }
+}
+
+/// `NuPatch` of the sphere of radius 1.8 at z = 5, its 4 x 2 quarter arcs
+/// raised to the orders.
+fn rational_sphere(order_u: usize, order_v: usize) -> String {
     let circle = [
         [[1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]],
         [[0.0, 1.0, 0.0], [-1.0, 1.0, 0.0], [-1.0, 0.0, 0.0]],
@@ -260,8 +272,8 @@ fn a_high_order_rational_sphere_is_round() {
         [[0.0, -1.0, 0.0], [1.0, -1.0, 0.0], [1.0, 0.0, 0.0]],
         [[1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]],
     ];
-    let (cu, ku) = arcs(&circle, 4);
-    let (cv, kv) = arcs(&meridian, 5);
+    let (cu, ku) = arcs(&circle, order_u - 1);
+    let (cv, kv) = arcs(&meridian, order_v - 1);
     let mut pw = String::new();
     for m in &cv {
         for c in &cu {
@@ -281,16 +293,13 @@ fn a_high_order_rational_sphere_is_round() {
             .collect::<Vec<_>>()
             .join(" ")
     };
-    let s = scene(&format!(
-        "Surface \"constant\"\nNuPatch {} 5 [{}] 0 4 {} 6 [{}] 0 2 \"Pw\" [{pw}]",
+    format!(
+        "Surface \"constant\"\nNuPatch {} {order_u} [{}] 0 4 {} {order_v} [{}] 0 2 \"Pw\" [{pw}]",
         cu.len(),
         list(&ku),
         cv.len(),
         list(&kv)
-    ));
-    assert_eq!(s.bezier_nets.len(), 8);
-    assert!(s.patches.is_empty());
-    check_sphere("high-order sphere", &s);
+    )
 }
 
 /// Trim loops in the unit (u, v) square: a square border at 0.1 .. 0.9

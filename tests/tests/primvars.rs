@@ -322,15 +322,22 @@ fn greville(knots: &[f64], order: usize) -> Vec<f64> {
 /// whose control points sit at their Greville abscissae (so x and y are
 /// linear in u and v), with `extra` variables.
 fn high_order_nupatch(rational: bool, extra: &str) -> String {
-    let uk = [0.0, 0.0, 0.0, 0.0, 0.0, 0.45, 1.0, 1.0, 1.0, 1.0, 1.0];
+    nupatch_of_order(5, rational, extra)
+}
+
+/// The same NuPatch of order `order_u` in u.
+fn nupatch_of_order(order_u: usize, rational: bool, extra: &str) -> String {
+    let mut uk = vec![0.0; order_u];
+    uk.push(0.45);
+    uk.extend(vec![1.0; order_u]);
     let vk = [0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0];
-    let (gu, gv) = (greville(&uk, 5), greville(&vk, 4));
+    let (gu, gv) = (greville(&uk, order_u), greville(&vk, 4));
     let (mut pw, mut pref) = (String::new(), String::new());
     for (j, v) in gv.iter().enumerate() {
         for (i, u) in gu.iter().enumerate() {
             let (x, y) = (-1.6 + 3.2 * u, -1.2 + 2.4 * v);
             let w: f64 = if rational {
-                [1.0, 3.0, 0.5, 2.5, 1.2, 1.0][i] * [1.0, 2.0, 0.7, 1.0][j]
+                [1.0, 3.0, 0.5, 2.5, 1.2, 1.0][i % 6] * [1.0, 2.0, 0.7, 1.0][j]
             } else {
                 1.0
             };
@@ -345,7 +352,8 @@ fn high_order_nupatch(rational: bool, extra: &str) -> String {
             .join(" ")
     };
     format!(
-        "NuPatch 6 5 [{}] 0 1 4 4 [{}] 0 1 \"Pw\" [{pw}] \"vertex point pref\" [{pref}] {extra}",
+        "NuPatch {} {order_u} [{}] 0 1 4 4 [{}] 0 1 \"Pw\" [{pw}] \"vertex point pref\" [{pref}] {extra}",
+        gu.len(),
         knots(&uk),
         knots(&vk)
     )
@@ -353,9 +361,10 @@ fn high_order_nupatch(rational: bool, extra: &str) -> String {
 
 #[test]
 fn every_class_reaches_shaders_on_nupatches_of_high_order() {
-    // vertex: through the net's own basis, rational or not
-    for rational in [false, true] {
-        let img = image(2, &high_order_nupatch(rational, ""));
+    // vertex: through the net's own basis, rational or not, up to nets of
+    // 20 x 4 = 80 control values (order 20)
+    for (order_u, rational) in [(5, false), (5, true), (20, false), (20, true)] {
+        let img = image(2, &nupatch_of_order(order_u, rational, ""));
         let n = check(
             &img,
             |x, y| {
@@ -363,7 +372,7 @@ fn every_class_reaches_shaders_on_nupatches_of_high_order() {
             },
             0.03,
         );
-        assert!(n > 1500, "rational {rational}: {n} pixels");
+        assert!(n > 1500, "order {order_u}, rational {rational}: {n} pixels");
     }
     // varying: bilinear over each segment (corners at knots 0, 0.45, 1)
     let foo = [0.0, 0.6, 1.0, 0.3, 0.9, 0.2];

@@ -10,6 +10,7 @@ const INSTANCE: &str = include_str!("../../shaders/instance.wgsl");
 const COLOUR: &str = include_str!("../../shaders/colour.wgsl");
 const BEZIER: &str = include_str!("../../shaders/bezier.wgsl");
 const SUBDIV: &str = include_str!("../../shaders/subdiv.wgsl");
+const BEZIER_NET: &str = include_str!("../../shaders/bezier_net.wgsl");
 const QUADRIC: &str = include_str!("../../shaders/quadric.wgsl");
 const BOUND: &str = include_str!("../../shaders/bound.wgsl");
 const SHADE: &str = include_str!("../../shaders/shade.wgsl");
@@ -48,12 +49,13 @@ impl ModuleKind {
     ];
 
     fn parts(self) -> &'static [(&'static str, &'static str)] {
-        const STAGES: [(&str, &str); 13] = [
+        const STAGES: [(&str, &str); 14] = [
             ("common.wgsl", COMMON),
             ("instance.wgsl", INSTANCE),
             ("colour.wgsl", COLOUR),
             ("bezier.wgsl", BEZIER),
             ("subdiv.wgsl", SUBDIV),
+            ("bezier_net.wgsl", BEZIER_NET),
             ("quadric.wgsl", QUADRIC),
             ("bound.wgsl", BOUND),
             ("shade.wgsl", SHADE),
@@ -63,8 +65,8 @@ impl ModuleKind {
             ("dice.wgsl", DICE),
             ("init.wgsl", INIT),
         ];
-        const MEGA: [(&str, &str); 14] = concat_parts(STAGES, ("megakernel.wgsl", MEGAKERNEL));
-        const MULTI: [(&str, &str); 14] = concat_parts(STAGES, ("multipass.wgsl", MULTIPASS));
+        const MEGA: [(&str, &str); 15] = concat_parts(STAGES, ("megakernel.wgsl", MEGAKERNEL));
+        const MULTI: [(&str, &str); 15] = concat_parts(STAGES, ("multipass.wgsl", MULTIPASS));
         match self {
             ModuleKind::Megakernel => &MEGA,
             ModuleKind::Multipass => &MULTI,
@@ -84,12 +86,12 @@ impl ModuleKind {
 }
 
 const fn concat_parts(
-    stages: [(&'static str, &'static str); 13],
+    stages: [(&'static str, &'static str); 14],
     last: (&'static str, &'static str),
-) -> [(&'static str, &'static str); 14] {
-    let mut out = [last; 14];
+) -> [(&'static str, &'static str); 15] {
+    let mut out = [last; 15];
     let mut i = 0;
-    while i < 13 {
+    while i < 14 {
         out[i] = stages[i];
         i += 1;
     }

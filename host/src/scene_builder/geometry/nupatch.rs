@@ -13,15 +13,18 @@
 //! control weights where rational, so the GPU's weighted sum gives the
 //! rational interpolation).
 //!
-//! Orders 5 to 8 keep their degrees: each span becomes a Bezier net
+//! Orders 5 to 32 keep their degrees: each span becomes a Bezier net
 //! (`reyes_pipeline::BezierNet`, homogeneous control points and weights),
-//! which the GPU splits and dices exactly through its table-patch path;
-//! shader-bound primitive variables are not carried on those yet.
+//! which the GPU splits (`bezier_net.wgsl`, in steps of bounded cost) and
+//! dices exactly through its table-patch path; shader-bound primitive
+//! variables on them are the net's own Bezier control values.
 //!
 //! Patches run over their spans' knot values (u, v as the RISpec gives
 //! them to shaders). The current trim loops (`TrimCurve`, `trim.rs`) drop
 //! the spans they remove and mark those they cross for the GPU's
-//! per-sample trim. Not yet: orders above 8 (skipped with a warning).
+//! per-sample trim. Orders above 32 are skipped with a warning (the
+//! shading glue keeps a net's Bernstein weights in fixed private arrays;
+//! `reyes_pipeline::bezier_net::MAX_NET_DEGREE`).
 
 use super::super::trim::{BoxTrim, TrimSet};
 use super::patches::to_camera;
