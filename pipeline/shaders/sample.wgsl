@@ -90,23 +90,80 @@ fn trim_keeps(mat: Material, uv: vec2<f32>) -> TrimTest {
 // (and counted) so that one loop stays bounded.
 const MAX_SAMPLES_PER_MICROPOLYGON: u32 = 1024u;
 
+// Raster positions snap to a grid of 1/SUBPIXEL of a pixel, where edge
+// functions are exact integers: an edge two triangles share (a quad's
+// diagonal, or neighbouring micropolygons' common side) is one number,
+// negated, in both, whatever the compiler fuses, so a sample exactly on it
+// falls in one of them at least (tests/tests/coverage_edges.rs: float edge
+// functions left holes on an H200 with jitter off). Relative coordinates
+// stay below 32,000 grid steps (500 pixels), so no product passes 2^30; a
+// larger triangle, or one beyond 2^24 steps from the origin, takes the
+// float edge functions instead.
+const SUBPIXEL: f32 = 64.0;
+const FIXED_EXTENT: f32 = 32000.0;
+const FIXED_RANGE: f32 = 16777216.0;
+
+fn snap(x: vec2<f32>) -> vec2<i32> {
+    return vec2<i32>(round(x * SUBPIXEL));
+}
+
+fn edge_fixed(a: vec2<i32>, b: vec2<i32>, p: vec2<i32>) -> i32 {
+    let ab = b - a;
+    let ap = p - a;
+    return ab.x * ap.y - ab.y * ap.x;
+}
+
 fn edge_raw(a: vec2<f32>, b: vec2<f32>, p: vec2<f32>) -> f32 {
     return (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x);
 }
 
-// The edge function of a to b at p, antisymmetric by construction: both
-// orders evaluate the one expression on the same operands, so where the
-// compiler evaluates it alike, edge(b, a, p) is -edge(a, b, p) to the bit
-// (the orders written out rounded apart under fused multiply-adds, and a
-// sample on an edge two triangles share fell in neither). WGSL cannot
-// forbid contraction, so this is not a guarantee: samples exactly on edges
-// still miss on an H200 with jitter off (tests/tests/coverage_edges.rs);
-// snapping to a fixed-point grid with integer edge functions would be.
+// The float edge function of a to b at p, antisymmetric where the compiler
+// evaluates its one expression alike (the fallback of the fixed grid).
 fn edge(a: vec2<f32>, b: vec2<f32>, p: vec2<f32>) -> f32 {
     if a.x < b.x || (a.x == b.x && a.y < b.y) {
         return edge_raw(a, b, p);
     }
     return -edge_raw(b, a, p);
+}
+
+struct Barycentric {
+    // the weights of a, b and c at p (each from its own edge)
+    w: vec3<f32>,
+    // the signed raster area (> 0: counter-clockwise in raster space)
+    area: f32,
+    inside: bool,
+}
+
+// p against triangle (a, b, c), on the fixed grid where it fits.
+fn barycentric(a: vec2<f32>, b: vec2<f32>, c: vec2<f32>, p: vec2<f32>) -> Barycentric {
+    let lo = min(min(a, b), min(c, p));
+    let hi = max(max(a, b), max(c, p));
+    let fits = all((hi - lo) * SUBPIXEL < vec2<f32>(FIXED_EXTENT)) && all(abs(lo) * SUBPIXEL < vec2<f32>(FIXED_RANGE)) && all(abs(hi) * SUBPIXEL < vec2<f32>(FIXED_RANGE));
+    var out = Barycentric(vec3<f32>(0.0), 0.0, false);
+    if fits {
+        let ia = snap(a);
+        let ib = snap(b);
+        let ic = snap(c);
+        let ip = snap(p);
+        let area = edge_fixed(ia, ib, ic);
+        if area == 0 {
+            return out;
+        }
+        let e = vec3<i32>(edge_fixed(ib, ic, ip), edge_fixed(ic, ia, ip), edge_fixed(ia, ib, ip));
+        let sign = select(-1, 1, area > 0);
+        out.inside = all(e * sign >= vec3<i32>(0));
+        out.area = f32(area) / (SUBPIXEL * SUBPIXEL);
+        out.w = vec3<f32>(e) / f32(area);
+        return out;
+    }
+    let area = edge(a, b, c);
+    if abs(area) < 1e-20 {
+        return out;
+    }
+    out.area = area;
+    out.w = vec3<f32>(edge(b, c, p), edge(c, a, p), edge(a, b, p)) / area;
+    out.inside = all(out.w >= vec3<f32>(0.0));
+    return out;
 }
 
 // The variable pass's values (3 words per sample), and (64-bit path) a
@@ -166,18 +223,16 @@ fn write_sample(index: u32, depth: f32, packed: u32) {
 // its corners' `ta`, `tb`, `tc`.
 // `va`, `vb`, `vc`: the corners' output variable (variable passes).
 fn sample_triangle(index: u32, seed: u32, solid: u32, trim: u32, matte: bool, p: vec2<f32>, a: vec4<f32>, b: vec4<f32>, c: vec4<f32>, ca: vec4<f32>, cb: vec4<f32>, cc: vec4<f32>, ta: vec2<f32>, tb: vec2<f32>, tc: vec2<f32>, va: vec3<f32>, vb: vec3<f32>, vc: vec3<f32>) -> bool {
-    let area = edge(a.xy, b.xy, c.xy);
-    if abs(area) < 1e-20 {
-        return false;
-    }
     // each weight from its own edge, so that an edge two triangles share
     // is one number, negated, in both (not a remainder 1 - w0 - w1)
-    let w0 = edge(b.xy, c.xy, p) / area;
-    let w1 = edge(c.xy, a.xy, p) / area;
-    let w2 = edge(a.xy, b.xy, p) / area;
-    if w0 < 0.0 || w1 < 0.0 || w2 < 0.0 {
+    let bary = barycentric(a.xy, b.xy, c.xy, p);
+    if !bary.inside {
         return false;
     }
+    let area = bary.area;
+    let w0 = bary.w.x;
+    let w1 = bary.w.y;
+    let w2 = bary.w.z;
     let z = w0 * a.z + w1 * b.z + w2 * c.z;
     if z < frame.clipping.x || z > frame.clipping.y {
         return true;

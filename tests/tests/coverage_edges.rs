@@ -3,11 +3,12 @@
 //! puts many samples on the diagonals of its micropolygons and on the
 //! edges neighbours share. Both executors, with and without hole closing.
 //!
-//! Open on GPUs (issue 17's closing note): on an H200 this scene had 16
-//! holes at 32x32; an exactly antisymmetric edge function and a weight per
-//! edge (`sample.wgsl`) leave 3 to 9, depending on the hole factor, and
-//! none with jitter (the default). lavapipe has none either way, so CI
-//! passes; a GPU run of this test fails until the cause is found.
+//! On an H200 this scene had 16 holes at 32x32 with float edge functions,
+//! and 3 to 9 (by hole factor) once they were antisymmetric: fused
+//! multiply-adds rounded a shared edge apart in its two triangles.
+//! `sample.wgsl` now snaps raster positions to a 1/64-pixel grid where edge
+//! functions are exact integers, so a shared edge is one number in both.
+//! lavapipe never showed the holes; the GPU runs are in the closing notes.
 
 use reyes::scene_builder::{build, BuildOptions, RibSource};
 use reyes_pipeline::{Exec, RenderSettings};

@@ -455,6 +455,9 @@ fn main() {
         ("NuPatch sheet, order 6 (Bezier nets)", || {
             nupatch_sheet(6, false)
         }),
+        ("NuPatch sheet, order 12 (Bezier nets)", || {
+            nupatch_sheet(12, false)
+        }),
         ("NuPatch sheet, order 4, trimmed (13 loops)", || {
             nupatch_sheet(4, true)
         }),
