@@ -441,7 +441,7 @@ fn sphere_pairs(solid: bool) -> (String, usize) {
 fn main() {
     let args = Args::parse();
     let frames = args.frames as usize;
-    let families: [Family; 16] = [
+    let families: [Family; 17] = [
         ("Bezier PatchMesh", bezier_sheet),
         ("Bezier PatchMesh + unused kinds", bezier_all_kinds),
         ("quadrics", quadrics),
