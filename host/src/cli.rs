@@ -146,6 +146,16 @@ pub struct RenderArgs {
     /// the factors as close as possible (4 -> 2x2, 8 -> 4x2, 7 -> 7x1).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=4096))]
     pub samples: Option<u32>,
+    /// Render the image in buckets (tiles) of W x H pixels, each with
+    /// sample buffers of its own; default: the whole image where its
+    /// samples fit the device's bindings and --gpu-memory, else the
+    /// largest buckets that do. The image is the same either way.
+    #[arg(long, num_args = 2, value_names = ["W", "H"], value_parser = clap::value_parser!(u32).range(1..=65536))]
+    pub bucket_size: Option<Vec<u32>>,
+    /// MiB that one bucket's sample and pixel buffers may take together
+    /// (smaller buckets where they would take more).
+    #[arg(long, value_name = "MIB", value_parser = clap::value_parser!(u64).range(1..=1 << 30))]
+    pub gpu_memory: Option<u64>,
     /// How the Reyes stages are scheduled on the GPU.
     #[arg(long, value_enum, default_value_t = ExecArg::Auto)]
     pub exec: ExecArg,
@@ -332,6 +342,8 @@ impl RenderArgs {
                 .hole_factor
                 .or(preset.map(|p| p.hole_factor))
                 .unwrap_or(defaults.hole_factor),
+            bucket_size: self.bucket_size.as_ref().map(|b| [b[0], b[1]]),
+            gpu_memory: self.gpu_memory.map(|m| m << 20),
             ..defaults
         }
     }

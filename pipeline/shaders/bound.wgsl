@@ -56,15 +56,23 @@ fn depth_ranges(c: array<vec3<f32>, 16>) -> vec2<f32> {
     return vec2<f32>(du, dv);
 }
 
+// The raster rectangle (x0, y0, x1, y1) of the bucket's sample window:
+// pieces outside it (widened by the cull margin) write none of its
+// samples. One bucket: the image.
+fn bucket_pixels() -> vec4<f32> {
+    let ns = vec2<f32>(frame.pixel_samples);
+    return vec4<f32>(vec2<f32>(frame.window_origin) / ns, vec2<f32>(frame.window_origin + frame.window_size) / ns);
+}
+
 // Whether all control points (hence the patch) lie outside one side plane
 // of the perspective frustum, widened by the cull margin. The planes pass
 // through the eye, so this also culls pieces that reach behind it.
 fn outside_side_planes(c: array<vec3<f32>, 16>) -> bool {
     let m = frame.cull_margin;
-    let res = vec2<f32>(frame.resolution);
+    let w = bucket_pixels();
     // screen-space bounds of the widened raster window
-    let a = (vec2<f32>(-m) - frame.screen_offset) / frame.screen_scale;
-    let b = (res + m - frame.screen_offset) / frame.screen_scale;
+    let a = (w.xy - m - frame.screen_offset) / frame.screen_scale;
+    let b = (w.zw + m - frame.screen_offset) / frame.screen_scale;
     let lo = min(a, b);
     let hi = max(a, b);
     var below = vec2<bool>(true);
@@ -202,14 +210,14 @@ fn bound_item(it: WorkItem) -> u32 {
         lo = min(lo, r[i].xy);
         hi = max(hi, r[i].xy);
     }
-    let res = vec2<f32>(frame.resolution);
+    let w = bucket_pixels();
     var m = frame.cull_margin;
     if db > 0.0 {
         // zmin > 0 here: the eye-plane case returned above
         let scale = max(abs(frame.screen_scale.x), abs(frame.screen_scale.y)) * frame.projection_scale;
         m += db * scale / select(1.0, max(zmin, near), frame.perspective != 0u);
     }
-    if hi.x < -m || hi.y < -m || lo.x > res.x + m || lo.y > res.y + m {
+    if hi.x < w.x - m || hi.y < w.y - m || lo.x > w.z + m || lo.y > w.w + m {
         return BOUND_CULL;
     }
     let mp = sqrt(max(mat.color.w, 1e-4));

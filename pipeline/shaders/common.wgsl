@@ -95,6 +95,23 @@ struct FrameUniforms {
     variable: u32,
     // VAR_SHADER: the hash of the shader output parameter's name
     variable_name: u32,
+    // The bucket (tile) being rendered: its pixels (origin, size), and the
+    // window of samples its buffers hold (origin, size, in samples): the
+    // tile widened by the filter's reach. One bucket: the whole image.
+    tile_origin: vec2<u32>,
+    tile_size: vec2<u32>,
+    window_origin: vec2<u32>,
+    window_size: vec2<u32>,
+}
+
+// The samples the buffers hold (the bucket's window).
+fn sample_count() -> u32 {
+    return frame.window_size.x * frame.window_size.y;
+}
+
+// Where global sample (gx, gy), inside the window, is kept.
+fn window_index(gx: u32, gy: u32) -> u32 {
+    return (gy - frame.window_origin.y) * frame.window_size.x + (gx - frame.window_origin.x);
 }
 
 // A float's bits in an order unsigned comparison keeps (for atomicMax),

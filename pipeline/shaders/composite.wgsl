@@ -106,10 +106,9 @@ fn filtered(gid: vec2<u32>, variable: bool) -> vec4<f32> {
     let centre = vec2<f32>(gid.xy) + 0.5;
     let r = 0.5 * frame.filter_width;
     let ns = vec2<f32>(frame.pixel_samples);
-    let grid = vec2<f32>(frame.resolution * frame.pixel_samples);
-    let lo = max(floor((centre - r) * ns), vec2<f32>(0.0));
-    let hi = min(floor((centre + r) * ns), grid - 1.0);
-    let row = frame.resolution.x * frame.pixel_samples.x;
+    // the window holds every sample the bucket's pixels reach
+    let lo = max(floor((centre - r) * ns), vec2<f32>(frame.window_origin));
+    let hi = min(floor((centre + r) * ns), vec2<f32>(frame.window_origin + frame.window_size) - 1.0);
     var sum = vec4<f32>(0.0);
     var weight = 0.0;
     for (var gy = u32(lo.y); gy <= u32(hi.y); gy++) {
@@ -120,9 +119,9 @@ fn filtered(gid: vec2<u32>, variable: bool) -> vec4<f32> {
             }
             let wgt = filter_weight(d);
             if variable {
-                sum += wgt * read_variable(gy * row + gx);
+                sum += wgt * read_variable(window_index(gx, gy));
             } else {
-                sum += wgt * read_sample(gy * row + gx);
+                sum += wgt * read_sample(window_index(gx, gy));
             }
             weight += wgt;
         }
@@ -137,10 +136,10 @@ fn filtered(gid: vec2<u32>, variable: bool) -> vec4<f32> {
 // A variable pass's image: its values filtered as the colour is.
 @compute @workgroup_size(8, 8)
 fn composite_variable(@builtin(global_invocation_id) gid: vec3<u32>) {
-    if gid.x >= frame.resolution.x || gid.y >= frame.resolution.y {
+    if gid.x >= frame.tile_size.x || gid.y >= frame.tile_size.y {
         return;
     }
-    image[gid.y * frame.resolution.x + gid.x] = filtered(gid.xy, true);
+    image[gid.y * frame.tile_size.x + gid.x] = filtered(frame.tile_origin + gid.xy, true);
 }
 
 // Before the variable passes (64-bit path): the samples' keys copied to
@@ -150,8 +149,8 @@ fn composite_variable(@builtin(global_invocation_id) gid: vec3<u32>) {
 @compute @workgroup_size(16, 16)
 fn copy_sample_keys(@builtin(global_invocation_id) gid: vec3<u32>) {
 #ifdef INT64
-    let row = frame.resolution.x * frame.pixel_samples.x;
-    if gid.x < row && gid.y < frame.resolution.y * frame.pixel_samples.y {
+    let row = frame.window_size.x;
+    if gid.x < row && gid.y < frame.window_size.y {
         let i = gid.y * row + gid.x;
         sample_keys[i] = sample_words[i];
     }
@@ -160,20 +159,20 @@ fn copy_sample_keys(@builtin(global_invocation_id) gid: vec3<u32>) {
 
 @compute @workgroup_size(8, 8)
 fn composite(@builtin(global_invocation_id) gid: vec3<u32>) {
-    if gid.x >= frame.resolution.x || gid.y >= frame.resolution.y {
+    if gid.x >= frame.tile_size.x || gid.y >= frame.tile_size.y {
         return;
     }
-    image[gid.y * frame.resolution.x + gid.x] = filtered(gid.xy, false);
-    let row = frame.resolution.x * frame.pixel_samples.x;
+    let pixel = frame.tile_origin + gid.xy;
+    image[gid.y * frame.tile_size.x + gid.x] = filtered(pixel, false);
     if frame.write_depth != 0u {
         // the pixel's own samples (not the filter's footprint)
         var z = bitcast<f32>(0x7f800000u);
         let ps = frame.pixel_samples;
         for (var sy = 0u; sy < ps.y; sy++) {
             for (var sx = 0u; sx < ps.x; sx++) {
-                z = min(z, sample_depth_of((gid.y * ps.y + sy) * row + gid.x * ps.x + sx));
+                z = min(z, sample_depth_of(window_index(pixel.x * ps.x + sx, pixel.y * ps.y + sy)));
             }
         }
-        depth_image[gid.y * frame.resolution.x + gid.x] = z;
+        depth_image[gid.y * frame.tile_size.x + gid.x] = z;
     }
 }

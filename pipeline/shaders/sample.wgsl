@@ -23,11 +23,6 @@
 @group(0) @binding(21) var<storage, read_write> solid_fragments: array<atomic<u32>>;
 
 
-// Samples of the frame (the list heads in solid_fragments).
-fn sample_count() -> u32 {
-    return frame.resolution.x * frame.pixel_samples.x * frame.resolution.y * frame.pixel_samples.y;
-}
-
 // Adds a fragment of a solid's surface to sample `index`'s list. The
 // fallback's colour pass adds none: the resolve after its depth pass wrote
 // the visible ones.
@@ -90,16 +85,17 @@ fn trim_keeps(mat: Material, uv: vec2<f32>) -> TrimTest {
 // (and counted) so that one loop stays bounded.
 const MAX_SAMPLES_PER_MICROPOLYGON: u32 = 1024u;
 
-// Raster positions snap to a grid of 1/SUBPIXEL of a pixel, where edge
+// Raster positions snap to a grid of 1/SUBPIXEL of a pixel (as GPU
+// rasterizers' 8 subpixel bits), where edge
 // functions are exact integers: an edge two triangles share (a quad's
 // diagonal, or neighbouring micropolygons' common side) is one number,
 // negated, in both, whatever the compiler fuses, so a sample exactly on it
 // falls in one of them at least (tests/tests/coverage_edges.rs: float edge
 // functions left holes on an H200 with jitter off). Relative coordinates
-// stay below 32,000 grid steps (500 pixels), so no product passes 2^30; a
+// stay below 32,000 grid steps (125 pixels), so no product passes 2^30; a
 // larger triangle, or one beyond 2^24 steps from the origin, takes the
 // float edge functions instead.
-const SUBPIXEL: f32 = 64.0;
+const SUBPIXEL: f32 = 256.0;
 const FIXED_EXTENT: f32 = 32000.0;
 const FIXED_RANGE: f32 = 16777216.0;
 
@@ -222,7 +218,7 @@ fn write_sample(index: u32, depth: f32, packed: u32) {
 // index, 0: none) is trimmed per sample at the (u, v) interpolated from
 // its corners' `ta`, `tb`, `tc`.
 // `va`, `vb`, `vc`: the corners' output variable (variable passes).
-fn sample_triangle(index: u32, seed: u32, solid: u32, trim: u32, matte: bool, p: vec2<f32>, a: vec4<f32>, b: vec4<f32>, c: vec4<f32>, ca: vec4<f32>, cb: vec4<f32>, cc: vec4<f32>, ta: vec2<f32>, tb: vec2<f32>, tc: vec2<f32>, va: vec3<f32>, vb: vec3<f32>, vc: vec3<f32>) -> bool {
+fn sample_triangle(index: u32, global: u32, seed: u32, solid: u32, trim: u32, matte: bool, p: vec2<f32>, a: vec4<f32>, b: vec4<f32>, c: vec4<f32>, ca: vec4<f32>, cb: vec4<f32>, cc: vec4<f32>, ta: vec2<f32>, tb: vec2<f32>, tc: vec2<f32>, va: vec3<f32>, vb: vec3<f32>, vc: vec3<f32>) -> bool {
     // each weight from its own edge, so that an edge two triangles share
     // is one number, negated, in both (not a remainder 1 - w0 - w1)
     let bary = barycentric(a.xy, b.xy, c.xy, p);
@@ -243,7 +239,7 @@ fn sample_triangle(index: u32, seed: u32, solid: u32, trim: u32, matte: bool, p:
     let colour = w0 * ca + w1 * cb + w2 * cc;
     var covered = true;
     if colour.a < 1.0 {
-        let h = f32(pcg(index ^ pcg(seed)) >> 8u) * (1.0 / 16777216.0);
+        let h = f32(pcg(global ^ pcg(seed)) >> 8u) * (1.0 / 16777216.0);
         covered = h < colour.a;
     }
     let packed = select(pack_rgb9e5(colour.rgb), MATTE_COLOUR, matte);
@@ -306,10 +302,10 @@ fn rasterize_quad(seed: u32, solid: u32, trim: u32, matte: bool, uv: vec4<f32>, 
         result.bucket = u32(centres);
     }
 
+    // the samples of the bucket's window (the image's with one bucket)
     let ns = vec2<f32>(frame.pixel_samples);
-    let grid = vec2<f32>(frame.resolution * frame.pixel_samples);
-    let g0 = max(floor(lo * ns), vec2<f32>(0.0));
-    let g1 = min(floor(hi * ns), grid - 1.0);
+    let g0 = max(floor(lo * ns), vec2<f32>(frame.window_origin));
+    let g1 = min(floor(hi * ns), vec2<f32>(frame.window_origin + frame.window_size) - 1.0);
     if g1.x < g0.x || g1.y < g0.y {
         return result;
     }
@@ -335,13 +331,15 @@ fn rasterize_quad(seed: u32, solid: u32, trim: u32, matte: bool, uv: vec4<f32>, 
         let gx = x0 + s % w;
         let gy = y0 + s / w;
         let p = sample_position(gx, gy);
-        let index = gy * row + gx;
+        // the image-wide index seeds the sample's hash, so buckets agree
+        let global = gy * row + gx;
+        let index = window_index(gx, gy);
         let t0 = uv.xy;
         let t1 = uv.zy;
         let t2 = uv.zw;
         let t3 = uv.xw;
-        if !sample_triangle(index, seed, solid, trim, matte, p, a, b, c, c0, c1, c2, t0, t1, t2, v0, v1, v2) {
-            sample_triangle(index, seed, solid, trim, matte, p, a, c, d, c0, c2, c3, t0, t2, t3, v0, v2, v3);
+        if !sample_triangle(index, global, seed, solid, trim, matte, p, a, b, c, c0, c1, c2, t0, t1, t2, v0, v1, v2) {
+            sample_triangle(index, global, seed, solid, trim, matte, p, a, c, d, c0, c2, c3, t0, t2, t3, v0, v2, v3);
         }
         result.iterations += trim_cost;
     }

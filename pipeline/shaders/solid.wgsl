@@ -70,7 +70,7 @@ fn fragment_before(d: u32, i: u32, c: u32, d2: u32, i2: u32, c2: u32) -> bool {
 
 @compute @workgroup_size(16, 16)
 fn resolve_solids(@builtin(global_invocation_id) gid: vec3<u32>) {
-    let grid = frame.resolution * frame.pixel_samples;
+    let grid = frame.window_size;
     if gid.x >= grid.x || gid.y >= grid.y {
         return;
     }

@@ -43,6 +43,12 @@ pub struct FrameUniforms {
     pub variable: u32,
     /// `VAR_SHADER` passes: the hash of the output parameter's name.
     pub variable_name: u32,
+    /// The bucket being rendered: its pixels (origin, size) and the window
+    /// of samples its buffers hold (origin, size, in samples).
+    pub tile_origin: [u32; 2],
+    pub tile_size: [u32; 2],
+    pub window_origin: [u32; 2],
+    pub window_size: [u32; 2],
 }
 
 #[repr(C)]
@@ -386,6 +392,10 @@ mod tests {
                 write_depth,
                 variable,
                 variable_name,
+                tile_origin,
+                tile_size,
+                window_origin,
+                window_size,
             ]
         );
         check!(

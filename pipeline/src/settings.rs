@@ -215,6 +215,14 @@ pub struct RenderSettings {
     /// Surface variables to write to images of their own
     /// (`Frame::variables`), each by a pass of its own after the frame.
     pub output_variables: Vec<OutputVariable>,
+    /// Buckets: the image is rendered in tiles of this many pixels, each
+    /// with sample buffers of its own (`gpu::buckets`); `None`: the whole
+    /// image where its samples fit the device's bindings and
+    /// `gpu_memory`, else the largest tiles that do.
+    pub bucket_size: Option<[u32; 2]>,
+    /// Bytes a bucket's sample and pixel buffers may take together
+    /// (`--gpu-memory`); `None`: only the device's binding limit.
+    pub gpu_memory: Option<u64>,
 }
 
 impl Default for RenderSettings {
@@ -237,6 +245,8 @@ impl Default for RenderSettings {
             read_back_image: true,
             read_back_depth: false,
             output_variables: Vec::new(),
+            bucket_size: None,
+            gpu_memory: None,
         }
     }
 }

@@ -43,6 +43,8 @@ pub struct RenderStats {
     pub histogram: [u64; 4],
     /// Megakernel slices (dispatches) or multipass levels run.
     pub slices: u64,
+    /// Buckets the image was rendered in (`gpu::buckets`).
+    pub buckets: u64,
     /// Per queue (split, dice16, dice8, dice4): items pushed, and capacity.
     pub queue_items: [u64; 4],
     pub queue_capacity: [u64; 4],
@@ -161,6 +163,7 @@ impl fmt::Display for RenderStats {
         writeln!(f, "pipeline build       {:.1} ms", self.pipeline_build_ms)?;
         writeln!(f, "over displacement bd {}", self.displacement_over_bound)?;
         writeln!(f, "slices               {}", self.slices)?;
+        writeln!(f, "buckets              {}", self.buckets)?;
         writeln!(
             f,
             "steps (idle)         {} ({})",

@@ -6,7 +6,7 @@
 //! On an H200 this scene had 16 holes at 32x32 with float edge functions,
 //! and 3 to 9 (by hole factor) once they were antisymmetric: fused
 //! multiply-adds rounded a shared edge apart in its two triangles.
-//! `sample.wgsl` now snaps raster positions to a 1/64-pixel grid where edge
+//! `sample.wgsl` now snaps raster positions to a 1/256-pixel grid where edge
 //! functions are exact integers, so a shared edge is one number in both.
 //! lavapipe never showed the holes; the GPU runs are in the closing notes.
 

@@ -141,8 +141,10 @@ pub struct FrameBuffers {
     pub pool_base: [u32; 2],
     patch_pool: wgpu::Buffer,
     point_pool: wgpu::Buffer,
-    pub resolution: [u32; 2],
-    pub pixel_samples: [u32; 2],
+    /// The largest bucket's window of samples and tile of pixels
+    /// (`gpu::buckets`) the sample and image buffers hold.
+    pub window: [u32; 2],
+    pub tile: [u32; 2],
     pub int64: bool,
     pub num_samples: u64,
     pub pixels: u64,
@@ -208,16 +210,16 @@ impl FrameBuffers {
         capacity: u32,
         pool_base: [u32; 2],
         pool_capacity: [u32; 2],
-        resolution: [u32; 2],
-        pixel_samples: [u32; 2],
+        window: [u32; 2],
+        tile: [u32; 2],
         num_workgroups: u32,
         int64: bool,
         capture_capacity: u32,
         solid_capacity: u32,
         variables: bool,
     ) -> Result<FrameBuffers, RenderError> {
-        let pixels = resolution[0] as u64 * resolution[1] as u64;
-        let num_samples = pixels * pixel_samples[0] as u64 * pixel_samples[1] as u64;
+        let pixels = tile[0] as u64 * tile[1] as u64;
+        let num_samples = window[0] as u64 * window[1] as u64;
         let slots = NUM_QUEUES as u64 * capacity as u64;
         let solid_bytes = if solid_capacity > 0 {
             (num_samples + 4 * solid_capacity as u64) * 4
@@ -297,8 +299,8 @@ impl FrameBuffers {
                 (pool_base[1] as u64 + pool_capacity[1] as u64) * 16,
                 rw,
             ),
-            resolution,
-            pixel_samples,
+            window,
+            tile,
             int64,
             num_samples,
             pixels,
@@ -519,10 +521,7 @@ impl FrameRun<'_> {
             queries: fb.queries.as_ref().map(|q| &q.0),
             next: *timer_base,
         };
-        let grid = [
-            fb.resolution[0] * fb.pixel_samples[0],
-            fb.resolution[1] * fb.pixel_samples[1],
-        ];
+        let grid = fb.window;
         let mut enc = ctx.device.create_command_encoder(&Default::default());
         {
             let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
@@ -723,7 +722,7 @@ impl FrameRun<'_> {
             queries: fb.queries.as_ref().map(|q| &q.0),
             next: *timer_base,
         };
-        let res = fb.resolution;
+        let res = fb.tile;
         let mut enc = ctx.device.create_command_encoder(&Default::default());
         {
             let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
@@ -779,10 +778,7 @@ impl FrameRun<'_> {
             });
             pass.set_pipeline(&self.pipelines.copy_sample_keys);
             pass.set_bind_group(0, &bind, &[]);
-            let grid = [
-                fb.resolution[0] * fb.pixel_samples[0],
-                fb.resolution[1] * fb.pixel_samples[1],
-            ];
+            let grid = fb.window;
             pass.dispatch_workgroups(grid[0].div_ceil(16), grid[1].div_ceil(16), 1);
         }
         ctx.queue.submit([enc.finish()]);
@@ -819,7 +815,7 @@ impl FrameRun<'_> {
         let fb = self.fb;
         ctx.queue.write_buffer(&fb.uniforms, 0, bytes_of(uniforms));
         let bind = self.composite_bind_group();
-        let res = fb.resolution;
+        let res = fb.tile;
         let mut enc = ctx.device.create_command_encoder(&Default::default());
         {
             let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {

@@ -1,5 +1,6 @@
 //! The wgpu side: device setup, buffers, the megakernel and multipass drivers.
 
+pub mod buckets;
 pub mod context;
 pub mod frame;
 pub mod instance_pack;
@@ -140,6 +141,9 @@ pub struct Renderer {
     /// Built pipelines by variant and RSL chunk key, oldest first.
     pipelines: Vec<((Variant, u64, Exec), Pipelines)>,
     frame: Option<FrameBuffers>,
+    /// The last frame's image, put together from its buckets on the GPU
+    /// for viewers (`None` when it had one bucket: `frame`'s image).
+    assembled: Option<wgpu::Buffer>,
     /// Queue capacity that the last frames needed, reused as the next start.
     capacity_hint: u32,
     /// Patch records and ring points the last frames' splits needed.
@@ -175,6 +179,7 @@ impl Renderer {
             ctx,
             pipelines: Vec::new(),
             frame: None,
+            assembled: None,
             capacity_hint: 0,
             pool_hint: [0; 2],
             solid_hint: 0,
@@ -229,7 +234,83 @@ impl Renderer {
     /// premultiplied RGBA `vec4<f32>`s, rows top to bottom (for viewers that
     /// present it without a read-back).
     pub fn image_buffer(&self) -> Option<&wgpu::Buffer> {
-        self.frame.as_ref().map(|f| &f.image)
+        self.assembled
+            .as_ref()
+            .or_else(|| self.frame.as_ref().map(|f| &f.image))
+    }
+
+    /// A buffer on the GPU holding an image put together from buckets.
+    fn assembled_image(&self, rgba: &[f32]) -> Result<wgpu::Buffer, RenderError> {
+        use wgpu::util::DeviceExt;
+        let bytes = std::mem::size_of_val(rgba) as u64;
+        let max = self.ctx.limits.max_storage_buffer_binding_size;
+        if bytes > max {
+            return Err(RenderError::Device(format!(
+                "the image needs {bytes} bytes, more than one {max}-byte binding: it renders to a file, not to a viewer"
+            )));
+        }
+        Ok(self
+            .ctx
+            .device
+            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("assembled image"),
+                contents: bytemuck::cast_slice(rgba),
+                usage: wgpu::BufferUsages::STORAGE
+                    | wgpu::BufferUsages::COPY_DST
+                    | wgpu::BufferUsages::COPY_SRC,
+            }))
+    }
+
+    /// The buckets of a frame (`gpu::buckets`): `bucket_size`'s, else the
+    /// whole image where its sample and pixel buffers fit the device's
+    /// bindings and `gpu_memory`, else the largest tiles that do.
+    fn buckets_for(
+        &self,
+        scene: &PreparedScene,
+        settings: &RenderSettings,
+        uniforms: &layout::FrameUniforms,
+        int64: bool,
+        solid_capacity: u32,
+    ) -> Result<Vec<buckets::Bucket>, RenderError> {
+        let res = scene.camera.resolution;
+        let ps = scene.camera.pixel_samples;
+        let fw = uniforms.filter_width;
+        let size = match settings.bucket_size {
+            Some(s) => s,
+            None => {
+                let variables = !settings.output_variables.is_empty();
+                let per_sample = [
+                    if int64 { 8 } else { 4 },
+                    if int64 { 0 } else { 4 },
+                    if solid_capacity > 0 { 4 } else { 0 },
+                    if variables { 12 } else { 0 },
+                    if variables && int64 { 8 } else { 0 },
+                ];
+                let costs = buckets::BucketCosts {
+                    largest_per_sample: per_sample.into_iter().max().unwrap_or(8),
+                    total_per_sample: per_sample.iter().sum(),
+                    // the image tile and its read-back, the depths and theirs
+                    per_pixel: 16 + 16 + 4 + 4,
+                };
+                let binding = self
+                    .ctx
+                    .limits
+                    .max_storage_buffer_binding_size
+                    .min(self.ctx.limits.max_buffer_size);
+                buckets::bucket_size(res, ps, fw, costs, binding, settings.gpu_memory)
+                    .ok_or_else(|| {
+                        RenderError::Device(format!(
+                            "not even a 16x16-pixel bucket's samples ({}x{} a pixel) fit this device's {binding}-byte bindings{}",
+                            ps[0],
+                            ps[1],
+                            settings
+                                .gpu_memory
+                                .map_or(String::new(), |m| format!(" and the {m}-byte GPU memory budget"))
+                        ))
+                    })?
+            }
+        };
+        Ok(buckets::plan(res, ps, fw, size))
     }
 
     /// The adapter's name and driver, for reports.
@@ -453,15 +534,38 @@ impl Renderer {
         } else {
             0
         };
+        let buckets =
+            self.buckets_for(scene, settings, &uniforms, variant.int64, solid_capacity)?;
+        let window = [0, 1].map(|k| buckets.iter().map(|b| b.window_size[k]).max().unwrap_or(1));
+        let tile = [0, 1].map(|k| buckets.iter().map(|b| b.tile_size[k]).max().unwrap_or(1));
+        let [w, h] = scene.camera.resolution;
+        // several buckets: their tiles come back and are put together here
+        let assembling = buckets.len() > 1;
+        let mut image = Vec::new();
+        if settings.read_back_image || assembling {
+            image = vec![0.0f32; w as usize * h as usize * 4];
+        }
+        let mut depth_image = settings
+            .read_back_depth
+            .then(|| vec![f32::INFINITY; w as usize * h as usize]);
+        let mut variables: Vec<(crate::OutputVariable, Image)> = settings
+            .output_variables
+            .iter()
+            .map(|&v| (v, Image::new(w, h)))
+            .collect();
+        let mut grid_points = Vec::new();
+        let mut total = Totals::default();
+        let mut next = 0;
         let mut reruns = 0;
         let mut solid_reruns = 0;
         loop {
+            let bucket = buckets[next];
             let fits = self.frame.as_ref().is_some_and(|f| {
                 f.capacity == capacity
                     && f.pool_capacity == pools
                     && f.pool_base == pool_base
-                    && f.resolution == scene.camera.resolution
-                    && f.pixel_samples == scene.camera.pixel_samples
+                    && f.window == window
+                    && f.tile == tile
                     && f.num_workgroups == num_workgroups
                     && f.int64 == variant.int64
                     && f.capture_capacity == settings.capture_grid_points
@@ -475,8 +579,8 @@ impl Renderer {
                     capacity,
                     pool_base,
                     pools,
-                    scene.camera.resolution,
-                    scene.camera.pixel_samples,
+                    window,
+                    tile,
                     num_workgroups,
                     variant.int64,
                     settings.capture_grid_points,
@@ -503,6 +607,10 @@ impl Renderer {
             uniforms.point_capacity = pool_base[1] + pools[1];
             uniforms.subdiv_convert = (settings.subdiv_kinds == SubdivKinds::All) as u32;
             uniforms.solid_capacity = solid_capacity;
+            uniforms.tile_origin = bucket.tile_origin;
+            uniforms.tile_size = bucket.tile_size;
+            uniforms.window_origin = bucket.window_origin;
+            uniforms.window_size = bucket.window_size;
             run.clear_samples();
             let raster_passes: &[u32] = if variant.int64 { &[0] } else { &[1, 2] };
             let mut passes = 0;
@@ -589,29 +697,38 @@ impl Renderer {
             } = run.composite(
                 &uniforms,
                 &mut passes,
-                settings.read_back_image,
+                settings.read_back_image || assembling,
                 settings.read_back_depth,
             )?;
+            if !assembling {
+                // one bucket: its tile is the image
+                image = rgba;
+                depth_image = depth;
+            } else {
+                paste(&mut image, w, &bucket, &rgba, 4);
+                if let (Some(all), Some(tile)) = (depth_image.as_mut(), depth.as_ref()) {
+                    paste(all, w, &bucket, tile, 1);
+                }
+            }
             let gpu_ms = run.gpu_times(passes)?;
-            let grid_points = run
-                .captured(result.control.stats[stat::CAPTURED])?
-                .into_iter()
-                .map(|c| GridPoint {
-                    patch: c.patch_index,
-                    subdiv_face: scene.subdiv_faces.get(c.source as usize).copied(),
-                    u: c.position[3],
-                    v: c.normal[3],
-                    position: [c.position[0], c.position[1], c.position[2]],
-                    normal: [c.normal[0], c.normal[1], c.normal[2]],
-                })
-                .collect();
-            // the output variables: a pass each over the finished frame
-            let mut variables = Vec::new();
-            for (k, &variable) in settings.output_variables.iter().enumerate() {
+            grid_points.extend(
+                run.captured(result.control.stats[stat::CAPTURED])?
+                    .into_iter()
+                    .map(|c| GridPoint {
+                        patch: c.patch_index,
+                        subdiv_face: scene.subdiv_faces.get(c.source as usize).copied(),
+                        u: c.position[3],
+                        v: c.normal[3],
+                        position: [c.position[0], c.position[1], c.position[2]],
+                        normal: [c.normal[0], c.normal[1], c.normal[2]],
+                    }),
+            );
+            // the output variables: a pass each over the finished bucket
+            for (k, (variable, out)) in variables.iter_mut().enumerate() {
                 let mut u = uniforms;
                 u.raster_pass = layout::RASTER_VARIABLE;
                 u.variable = variable.code();
-                u.variable_name = match variable {
+                u.variable_name = match *variable {
                     crate::OutputVariable::Shader { name, .. } => name,
                     _ => 0,
                 };
@@ -620,15 +737,18 @@ impl Renderer {
                 let mut ignored_passes = 0;
                 run.run_stages(&u, border, &mut ignored_passes, &mut |_| {})?;
                 let rgba = run.composite_variable(&u)?;
-                let [w, h] = scene.camera.resolution;
-                variables.push((
-                    variable,
-                    Image {
-                        width: w,
-                        height: h,
-                        rgba,
-                    },
-                ));
+                paste(&mut out.rgba, w, &bucket, &rgba, 4);
+            }
+            total.add(
+                &result,
+                solid_stats,
+                stage_wall_ms,
+                composite_wall_ms,
+                gpu_ms,
+            );
+            next += 1;
+            if next < buckets.len() {
+                continue;
             }
             self.capacity_hint = self.capacity_hint.max(capacity);
             if has_tables && settings.pool_capacity.is_none() {
@@ -637,38 +757,44 @@ impl Renderer {
             if settings.solid_capacity.is_none() {
                 self.solid_hint = self.solid_hint.max(solid_capacity);
             }
-            let [w, h] = scene.camera.resolution;
-            let mut stats = stats_from(&result.control, n, capacity);
-            stats.slices = result.slices;
+            // a viewer presents the image on the GPU: several buckets' is
+            // put there whole
+            self.assembled = None;
+            if assembling && !settings.read_back_image {
+                self.assembled = Some(self.assembled_image(&image)?);
+                image = Vec::new();
+            }
+            let control = &total.control;
+            let mut stats = stats_from(control, n, capacity);
+            stats.slices = total.slices;
+            stats.buckets = buckets.len() as u64;
             stats.subdivision_patches = scene.subdivision_patches;
             stats.subdivision_configs = scene.subdiv_configs;
-            stats.pool_records = result.control.patch_alloc as u64;
-            stats.pool_points = result.control.point_alloc as u64;
+            stats.pool_records = control.patch_alloc as u64;
+            stats.pool_points = control.point_alloc as u64;
             stats.overflow_reruns = reruns;
             stats.notes = scene.notes.clone();
-            if result.control.loop_cuts > 0 {
-                stats
-                    .notes
-                    .push(loop_cut_note(&result.control, &scene.loop_sites));
+            if control.loop_cuts > 0 {
+                stats.notes.push(loop_cut_note(control, &scene.loop_sites));
             }
             [
                 stats.solid_fragments,
                 stats.solid_samples,
                 stats.solid_crowded_samples,
-            ] = solid_stats;
+            ] = total.solid_stats;
             stats.solid_reruns = solid_reruns;
-            stats.stage_wall_ms = stage_wall_ms;
-            stats.composite_wall_ms = composite_wall_ms;
-            stats.wall_ms = stage_wall_ms + composite_wall_ms;
-            match gpu_ms {
-                Some(times) => {
+            stats.stage_wall_ms = total.stage_wall_ms;
+            stats.composite_wall_ms = total.composite_wall_ms;
+            stats.wall_ms = total.stage_wall_ms + total.composite_wall_ms;
+            match total.gpu_ms {
+                Some([all, composite]) => {
                     stats.gpu_time_source = "timestamp queries";
-                    stats.gpu_composite_ms = times.last().copied().unwrap_or(0.0);
-                    stats.gpu_ms = times.iter().sum();
+                    stats.gpu_composite_ms = composite;
+                    stats.gpu_ms = all;
                 }
                 None => {
                     stats.gpu_time_source = "wall clock";
-                    stats.gpu_composite_ms = composite_wall_ms;
+                    stats.gpu_composite_ms = total.composite_wall_ms;
                     stats.gpu_ms = stats.wall_ms;
                 }
             }
@@ -692,14 +818,78 @@ impl Renderer {
                 image: Image {
                     width: w,
                     height: h,
-                    rgba,
+                    rgba: image,
                 },
                 stats,
                 grid_points,
-                depth,
+                depth: depth_image,
                 variables,
             });
         }
+    }
+}
+
+/// What a frame's buckets add up to.
+#[derive(Default)]
+struct Totals {
+    control: Control,
+    slices: u64,
+    solid_stats: [u64; 3],
+    stage_wall_ms: f64,
+    composite_wall_ms: f64,
+    /// All passes' and the last composite's GPU times, where measured.
+    gpu_ms: Option<[f64; 2]>,
+}
+
+impl Totals {
+    fn add(
+        &mut self,
+        r: &frame::RunResult,
+        solid_stats: [u64; 3],
+        stage_wall_ms: f64,
+        composite_wall_ms: f64,
+        gpu_ms: Option<Vec<f64>>,
+    ) {
+        let (t, c) = (&mut self.control, &r.control);
+        // counts add up; sizes and allocations are each bucket's own
+        for (a, b) in t.stats.iter_mut().zip(c.stats) {
+            *a = a.saturating_add(b);
+        }
+        for (a, b) in t.reserve.iter_mut().zip(c.reserve) {
+            *a = (*a).max(b);
+        }
+        t.patch_alloc = t.patch_alloc.max(c.patch_alloc);
+        t.point_alloc = t.point_alloc.max(c.point_alloc);
+        t.solid_alloc = t.solid_alloc.max(c.solid_alloc);
+        t.loop_cut = t.loop_cut.max(c.loop_cut);
+        t.loop_cuts = t.loop_cuts.saturating_add(c.loop_cuts);
+        t.failure |= c.failure;
+        self.slices += r.slices;
+        for (a, b) in self.solid_stats.iter_mut().zip(solid_stats) {
+            *a += b;
+        }
+        self.stage_wall_ms += stage_wall_ms;
+        self.composite_wall_ms += composite_wall_ms;
+        self.gpu_ms = gpu_ms.map(|times| {
+            let [all, composite] = self.gpu_ms.unwrap_or([0.0; 2]);
+            [
+                all + times.iter().sum::<f64>(),
+                composite + times.last().copied().unwrap_or(0.0),
+            ]
+        });
+    }
+}
+
+/// Copies a bucket's tile (`channels` floats a pixel, rows of its own
+/// width) into its place in an image `width` pixels wide.
+fn paste(image: &mut [f32], width: u32, b: &buckets::Bucket, tile: &[f32], channels: usize) {
+    let [tw, th] = b.tile_size.map(|x| x as usize);
+    let [x0, y0] = b.tile_origin.map(|x| x as usize);
+    let width = width as usize;
+    for y in 0..th {
+        let from = &tile[y * tw * channels..(y + 1) * tw * channels];
+        let at = ((y0 + y) * width + x0) * channels;
+        image[at..at + tw * channels].copy_from_slice(from);
     }
 }
 

@@ -993,6 +993,11 @@ pub fn frame_uniforms(
         write_depth: 0,
         variable: 0,
         variable_name: 0,
+        // one bucket: the whole image (gpu/buckets.rs sets each bucket's)
+        tile_origin: [0, 0],
+        tile_size: [w, h],
+        window_origin: [0, 0],
+        window_size: [w * sx, h * sy],
     })
 }
 
