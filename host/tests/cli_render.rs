@@ -459,3 +459,47 @@ fn binary_and_gzip_rib_render_as_ascii() {
         }
     }
 }
+
+/// `--bucket-size` and `--gpu-memory` render the image `reyes render`
+/// makes in one bucket, to the bit (float TIFF), and say how many buckets
+/// ran; a budget too small for any bucket is an error that says so.
+#[test]
+fn buckets_render_the_same_file() {
+    let dir = temp_dir("buckets");
+    std::fs::write(dir.join("scene.rib"), format!("{OPTIONS}{WORLD}")).unwrap();
+    let render = |extra: &[&str], out: &str| {
+        let mut args = vec!["render", "scene.rib", "-o", out, "--float", "--stats"];
+        args.extend_from_slice(extra);
+        reyes_in(&dir, &args, None)
+    };
+    let one = render(&[], "one.tif");
+    assert_clean_success(&one);
+    let tiles = render(&["--bucket-size", "10", "7"], "tiles.tif");
+    assert_clean_success(&tiles);
+    let stats = String::from_utf8_lossy(&tiles.stdout).into_owned() + &stderr(&tiles);
+    assert!(
+        stats
+            .lines()
+            .any(|l| l.starts_with("buckets") && l.ends_with(" 25")),
+        "5 x 5 buckets of 10 x 7 over 48 x 32:\n{stats}"
+    );
+    let (a, b) = (
+        read_image(&dir.join("one.tif")),
+        read_image(&dir.join("tiles.tif")),
+    );
+    let (a, b) = (a.unwrap(), b.unwrap());
+    assert!(a
+        .rgba
+        .iter()
+        .zip(&b.rgba)
+        .all(|(x, y)| x.to_bits() == y.to_bits()));
+    // 16 x 16 pixels (20 x 20 with the filter's reach) at 4096 samples:
+    // 13 MB, more than the 1 MiB budget
+    let tiny = render(&["--gpu-memory", "1", "--samples", "4096"], "tiny.tif");
+    assert_ne!(tiny.status.code(), Some(0), "{}", stderr(&tiny));
+    assert!(
+        stderr(&tiny).contains("16x16-pixel bucket"),
+        "{}",
+        stderr(&tiny)
+    );
+}
