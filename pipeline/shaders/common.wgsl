@@ -102,6 +102,11 @@ struct FrameUniforms {
     tile_size: vec2<u32>,
     window_origin: vec2<u32>,
     window_size: vec2<u32>,
+    // The batch's first scene record: scene records come in batches
+    // (gpu/batches.rs), record 0 of the patch buffer being this one
+    // (seeds and captures use scene-wide indices). 0: one batch.
+    record_offset: u32,
+    pad_end: u32,
 }
 
 // The samples the buffers hold (the bucket's window).
@@ -263,7 +268,7 @@ fn is_rational(flags: u32) -> bool {
 fn patch_seed(pi: u32) -> u32 {
     // (a virtual index is its instance's own: instances differ)
     let source = patches[patch_record(pi)].source;
-    return select(pi, 0x80000000u | source, source != NO_SOURCE);
+    return select(pi + frame.record_offset, 0x80000000u | source, source != NO_SOURCE);
 }
 
 struct Material {

@@ -127,7 +127,9 @@ fn dice_batch(lid: u32, q: u32, first: u32, count: u32) -> u32 {
                     cu = mix(pa.uv.x, pa.uv.y, u);
                     cv = mix(pa.uv.z, pa.uv.w, v);
                 }
-                captured[c] = CapturedPoint(vec4<f32>(position, cu), vec4<f32>(normal, cv), pi, pa.source, 0u, 0u);
+                // scene records by their scene-wide index (batches)
+                let record = select(pi, pi + frame.record_offset, pi < frame.patch_base);
+                captured[c] = CapturedPoint(vec4<f32>(position, cu), vec4<f32>(normal, cv), record, pa.source, 0u, 0u);
             }
         }
         // A non-finite point (a shader dividing by zero) marks its

@@ -49,6 +49,9 @@ pub struct FrameUniforms {
     pub tile_size: [u32; 2],
     pub window_origin: [u32; 2],
     pub window_size: [u32; 2],
+    /// The batch's first scene record (`gpu::batches`); 0: one batch.
+    pub record_offset: u32,
+    pub pad_end: u32,
 }
 
 #[repr(C)]
@@ -396,6 +399,7 @@ mod tests {
                 tile_size,
                 window_origin,
                 window_size,
+                record_offset,
             ]
         );
         check!(

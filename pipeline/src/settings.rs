@@ -220,9 +220,14 @@ pub struct RenderSettings {
     /// image where its samples fit the device's bindings and
     /// `gpu_memory`, else the largest tiles that do.
     pub bucket_size: Option<[u32; 2]>,
-    /// Bytes a bucket's sample and pixel buffers may take together
-    /// (`--gpu-memory`); `None`: only the device's binding limit.
+    /// Bytes a bucket's sample and pixel buffers may take together, and
+    /// twice what a batch of patch records may (`--gpu-memory`); `None`:
+    /// only the device's binding limit.
     pub gpu_memory: Option<u64>,
+    /// Render the scene's patch records in batches of this many
+    /// (`gpu::batches`; tests); `None`: batches only where the records do
+    /// not fit one binding or `gpu_memory`.
+    pub batch_records: Option<u32>,
 }
 
 impl Default for RenderSettings {
@@ -247,6 +252,7 @@ impl Default for RenderSettings {
             output_variables: Vec::new(),
             bucket_size: None,
             gpu_memory: None,
+            batch_records: None,
         }
     }
 }

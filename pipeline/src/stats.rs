@@ -43,8 +43,10 @@ pub struct RenderStats {
     pub histogram: [u64; 4],
     /// Megakernel slices (dispatches) or multipass levels run.
     pub slices: u64,
-    /// Buckets the image was rendered in (`gpu::buckets`).
+    /// Buckets the image was rendered in (`gpu::buckets`), and batches
+    /// its patch records were (`gpu::batches`).
     pub buckets: u64,
+    pub batches: u64,
     /// Per queue (split, dice16, dice8, dice4): items pushed, and capacity.
     pub queue_items: [u64; 4],
     pub queue_capacity: [u64; 4],
@@ -164,6 +166,7 @@ impl fmt::Display for RenderStats {
         writeln!(f, "over displacement bd {}", self.displacement_over_bound)?;
         writeln!(f, "slices               {}", self.slices)?;
         writeln!(f, "buckets              {}", self.buckets)?;
+        writeln!(f, "batches              {}", self.batches)?;
         writeln!(
             f,
             "steps (idle)         {} ({})",

@@ -27,6 +27,14 @@ pub struct SceneBuffers {
     /// The Only Border start (every subdivision face a table patch).
     pub initial_items_border: Option<wgpu::Buffer>,
     pub num_patches_border: u32,
+    /// Both starts on the host, where batches take theirs from
+    /// (`gpu::batches`); the records too where they do not fit one
+    /// binding (`patches` is then a placeholder), and whether the scene
+    /// may render in batches at all.
+    pub host_items: Vec<WorkItem>,
+    pub host_items_border: Vec<WorkItem>,
+    pub host_records: Option<Vec<GpuPatch>>,
+    pub batchable: bool,
     /// Scene patch records and base ring points (copied to the front of
     /// the frame's pools), and the subdivision tables.
     pub num_records: u32,
@@ -76,7 +84,20 @@ impl SceneBuffers {
         .sum()
     }
 
-    pub fn new(ctx: &GpuContext, data: &SceneData) -> SceneBuffers {
+    /// The buffers of `data`, whose records move to the host where they
+    /// do not fit one binding (they come in batches then).
+    pub fn new(ctx: &GpuContext, data: &mut SceneData) -> SceneBuffers {
+        let max = ctx.max_binding_bytes();
+        let fits = |bytes: &[u8]| bytes.len() as u64 <= max;
+        let num_records = data.patches.len() as u32;
+        let batchable = data.batchable();
+        let host_records =
+            (!fits(cast_slice(&data.patches))).then(|| std::mem::take(&mut data.patches));
+        let records: &[u8] = if host_records.is_some() {
+            &[0; 16]
+        } else {
+            cast_slice(&data.patches)
+        };
         let storage = |label: &str, bytes: &[u8]| {
             ctx.device
                 .create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -86,21 +107,28 @@ impl SceneBuffers {
                 })
         };
         SceneBuffers {
-            patches: storage("patches", cast_slice(&data.patches)),
+            patches: storage("patches", records),
             materials: storage("materials", cast_slice(&data.materials)),
             lights: storage("lights", cast_slice(&data.lights)),
             light_indices: storage("light indices", cast_slice(&data.light_indices)),
-            initial_items: (!data.initial_items.is_empty())
-                .then(|| storage("initial items", cast_slice(&data.initial_items))),
+            initial_items: (!data.initial_items.is_empty()
+                && fits(cast_slice(&data.initial_items)))
+            .then(|| storage("initial items", cast_slice(&data.initial_items))),
             num_patches: data.initial_items.len() as u32,
-            initial_items_border: (!data.initial_items_border.is_empty()).then(|| {
+            initial_items_border: (!data.initial_items_border.is_empty()
+                && fits(cast_slice(&data.initial_items_border)))
+            .then(|| {
                 storage(
                     "initial items (only border)",
                     cast_slice(&data.initial_items_border),
                 )
             }),
             num_patches_border: data.initial_items_border.len() as u32,
-            num_records: data.patches.len() as u32,
+            host_items: std::mem::take(&mut data.initial_items),
+            host_items_border: std::mem::take(&mut data.initial_items_border),
+            host_records,
+            batchable,
+            num_records,
             num_points: data.subdiv_points.len() as u32,
             subdiv_points: storage("subdivision points", cast_slice(&data.subdiv_points)),
             subdiv_tables: storage("subdivision tables", cast_slice(&data.subdiv_tables)),
@@ -545,13 +573,15 @@ impl FrameRun<'_> {
         Ok(control)
     }
 
-    /// `border`: start from the Only Border items.
+    /// `border`: start from the Only Border items; `batch`: from those of
+    /// one batch of records (`gpu::batches`), else from the whole scene's.
     /// `progress` gets the share of work items retired after every
     /// submission.
     pub fn run_stages(
         &self,
         uniforms: &FrameUniforms,
         border: bool,
+        batch: Option<&super::batches::Batch>,
         timer_base: &mut u32,
         progress: &mut dyn FnMut(f64),
     ) -> Result<(RunResult, f64), RenderError> {
@@ -591,13 +621,28 @@ impl FrameRun<'_> {
         enc.clear_buffer(&fb.control, 0, None);
         enc.clear_buffer(&fb.wg_state, 0, None);
         let scene = self.scene;
-        enc.copy_buffer_to_buffer(
-            &scene.patches,
-            0,
-            &fb.patch_pool,
-            0,
-            scene.num_records as u64 * std::mem::size_of::<GpuPatch>() as u64,
-        );
+        let record = std::mem::size_of::<GpuPatch>() as u64;
+        match (batch, &scene.host_records) {
+            (None, _) => enc.copy_buffer_to_buffer(
+                &scene.patches,
+                0,
+                &fb.patch_pool,
+                0,
+                scene.num_records as u64 * record,
+            ),
+            (Some(b), None) => enc.copy_buffer_to_buffer(
+                &scene.patches,
+                b.first_record as u64 * record,
+                &fb.patch_pool,
+                0,
+                b.records as u64 * record,
+            ),
+            (Some(b), Some(host)) => {
+                let range = b.first_record as usize..(b.first_record + b.records) as usize;
+                ctx.queue
+                    .write_buffer(&fb.patch_pool, 0, cast_slice(&host[range]));
+            }
+        }
         enc.copy_buffer_to_buffer(
             &scene.subdiv_points,
             0,
@@ -610,9 +655,26 @@ impl FrameRun<'_> {
         } else {
             (&scene.initial_items, scene.num_patches)
         };
-        if let Some(items) = initial {
-            let n = (count.min(fb.capacity) as u64) * std::mem::size_of::<WorkItem>() as u64;
-            enc.copy_buffer_to_buffer(items, 0, &fb.items[0], 0, n);
+        match batch {
+            None => {
+                if let Some(items) = initial {
+                    let n =
+                        (count.min(fb.capacity) as u64) * std::mem::size_of::<WorkItem>() as u64;
+                    enc.copy_buffer_to_buffer(items, 0, &fb.items[0], 0, n);
+                }
+            }
+            Some(b) => {
+                let all = if border {
+                    &scene.host_items_border
+                } else {
+                    &scene.host_items
+                };
+                let mut items = super::batches::rebased(all, b);
+                items.truncate(fb.capacity as usize);
+                if !items.is_empty() {
+                    ctx.queue.write_buffer(&fb.items[0], 0, cast_slice(&items));
+                }
+            }
         }
         {
             let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {

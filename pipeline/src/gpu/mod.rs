@@ -1,5 +1,6 @@
 //! The wgpu side: device setup, buffers, the megakernel and multipass drivers.
 
+pub mod batches;
 pub mod buckets;
 pub mod context;
 pub mod frame;
@@ -239,6 +240,47 @@ impl Renderer {
             .or_else(|| self.frame.as_ref().map(|f| &f.image))
     }
 
+    /// The batches a frame's records render in (`gpu::batches`): `None`,
+    /// the whole scene at once (its buffers on the GPU), where they fit
+    /// one binding (and `gpu_memory`) or cannot come in batches (object
+    /// instances; solids, whose fragment lists live across a frame);
+    /// else batches of records that do (`batch_records` sets their size).
+    fn batches_for(
+        &self,
+        scene: &PreparedScene,
+        settings: &RenderSettings,
+        border: bool,
+    ) -> Vec<Option<batches::Batch>> {
+        let b = &scene.buffers;
+        let items = if border {
+            &b.host_items_border
+        } else {
+            &b.host_items
+        };
+        let resident = b.host_records.is_none()
+            && if border {
+                b.initial_items_border.is_some()
+            } else {
+                b.initial_items.is_some()
+            };
+        let room = self
+            .ctx
+            .max_binding_bytes()
+            .min(settings.gpu_memory.unwrap_or(u64::MAX));
+        // half a binding for the records, the pools take the rest
+        let most = batches::records_within(room / 2);
+        let size = settings
+            .batch_records
+            .or((b.num_records > most || !resident).then_some(most));
+        match size {
+            Some(size) if b.batchable => batches::plan(b.num_records, items, size)
+                .into_iter()
+                .map(Some)
+                .collect(),
+            _ => vec![None],
+        }
+    }
+
     /// A buffer on the GPU holding an image put together from buckets.
     fn assembled_image(&self, rgba: &[f32]) -> Result<wgpu::Buffer, RenderError> {
         use wgpu::util::DeviceExt;
@@ -348,18 +390,16 @@ impl Renderer {
         data.check_sizes(max)?;
         let has_rsl = !scene.shaders.instances.is_empty();
         let chunk = |mode| has_rsl.then(|| keyed(link::chunk(&scene.shaders, mode)));
+        let kinds =
+            shaders::SceneKinds::of(&data.patches, &data.materials, data.instances.groups.len());
         Ok(PreparedScene {
-            buffers: SceneBuffers::new(&self.ctx, &data),
+            buffers: SceneBuffers::new(&self.ctx, &mut data),
             camera: scene.camera.clone(),
             subdivision_patches: data.subdivision_patches,
             subdiv_configs: data.subdiv_configs as u64,
             subdiv_faces: data.subdiv_faces,
             named_spaces: data.shading.named_spaces,
-            kinds: shaders::SceneKinds::of(
-                &data.patches,
-                &data.materials,
-                data.instances.groups.len(),
-            ),
+            kinds,
             link_chunk: chunk(link::LinkMode::Link),
             inline_chunk: chunk(link::LinkMode::Inline),
             notes,
@@ -500,18 +540,30 @@ impl Renderer {
             .workgroups
             .unwrap_or(if self.ctx.is_cpu() { 8 } else { 1024 })
             .max(1);
+        // the scene's records in batches where they do not fit at once
+        let batches = self.batches_for(scene, settings, border);
+        let per_batch = batches
+            .iter()
+            .map(|b| b.map_or(n, |b| b.items))
+            .max()
+            .unwrap_or(n);
         let mut capacity = settings
             .queue_capacity
             .unwrap_or_else(|| {
                 self.capacity_hint
-                    .max((4 * n).next_power_of_two())
+                    .max((4 * per_batch).next_power_of_two())
                     .max(1 << 14)
             })
-            .max(2 * n)
+            .max(2 * per_batch)
             .max(64);
         // Table splits allocate records and points; a frame starts with
         // room for what the last ones needed.
-        let pool_base = [scene.buffers.num_records, scene.buffers.num_points];
+        let records = batches
+            .iter()
+            .map(|b| b.map_or(scene.buffers.num_records, |b| b.records))
+            .max()
+            .unwrap_or(0);
+        let pool_base = [records, scene.buffers.num_points];
         let has_tables =
             scene.subdivision_patches.iter().any(|&c| c > 0) || border || scene.kinds.tables;
         let mut pools = if let Some(p) = settings.pool_capacity {
@@ -615,40 +667,59 @@ impl Renderer {
             let raster_passes: &[u32] = if variant.int64 { &[0] } else { &[1, 2] };
             let mut passes = 0;
             let mut stage_wall_ms = 0.0;
-            let mut result = None;
             let mut solid_stats = [0u64; 3];
-            for (k, &raster_pass) in raster_passes.iter().enumerate() {
+            // the bucket's runs (one per raster pass and batch) added up,
+            // or the one that overflowed
+            let mut result = frame::RunResult {
+                control: Control::default(),
+                slices: 0,
+                overflowed: false,
+            };
+            let mut bucket_points = Vec::new();
+            'passes: for (k, &raster_pass) in raster_passes.iter().enumerate() {
                 uniforms.raster_pass = raster_pass;
-                let share = raster_passes.len() as f64;
-                let sink = &mut self.progress;
-                let mut report = |done: f64| {
-                    if let Some(sink) = sink.as_mut() {
-                        sink(Progress::Stages {
-                            fraction: (k as f64 + done) / share,
-                        });
+                for (bi, batch) in batches.iter().enumerate() {
+                    uniforms.num_patches = batch.map_or(n, |b| b.items);
+                    uniforms.record_offset = batch.map_or(0, |b| b.first_record);
+                    let share = (raster_passes.len() * batches.len()) as f64;
+                    let step = (k * batches.len() + bi) as f64;
+                    let sink = &mut self.progress;
+                    let mut report = |done: f64| {
+                        if let Some(sink) = sink.as_mut() {
+                            sink(Progress::Stages {
+                                fraction: (step + done) / share,
+                            });
+                        }
+                    };
+                    let (r, ms) = run.run_stages(
+                        &uniforms,
+                        border,
+                        batch.as_ref(),
+                        &mut passes,
+                        &mut report,
+                    )?;
+                    stage_wall_ms += ms;
+                    if r.overflowed || r.control.failure & FAIL_SOLID_OVERFLOW != 0 {
+                        result = r;
+                        break 'passes;
                     }
-                };
-                let (r, ms) = run.run_stages(&uniforms, border, &mut passes, &mut report)?;
-                stage_wall_ms += ms;
-                let overflowed = r.overflowed;
-                let fragments = r.control.solid_alloc;
-                let solids_overflowed = r.control.failure & FAIL_SOLID_OVERFLOW != 0;
-                result = Some(r);
-                if overflowed || solids_overflowed {
-                    break;
+                    if k + 1 == raster_passes.len() {
+                        bucket_points.extend(run.captured(r.control.stats[stat::CAPTURED])?);
+                    }
+                    merge_control(&mut result.control, &r.control);
+                    result.slices += r.slices;
                 }
                 if solid_capacity > 0 && raster_pass != 2 {
                     // the solids' visible fragments join the z-test
                     // before the colour pass (fallback) or composite
                     let c = run.resolve_solids(&mut passes)?;
                     solid_stats = [
-                        fragments as u64,
+                        result.control.solid_alloc as u64,
                         c.stats[stat::SOLID_SAMPLES] as u64,
                         c.stats[stat::SOLID_CROWDED] as u64,
                     ];
                 }
             }
-            let result = result.expect("at least one raster pass runs");
             let c = &result.control;
             if c.failure & FAIL_SOLID_OVERFLOW != 0 && !result.overflowed {
                 solid_reruns += 1;
@@ -711,18 +782,14 @@ impl Renderer {
                 }
             }
             let gpu_ms = run.gpu_times(passes)?;
-            grid_points.extend(
-                run.captured(result.control.stats[stat::CAPTURED])?
-                    .into_iter()
-                    .map(|c| GridPoint {
-                        patch: c.patch_index,
-                        subdiv_face: scene.subdiv_faces.get(c.source as usize).copied(),
-                        u: c.position[3],
-                        v: c.normal[3],
-                        position: [c.position[0], c.position[1], c.position[2]],
-                        normal: [c.normal[0], c.normal[1], c.normal[2]],
-                    }),
-            );
+            grid_points.extend(bucket_points.into_iter().map(|c| GridPoint {
+                patch: c.patch_index,
+                subdiv_face: scene.subdiv_faces.get(c.source as usize).copied(),
+                u: c.position[3],
+                v: c.normal[3],
+                position: [c.position[0], c.position[1], c.position[2]],
+                normal: [c.normal[0], c.normal[1], c.normal[2]],
+            }));
             // the output variables: a pass each over the finished bucket
             for (k, (variable, out)) in variables.iter_mut().enumerate() {
                 let mut u = uniforms;
@@ -735,7 +802,11 @@ impl Renderer {
                 u.write_depth = 0;
                 run.prepare_variable_pass(&u, k == 0);
                 let mut ignored_passes = 0;
-                run.run_stages(&u, border, &mut ignored_passes, &mut |_| {})?;
+                for batch in &batches {
+                    u.num_patches = batch.map_or(n, |b| b.items);
+                    u.record_offset = batch.map_or(0, |b| b.first_record);
+                    run.run_stages(&u, border, batch.as_ref(), &mut ignored_passes, &mut |_| {})?;
+                }
                 let rgba = run.composite_variable(&u)?;
                 paste(&mut out.rgba, w, &bucket, &rgba, 4);
             }
@@ -768,6 +839,7 @@ impl Renderer {
             let mut stats = stats_from(control, n, capacity);
             stats.slices = total.slices;
             stats.buckets = buckets.len() as u64;
+            stats.batches = batches.len() as u64;
             stats.subdivision_patches = scene.subdivision_patches;
             stats.subdivision_configs = scene.subdiv_configs;
             stats.pool_records = control.patch_alloc as u64;
@@ -850,20 +922,7 @@ impl Totals {
         composite_wall_ms: f64,
         gpu_ms: Option<Vec<f64>>,
     ) {
-        let (t, c) = (&mut self.control, &r.control);
-        // counts add up; sizes and allocations are each bucket's own
-        for (a, b) in t.stats.iter_mut().zip(c.stats) {
-            *a = a.saturating_add(b);
-        }
-        for (a, b) in t.reserve.iter_mut().zip(c.reserve) {
-            *a = (*a).max(b);
-        }
-        t.patch_alloc = t.patch_alloc.max(c.patch_alloc);
-        t.point_alloc = t.point_alloc.max(c.point_alloc);
-        t.solid_alloc = t.solid_alloc.max(c.solid_alloc);
-        t.loop_cut = t.loop_cut.max(c.loop_cut);
-        t.loop_cuts = t.loop_cuts.saturating_add(c.loop_cuts);
-        t.failure |= c.failure;
+        merge_control(&mut self.control, &r.control);
         self.slices += r.slices;
         for (a, b) in self.solid_stats.iter_mut().zip(solid_stats) {
             *a += b;
@@ -878,6 +937,23 @@ impl Totals {
             ]
         });
     }
+}
+
+/// Adds run `c`'s control block to `t`: counts add up; sizes and
+/// allocations are each run's own, so the largest is kept.
+fn merge_control(t: &mut Control, c: &Control) {
+    for (a, b) in t.stats.iter_mut().zip(c.stats) {
+        *a = a.saturating_add(b);
+    }
+    for (a, b) in t.reserve.iter_mut().zip(c.reserve) {
+        *a = (*a).max(b);
+    }
+    t.patch_alloc = t.patch_alloc.max(c.patch_alloc);
+    t.point_alloc = t.point_alloc.max(c.point_alloc);
+    t.solid_alloc = t.solid_alloc.max(c.solid_alloc);
+    t.loop_cut = t.loop_cut.max(c.loop_cut);
+    t.loop_cuts = t.loop_cuts.saturating_add(c.loop_cuts);
+    t.failure |= c.failure;
 }
 
 /// Copies a bucket's tile (`channels` floats a pixel, rows of its own

@@ -48,14 +48,27 @@ pub struct SceneData {
 }
 
 impl SceneData {
-    /// Whether every buffer fits a binding of `max` bytes; the error names
+    /// Whether the records render in batches where they do not fit one
+    /// binding (`gpu::batches`): not with object instances (a virtual
+    /// index reaches any prototype record) or solids (their fragment
+    /// lists live across the frame).
+    pub fn batchable(&self) -> bool {
+        self.instances.groups.is_empty()
+            && !self.materials.iter().any(|m| m.solid != 0)
+            && super::batches::ascending(&self.initial_items)
+            && super::batches::ascending(&self.initial_items_border)
+    }
+
+    /// Whether every buffer fits a binding of `max` bytes (the records and
+    /// work items of a batchable scene come in batches); the error names
     /// the first that does not.
     pub fn check_sizes(&self, max: u64) -> Result<(), RenderError> {
         let bytes = |n: usize, each: usize| n as u64 * each as u64;
+        let batched = |n: u64| if self.batchable() { 0 } else { n };
         let sizes = [
             (
                 "patch records",
-                bytes(self.patches.len(), std::mem::size_of::<GpuPatch>()),
+                batched(bytes(self.patches.len(), std::mem::size_of::<GpuPatch>())),
             ),
             (
                 "materials (attribute sets)",
@@ -68,14 +81,17 @@ impl SceneData {
             ("light lists", bytes(self.light_indices.len(), 4)),
             (
                 "initial work items",
-                bytes(self.initial_items.len(), std::mem::size_of::<WorkItem>()),
+                batched(bytes(
+                    self.initial_items.len(),
+                    std::mem::size_of::<WorkItem>(),
+                )),
             ),
             (
                 "initial work items (only border)",
-                bytes(
+                batched(bytes(
                     self.initial_items_border.len(),
                     std::mem::size_of::<WorkItem>(),
-                ),
+                )),
             ),
             ("subdivision points", bytes(self.subdiv_points.len(), 16)),
             ("subdivision tables", bytes(self.subdiv_tables.len(), 4)),
@@ -998,6 +1014,8 @@ pub fn frame_uniforms(
         tile_size: [w, h],
         window_origin: [0, 0],
         window_size: [w * sx, h * sy],
+        record_offset: 0,
+        pad_end: 0,
     })
 }
 

@@ -1,0 +1,101 @@
+//! Batches (`reyes_pipeline::gpu::batches`): a scene's patch records
+//! rendered in batches, one after another into the same samples, give the
+//! image of one batch, bit for bit — Bezier patches, quadrics, the table
+//! patches of a subdivision mesh (whose splits fill the pools per batch),
+//! transparency and RSL shading with `random()`, in both executors. And a
+//! scene whose records pass the GPU memory budget renders in batches by
+//! itself.
+
+use reyes::scene_builder::{build, BuildOptions, RibSource};
+use reyes_pipeline::{Exec, RenderSettings, Scene};
+use reyes_tests::render;
+
+/// A bumpy bilinear PatchMesh of `n` x `n` points, spheres, a
+/// subdivision cube and a transparent disk.
+fn scene(n: usize) -> Scene {
+    let mut p = String::new();
+    for j in 0..n {
+        for i in 0..n {
+            let (x, y) = (
+                -2.0 + 4.0 * i as f64 / (n - 1) as f64,
+                -2.0 + 4.0 * j as f64 / (n - 1) as f64,
+            );
+            p += &format!("{x:.4} {y:.4} {:.4} ", 0.15 * ((i * 7 + j * 3) % 5) as f64);
+        }
+    }
+    let src = format!(
+        "Format 64 48 1\nPixelSamples 2 2\nProjection \"perspective\" \"fov\" 45\n\
+         Translate 0 0 6\nWorldBegin\n\
+         LightSource \"distantlight\" 1 \"from\" [-1 1 -1] \"to\" [0 0 0]\n\
+         AttributeBegin\nSurface \"matte\"\nRotate -30 1 0 0\nTranslate 0 0 1\n\
+         PatchMesh \"bilinear\" {n} \"nonperiodic\" {n} \"nonperiodic\" \"P\" [{p}]\nAttributeEnd\n\
+         AttributeBegin\nSurface \"plastic\"\nTranslate -1 0.5 -0.5\nSphere 0.7 -0.7 0.7 360\nAttributeEnd\n\
+         AttributeBegin\nSurface \"matte\"\nOpacity 0.5 0.5 0.5\nTranslate 1 0.6 -1\nDisk 0 0.8 360\nAttributeEnd\n\
+         AttributeBegin\nSurface \"plastic\"\nTranslate 0.6 -0.8 -0.5\nRotate 30 1 1 0\nScale 0.5 0.5 0.5\n\
+         SubdivisionMesh \"catmull-clark\" [4 4 4 4 4 4] [0 1 3 2 2 3 5 4 4 5 7 6 6 7 1 0 1 7 5 3 6 0 2 4] \
+         [\"interpolateboundary\"] [0 0] [] [] \"P\" [-1 -1 1 1 -1 1 -1 1 1 1 1 1 -1 1 -1 1 1 -1 -1 -1 -1 1 -1 -1]\n\
+         AttributeEnd\nWorldEnd\n"
+    );
+    build(
+        &[RibSource::new("batches.rib", &src)],
+        &BuildOptions::default(),
+    )
+    .unwrap_or_else(|e| panic!("{}", e.render(Some(&src))))
+    .job
+    .scene
+}
+
+fn same_bits(a: &[f32], b: &[f32]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+}
+
+#[test]
+fn batches_render_the_image_of_one() {
+    let s = scene(24);
+    for exec in [Exec::Megakernel, Exec::Multipass] {
+        let settings = |batch_records| RenderSettings {
+            exec,
+            batch_records,
+            read_back_depth: true,
+            ..Default::default()
+        };
+        let one = render("one batch", &s, &settings(None));
+        let covered = one.image.rgba.chunks(4).filter(|p| p[3] > 0.0).count();
+        assert!(covered > 1000, "{covered} pixels covered");
+        // 529 + 2 + ... records in batches of 97
+        let many = render("batches of 97", &s, &settings(Some(97)));
+        assert!(many.stats.batches > 5, "{} batches", many.stats.batches);
+        assert!(
+            same_bits(&one.image.rgba, &many.image.rgba),
+            "{exec:?}: the image changed"
+        );
+        assert!(
+            same_bits(
+                one.depth.as_deref().unwrap(),
+                many.depth.as_deref().unwrap()
+            ),
+            "{exec:?}: the depths changed"
+        );
+        assert_eq!(one.stats.micropolygons, many.stats.micropolygons);
+    }
+}
+
+/// A 150 x 150 PatchMesh (22,201 records, 8.9 MB) under a 4 MiB budget
+/// renders in batches (and buckets) to the image of one.
+#[test]
+fn a_small_budget_renders_the_records_in_batches() {
+    let s = scene(150);
+    let whole = render("whole", &s, &RenderSettings::default());
+    let budget = RenderSettings {
+        gpu_memory: Some(4 << 20),
+        ..Default::default()
+    };
+    let batched = render("budget", &s, &budget);
+    assert_eq!(whole.stats.batches, 1);
+    assert_eq!(batched.stats.batches, 5, "22,201 records, 5,242 a batch");
+    assert!(
+        same_bits(&whole.image.rgba, &batched.image.rgba),
+        "the image changed"
+    );
+    assert_eq!(whole.stats.micropolygons, batched.stats.micropolygons);
+}
