@@ -503,3 +503,41 @@ fn buckets_render_the_same_file() {
         stderr(&tiny)
     );
 }
+
+/// Issue 17's first case: a 600 x 600 `PatchMesh` (360,000 patch records,
+/// 144 MB, past lavapipe's 128 MiB bindings) failed with "the work queues
+/// need ... bytes"; it renders now, its records in batches.
+#[test]
+fn a_600x600_patch_mesh_renders_in_batches() {
+    let dir = temp_dir("patchmesh600");
+    let n = 600;
+    let mut rib = String::from(
+        "Format 48 48 1\nProjection \"perspective\" \"fov\" 40\nTranslate 0 0 4\nWorldBegin\n\
+         Surface \"constant\"\nPatchMesh \"bilinear\" 600 \"nonperiodic\" 600 \"nonperiodic\" \"P\" [",
+    );
+    for j in 0..n {
+        for i in 0..n {
+            let (x, y) = (-1.0 + 2.0 * i as f64 / 599.0, -1.0 + 2.0 * j as f64 / 599.0);
+            rib += &format!("{x:.5} {y:.5} {:.3} ", 0.05 * ((i + j) % 3) as f64);
+        }
+    }
+    rib += "]\nWorldEnd\n";
+    std::fs::write(dir.join("mesh.rib"), rib).unwrap();
+    let out = reyes_in(
+        &dir,
+        &["render", "mesh.rib", "-o", "mesh.png", "--stats"],
+        None,
+    );
+    assert_clean_success(&out);
+    let stats = String::from_utf8_lossy(&out.stdout).into_owned() + &stderr(&out);
+    let batches: u32 = stats
+        .lines()
+        .find_map(|l| l.strip_prefix("batches")?.trim().parse().ok())
+        .unwrap_or_else(|| panic!("no batches line:\n{stats}"));
+    assert!(batches >= 2, "{batches} batches");
+    // the mesh covers the middle 33 x 33 pixels: [-1, 1] at z 4, fov 40
+    let image = read_image(&dir.join("mesh.png")).unwrap();
+    let covered = image.rgba.chunks(4).filter(|p| p[3] > 0.99).count();
+    assert!((800..=33 * 33).contains(&covered), "{covered} pixels covered");
+    assert_eq!(image.pixel(2, 2)[3], 0.0);
+}
