@@ -538,6 +538,9 @@ fn a_600x600_patch_mesh_renders_in_batches() {
     // the mesh covers the middle 33 x 33 pixels: [-1, 1] at z 4, fov 40
     let image = read_image(&dir.join("mesh.png")).unwrap();
     let covered = image.rgba.chunks(4).filter(|p| p[3] > 0.99).count();
-    assert!((800..=33 * 33).contains(&covered), "{covered} pixels covered");
+    assert!(
+        (800..=33 * 33).contains(&covered),
+        "{covered} pixels covered"
+    );
     assert_eq!(image.pixel(2, 2)[3], 0.0);
 }

@@ -220,9 +220,10 @@ pub struct RenderSettings {
     /// image where its samples fit the device's bindings and
     /// `gpu_memory`, else the largest tiles that do.
     pub bucket_size: Option<[u32; 2]>,
-    /// Bytes a bucket's sample and pixel buffers may take together, and
-    /// twice what a batch of patch records may (`--gpu-memory`); `None`:
-    /// only the device's binding limit.
+    /// The GPU memory budget (`--gpu-memory`): a bucket's sample and pixel
+    /// buffers take at most this together, a batch's patch records half
+    /// of it, each work queue and pool a quarter; `None`: only the
+    /// device's binding limit.
     pub gpu_memory: Option<u64>,
     /// Render the scene's patch records in batches of this many
     /// (`gpu::batches`; tests); `None`: batches only where the records do

@@ -99,3 +99,55 @@ fn a_small_budget_renders_the_records_in_batches() {
     );
     assert_eq!(whole.stats.micropolygons, batched.stats.micropolygons);
 }
+
+/// A subdivision mesh whose splits need more pool than a quarter of a
+/// 1 MiB budget holds renders in smaller batches (the pools filled afresh
+/// per batch) to the image of one.
+#[test]
+fn pools_past_the_budget_make_the_batches_smaller() {
+    let n = 40;
+    let mut p = String::new();
+    let mut idx = String::new();
+    for j in 0..=n {
+        for i in 0..=n {
+            let (x, y) = (
+                -2.0 + 4.0 * i as f64 / n as f64,
+                -2.0 + 4.0 * j as f64 / n as f64,
+            );
+            p += &format!("{x:.4} {y:.4} {:.3} ", 0.2 * ((i + 2 * j) % 3) as f64);
+        }
+    }
+    for j in 0..n {
+        for i in 0..n {
+            let a = j * (n + 1) + i;
+            idx += &format!("{a} {} {} {} ", a + 1, a + n + 2, a + n + 1);
+        }
+    }
+    let src = format!(
+        "Format 64 48 1\nPixelSamples 2 2\nProjection \"perspective\" \"fov\" 45\nTranslate 0 0 6\n\
+         WorldBegin\nLightSource \"distantlight\" 1\nSurface \"matte\"\nRotate -30 1 0 0\n\
+         SubdivisionMesh \"catmull-clark\" [{}] [{idx}] [\"interpolateboundary\"] [0 0] [] [] \"P\" [{p}]\nWorldEnd\n",
+        vec!["4"; n * n].join(" ")
+    );
+    let s = build(
+        &[RibSource::new("mesh.rib", &src)],
+        &BuildOptions::default(),
+    )
+    .unwrap_or_else(|e| panic!("{}", e.render(Some(&src))))
+    .job
+    .scene;
+    let whole = render("whole", &s, &RenderSettings::default());
+    assert_eq!(whole.stats.batches, 1);
+    let budget = RenderSettings {
+        gpu_memory: Some(1 << 20),
+        ..Default::default()
+    };
+    let small = render("1 MiB", &s, &budget);
+    // about 3,000 records: 3 batches of the 1,310 that half a MiB holds,
+    // more once the pools overflow a quarter MiB and the batches halve
+    assert!(small.stats.batches >= 6, "{} batches", small.stats.batches);
+    assert!(
+        same_bits(&whole.image.rgba, &small.image.rgba),
+        "the image changed"
+    );
+}

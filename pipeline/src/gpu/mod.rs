@@ -250,6 +250,7 @@ impl Renderer {
         scene: &PreparedScene,
         settings: &RenderSettings,
         border: bool,
+        smaller: Option<u32>,
     ) -> Vec<Option<batches::Batch>> {
         let b = &scene.buffers;
         let items = if border {
@@ -269,8 +270,8 @@ impl Renderer {
             .min(settings.gpu_memory.unwrap_or(u64::MAX));
         // half a binding for the records, the pools take the rest
         let most = batches::records_within(room / 2);
-        let size = settings
-            .batch_records
+        let size = smaller
+            .or(settings.batch_records)
             .or((b.num_records > most || !resident).then_some(most));
         match size {
             Some(size) if b.batchable => batches::plan(b.num_records, items, size)
@@ -541,12 +542,23 @@ impl Renderer {
             .unwrap_or(if self.ctx.is_cpu() { 8 } else { 1024 })
             .max(1);
         // the scene's records in batches where they do not fit at once
-        let batches = self.batches_for(scene, settings, border);
+        let mut batches = self.batches_for(scene, settings, border, None);
         let per_batch = batches
             .iter()
             .map(|b| b.map_or(n, |b| b.items))
             .max()
             .unwrap_or(n);
+        // what one binding (and a quarter of the GPU memory budget) holds:
+        // queue items, patch records, ring points
+        let binding = self
+            .ctx
+            .max_binding_bytes()
+            .min(settings.gpu_memory.map_or(u64::MAX, |m| m / 4));
+        let room = [
+            (binding / std::mem::size_of::<layout::WorkItem>() as u64).min(u32::MAX as u64) as u32,
+            (binding / std::mem::size_of::<layout::GpuPatch>() as u64).min(u32::MAX as u64) as u32,
+            (binding / 16).min(u32::MAX as u64) as u32,
+        ];
         let mut capacity = settings
             .queue_capacity
             .unwrap_or_else(|| {
@@ -563,7 +575,7 @@ impl Renderer {
             .map(|b| b.map_or(scene.buffers.num_records, |b| b.records))
             .max()
             .unwrap_or(0);
-        let pool_base = [records, scene.buffers.num_points];
+        let mut pool_base = [records, scene.buffers.num_points];
         let has_tables =
             scene.subdivision_patches.iter().any(|&c| c > 0) || border || scene.kinds.tables;
         let mut pools = if let Some(p) = settings.pool_capacity {
@@ -578,6 +590,12 @@ impl Renderer {
         } else {
             [16, 16]
         };
+        // a first guess no larger than a binding (an overflow re-runs with
+        // more, or with smaller batches)
+        pools = [
+            pools[0].min(room[1].saturating_sub(pool_base[0])).max(16),
+            pools[1].min(room[2].saturating_sub(pool_base[1])).max(16),
+        ];
         let mut solid_capacity = if variant.kinds.solids {
             settings
                 .solid_capacity
@@ -609,6 +627,7 @@ impl Renderer {
         let mut total = Totals::default();
         let mut next = 0;
         let mut reruns = 0;
+        let mut batch_splits = 0;
         let mut solid_reruns = 0;
         loop {
             let bucket = buckets[next];
@@ -746,15 +765,49 @@ impl Renderer {
                 };
                 let c = &result.control;
                 let needed = c.reserve.iter().copied().max().unwrap_or(0);
+                let mut wanted = [capacity, pools[0], pools[1]];
                 if needed > capacity {
-                    capacity = grow(capacity, needed);
+                    wanted[0] = grow(capacity, needed);
                 }
                 if c.patch_alloc > pools[0] {
-                    pools[0] = grow(pools[0], c.patch_alloc);
+                    wanted[1] = grow(pools[0], c.patch_alloc);
                 }
                 if c.point_alloc > pools[1] {
-                    pools[1] = grow(pools[1], c.point_alloc);
+                    wanted[2] = grow(pools[1], c.point_alloc);
                 }
+                let fit = [
+                    room[0],
+                    room[1].saturating_sub(pool_base[0]),
+                    room[2].saturating_sub(pool_base[1]),
+                ];
+                let most = batches
+                    .iter()
+                    .map(|b| b.map_or(u32::MAX, |b| b.records))
+                    .max();
+                if (0..3).any(|k| wanted[k] > fit[k])
+                    && scene.buffers.batchable
+                    && most.is_some_and(|m| m > 1)
+                {
+                    // past a binding: the same work in smaller batches
+                    let half = most.map_or(1, |m| m.min(scene.buffers.num_records).div_ceil(2));
+                    batches = self.batches_for(scene, settings, border, Some(half));
+                    pool_base[0] = batches
+                        .iter()
+                        .map(|b| b.map_or(scene.buffers.num_records, |b| b.records))
+                        .max()
+                        .unwrap_or(0);
+                    reruns -= 1;
+                    batch_splits += 1;
+                    if batch_splits > 32 {
+                        return Err(RenderError::Device(
+                            "a single patch record's work does not fit the device's bindings"
+                                .into(),
+                        ));
+                    }
+                    // (the buckets done stay: batches do not change them)
+                }
+                capacity = wanted[0].min(fit[0]).max(capacity);
+                pools = [wanted[1].min(fit[1].max(16)), wanted[2].min(fit[2].max(16))];
                 continue;
             }
             if let Some(sink) = self.progress.as_mut() {
