@@ -152,8 +152,10 @@ pub struct RenderArgs {
     /// largest buckets that do. The image is the same either way.
     #[arg(long, num_args = 2, value_names = ["W", "H"], value_parser = clap::value_parser!(u32).range(1..=65536))]
     pub bucket_size: Option<Vec<u32>>,
-    /// MiB that one bucket's sample and pixel buffers may take together
-    /// (smaller buckets where they would take more).
+    /// The GPU memory budget in MiB: one bucket's sample and pixel buffers
+    /// take at most this together (smaller buckets where they would take
+    /// more), each work queue and pool a quarter (the patch records in
+    /// smaller batches where they would take more).
     #[arg(long, value_name = "MIB", value_parser = clap::value_parser!(u64).range(1..=1 << 30))]
     pub gpu_memory: Option<u64>,
     /// How the Reyes stages are scheduled on the GPU.

@@ -506,7 +506,8 @@ fn buckets_render_the_same_file() {
 
 /// Issue 17's first case: a 600 x 600 `PatchMesh` (360,000 patch records,
 /// 144 MB, past lavapipe's 128 MiB bindings) failed with "the work queues
-/// need ... bytes"; it renders now, its records in batches.
+/// need ... bytes"; it renders now, its records in batches (a 256 MiB
+/// budget makes them on devices with larger bindings too).
 #[test]
 fn a_600x600_patch_mesh_renders_in_batches() {
     let dir = temp_dir("patchmesh600");
@@ -525,7 +526,15 @@ fn a_600x600_patch_mesh_renders_in_batches() {
     std::fs::write(dir.join("mesh.rib"), rib).unwrap();
     let out = reyes_in(
         &dir,
-        &["render", "mesh.rib", "-o", "mesh.png", "--stats"],
+        &[
+            "render",
+            "mesh.rib",
+            "-o",
+            "mesh.png",
+            "--stats",
+            "--gpu-memory",
+            "256",
+        ],
         None,
     );
     assert_clean_success(&out);

@@ -141,7 +141,8 @@ fn rsl_primvar_table_setup(pi: u32, pa: Patch, base: u32, n: u32, i: u32, k: u32
     let pv = (degrees >> 8u) & 0xffu;
     rsl_lane_bernstein(RSL_NET_BU, pu, uv.x);
     rsl_lane_bernstein(RSL_NET_BV, pv, uv.y);
-    rsl_primvar_cost += (pu + 1u) * (pu + 1u) + (pv + 1u) * (pv + 1u);
+    // the Bernstein loops, and (a bound) two reads over the controls
+    rsl_primvar_cost += (pu + 1u) * (pu + 1u) + (pv + 1u) * (pv + 1u) + 2u * (pu + 1u) * (pv + 1u);
     let rational = (degrees >> 16u) != 0u;
     rsl_lane_net = vec4<u32>(pu, pv, select(0u, base + 5u, rational), 1u);
     rsl_lane_net_scale = 1.0;

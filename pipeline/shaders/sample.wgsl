@@ -91,12 +91,13 @@ const MAX_SAMPLES_PER_MICROPOLYGON: u32 = 1024u;
 // diagonal, or neighbouring micropolygons' common side) is one number,
 // negated, in both, whatever the compiler fuses, so a sample exactly on it
 // falls in one of them at least (tests/tests/coverage_edges.rs: float edge
-// functions left holes on an H200 with jitter off). Relative coordinates
-// stay below 32,000 grid steps (125 pixels), so no product passes 2^30; a
-// larger triangle, or one beyond 2^24 steps from the origin, takes the
-// float edge functions instead.
+// functions left holes on an H200 with jitter off). A micropolygon's box
+// stays below 31,000 grid steps (121 pixels; its samples a cell more), so
+// no product passes 2^30; a larger micropolygon, or one beyond 2^24 steps
+// from the origin, takes the float edge functions instead (both of its
+// triangles: the choice is the quad's).
 const SUBPIXEL: f32 = 256.0;
-const FIXED_EXTENT: f32 = 32000.0;
+const FIXED_EXTENT: f32 = 31000.0;
 const FIXED_RANGE: f32 = 16777216.0;
 
 fn snap(x: vec2<f32>) -> vec2<i32> {
@@ -130,13 +131,16 @@ struct Barycentric {
     inside: bool,
 }
 
-// p against triangle (a, b, c), on the fixed grid where it fits.
-fn barycentric(a: vec2<f32>, b: vec2<f32>, c: vec2<f32>, p: vec2<f32>) -> Barycentric {
-    let lo = min(min(a, b), min(c, p));
-    let hi = max(max(a, b), max(c, p));
-    let fits = all((hi - lo) * SUBPIXEL < vec2<f32>(FIXED_EXTENT)) && all(abs(lo) * SUBPIXEL < vec2<f32>(FIXED_RANGE)) && all(abs(hi) * SUBPIXEL < vec2<f32>(FIXED_RANGE));
+// Whether a raster box (lo, hi) fits the fixed grid's arithmetic: the
+// choice is made once per micropolygon, so both its triangles use it.
+fn fits_fixed(lo: vec2<f32>, hi: vec2<f32>) -> bool {
+    return all((hi - lo) * SUBPIXEL < vec2<f32>(FIXED_EXTENT)) && all(abs(lo) * SUBPIXEL < vec2<f32>(FIXED_RANGE)) && all(abs(hi) * SUBPIXEL < vec2<f32>(FIXED_RANGE));
+}
+
+// p (inside the box `fixed` was decided on) against triangle (a, b, c).
+fn barycentric(a: vec2<f32>, b: vec2<f32>, c: vec2<f32>, p: vec2<f32>, fixed: bool) -> Barycentric {
     var out = Barycentric(vec3<f32>(0.0), 0.0, false);
-    if fits {
+    if fixed {
         let ia = snap(a);
         let ib = snap(b);
         let ic = snap(c);
@@ -218,10 +222,10 @@ fn write_sample(index: u32, depth: f32, packed: u32) {
 // index, 0: none) is trimmed per sample at the (u, v) interpolated from
 // its corners' `ta`, `tb`, `tc`.
 // `va`, `vb`, `vc`: the corners' output variable (variable passes).
-fn sample_triangle(index: u32, global: u32, seed: u32, solid: u32, trim: u32, matte: bool, p: vec2<f32>, a: vec4<f32>, b: vec4<f32>, c: vec4<f32>, ca: vec4<f32>, cb: vec4<f32>, cc: vec4<f32>, ta: vec2<f32>, tb: vec2<f32>, tc: vec2<f32>, va: vec3<f32>, vb: vec3<f32>, vc: vec3<f32>) -> bool {
+fn sample_triangle(index: u32, global: u32, seed: u32, solid: u32, trim: u32, matte: bool, fixed: bool, p: vec2<f32>, a: vec4<f32>, b: vec4<f32>, c: vec4<f32>, ca: vec4<f32>, cb: vec4<f32>, cc: vec4<f32>, ta: vec2<f32>, tb: vec2<f32>, tc: vec2<f32>, va: vec3<f32>, vb: vec3<f32>, vc: vec3<f32>) -> bool {
     // each weight from its own edge, so that an edge two triangles share
     // is one number, negated, in both (not a remainder 1 - w0 - w1)
-    let bary = barycentric(a.xy, b.xy, c.xy, p);
+    let bary = barycentric(a.xy, b.xy, c.xy, p, fixed);
     if !bary.inside {
         return false;
     }
@@ -302,22 +306,34 @@ fn rasterize_quad(seed: u32, solid: u32, trim: u32, matte: bool, uv: vec4<f32>, 
         result.bucket = u32(centres);
     }
 
-    // the samples of the bucket's window (the image's with one bucket)
+    // the image's samples in the box, clamped the same in every bucket,
+    // then those of the bucket's window (all of them with one bucket)
     let ns = vec2<f32>(frame.pixel_samples);
-    let g0 = max(floor(lo * ns), vec2<f32>(frame.window_origin));
-    let g1 = min(floor(hi * ns), vec2<f32>(frame.window_origin + frame.window_size) - 1.0);
+    let grid = vec2<f32>(frame.resolution * frame.pixel_samples);
+    let g0 = max(floor(lo * ns), vec2<f32>(0.0));
+    let g1 = min(floor(hi * ns), grid - 1.0);
     if g1.x < g0.x || g1.y < g0.y {
         return result;
     }
-    let x0 = u32(g0.x);
-    let y0 = u32(g0.y);
-    var w = u32(g1.x) - x0 + 1u;
-    var h = u32(g1.y) - y0 + 1u;
+    var w = u32(g1.x) - u32(g0.x) + 1u;
+    var h = u32(g1.y) - u32(g0.y) + 1u;
     if w * h > MAX_SAMPLES_PER_MICROPOLYGON || w > MAX_SAMPLES_PER_MICROPOLYGON || h > MAX_SAMPLES_PER_MICROPOLYGON {
         result.clamped = true;
         w = min(w, 32u);
         h = min(h, 32u);
     }
+    let x0 = max(u32(g0.x), frame.window_origin.x);
+    let y0 = max(u32(g0.y), frame.window_origin.y);
+    let x1 = min(u32(g0.x) + w, frame.window_origin.x + frame.window_size.x);
+    let y1 = min(u32(g0.y) + h, frame.window_origin.y + frame.window_size.y);
+    if x1 <= x0 || y1 <= y0 {
+        return result;
+    }
+    w = x1 - x0;
+    h = y1 - y0;
+    // one edge-function arithmetic for the quad (its triangles share a
+    // diagonal): fixed point where the whole box fits
+    let fixed = fits_fixed(lo, hi);
     let row = frame.resolution.x * frame.pixel_samples.x;
     // a trimmed sample walks a band's segments, twice at most (an
     // estimate: the band of the micropolygon's first corner)
@@ -338,8 +354,8 @@ fn rasterize_quad(seed: u32, solid: u32, trim: u32, matte: bool, uv: vec4<f32>, 
         let t1 = uv.zy;
         let t2 = uv.zw;
         let t3 = uv.xw;
-        if !sample_triangle(index, global, seed, solid, trim, matte, p, a, b, c, c0, c1, c2, t0, t1, t2, v0, v1, v2) {
-            sample_triangle(index, global, seed, solid, trim, matte, p, a, c, d, c0, c2, c3, t0, t2, t3, v0, v2, v3);
+        if !sample_triangle(index, global, seed, solid, trim, matte, fixed, p, a, b, c, c0, c1, c2, t0, t1, t2, v0, v1, v2) {
+            sample_triangle(index, global, seed, solid, trim, matte, fixed, p, a, c, d, c0, c2, c3, t0, t2, t3, v0, v2, v3);
         }
         result.iterations += trim_cost;
     }

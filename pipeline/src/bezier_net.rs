@@ -434,6 +434,10 @@ mod tests {
                 kids[0][child_index(p, q, 0, a, q)],
                 kids[3][child_index(p, q, 3, a, 0)]
             );
+            assert_eq!(
+                kids[1][child_index(p, q, 1, a, q)],
+                kids[2][child_index(p, q, 2, a, 0)]
+            );
         }
     }
 

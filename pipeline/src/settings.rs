@@ -221,9 +221,9 @@ pub struct RenderSettings {
     /// `gpu_memory`, else the largest tiles that do.
     pub bucket_size: Option<[u32; 2]>,
     /// The GPU memory budget (`--gpu-memory`): a bucket's sample and pixel
-    /// buffers take at most this together, a batch's patch records half
-    /// of it, each work queue and pool a quarter; `None`: only the
-    /// device's binding limit.
+    /// buffers take at most this together; each work queue, the patch
+    /// pool (a batch's records and its splits' children, half each) and
+    /// the point pool a quarter; `None`: only the device's binding limit.
     pub gpu_memory: Option<u64>,
     /// Render the scene's patch records in batches of this many
     /// (`gpu::batches`; tests); `None`: batches only where the records do

@@ -2,9 +2,10 @@
 //! rendered in batches, one after another into the same samples, give the
 //! image of one batch, bit for bit — Bezier patches, quadrics, the table
 //! patches of a subdivision mesh (whose splits fill the pools per batch),
-//! transparency and RSL shading with `random()`, in both executors. And a
-//! scene whose records pass the GPU memory budget renders in batches by
-//! itself.
+//! stochastic transparency (seeded by scene-wide record indices) and RSL
+//! shading, in both executors. And a scene whose records pass the GPU
+//! memory budget renders in batches by itself, in smaller ones where its
+//! splits overflow the pools.
 
 use reyes::scene_builder::{build, BuildOptions, RibSource};
 use reyes_pipeline::{Exec, RenderSettings, Scene};
@@ -81,7 +82,8 @@ fn batches_render_the_image_of_one() {
 }
 
 /// A 150 x 150 PatchMesh (22,201 records, 8.9 MB) under a 4 MiB budget
-/// renders in batches (and buckets) to the image of one.
+/// (a quarter of it for the patch pool: 1,310 records a batch) renders in
+/// batches to the image of one.
 #[test]
 fn a_small_budget_renders_the_records_in_batches() {
     let s = scene(150);
@@ -92,7 +94,11 @@ fn a_small_budget_renders_the_records_in_batches() {
     };
     let batched = render("budget", &s, &budget);
     assert_eq!(whole.stats.batches, 1);
-    assert_eq!(batched.stats.batches, 5, "22,201 records, 5,242 a batch");
+    assert!(
+        batched.stats.batches >= 17,
+        "{} batches",
+        batched.stats.batches
+    );
     assert!(
         same_bits(&whole.image.rgba, &batched.image.rgba),
         "the image changed"
@@ -143,9 +149,10 @@ fn pools_past_the_budget_make_the_batches_smaller() {
         ..Default::default()
     };
     let small = render("1 MiB", &s, &budget);
-    // about 3,000 records: 3 batches of the 1,310 that half a MiB holds,
-    // more once the pools overflow a quarter MiB and the batches halve
-    assert!(small.stats.batches >= 6, "{} batches", small.stats.batches);
+    // about 3,000 records: 10 batches of the 327 that half a quarter MiB
+    // holds, more once the splits overflow the pool's other half and the
+    // batches halve
+    assert!(small.stats.batches > 10, "{} batches", small.stats.batches);
     assert!(
         same_bits(&whole.image.rgba, &small.image.rgba),
         "the image changed"

@@ -163,7 +163,7 @@ fn rational_nurbs_sphere_is_round() {
 
 /// Every diced point of `s` lies on the sphere of radius 1.8 at z = 5 and
 /// its silhouette is the disc; both executors agree.
-fn check_sphere(what: &str, s: &Scene) {
+fn check_sphere(what: &str, s: &Scene) -> u64 {
     let settings = RenderSettings {
         capture_grid_points: 1 << 16,
         ..Default::default()
@@ -195,6 +195,7 @@ fn check_sphere(what: &str, s: &Scene) {
     let overlap = reyes_pipeline::cpu::metrics::iou(&alpha_mask(&image, 0.5), &reference);
     println!("{what}: IoU {overlap:.4}");
     assert!(overlap > 0.98, "{what}: IoU {overlap}");
+    frame.stats.table_splits
 }
 
 /// A rational Bezier curve (homogeneous control points) raised by one
@@ -254,7 +255,8 @@ fn a_high_order_rational_sphere_is_round() {
         let s = scene(&rational_sphere(order_u, order_v));
         assert_eq!(s.bezier_nets.len(), 8);
         assert!(s.patches.is_empty());
-        check_sphere(&format!("order {order_u} x {order_v} sphere"), &s);
+        let splits = check_sphere(&format!("order {order_u} x {order_v} sphere"), &s);
+        assert!(splits > 8, "the nets split ({splits} table splits)");
     }
 }
 

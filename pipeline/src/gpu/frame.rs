@@ -210,6 +210,37 @@ pub struct FrameBuffers {
     pub num_workgroups: u32,
 }
 
+impl FrameBuffers {
+    /// The bytes the frame's buffers hold on the GPU (queues, pools,
+    /// samples, images, read-backs).
+    pub fn bytes(&self) -> u64 {
+        let mut all = vec![
+            &self.patch_pool,
+            &self.point_pool,
+            &self.uniforms,
+            &self.ready,
+            &self.control,
+            &self.wg_state,
+            &self.levels,
+            &self.indirect,
+            &self.samples,
+            &self.solid_fragments,
+            &self.variable_samples,
+            &self.sample_keys,
+            &self.image,
+            &self.depth_image,
+            &self.depth_readback,
+            &self.captured,
+            &self.control_readback,
+            &self.image_readback,
+        ];
+        all.extend(self.items.iter());
+        all.extend(self.sample_colour.iter());
+        all.extend(self.captured_readback.iter());
+        all.into_iter().map(|b| b.size()).sum()
+    }
+}
+
 /// What the stage passes of a frame left behind.
 pub struct RunResult {
     pub control: Control,

@@ -264,12 +264,9 @@ impl Renderer {
             } else {
                 b.initial_items.is_some()
             };
-        let room = self
-            .ctx
-            .max_binding_bytes()
-            .min(settings.gpu_memory.unwrap_or(u64::MAX));
-        // half a binding for the records, the pools take the rest
-        let most = batches::records_within(room / 2);
+        // the patch pool takes a batch's records and its splits' children
+        // in one binding (and a quarter of the budget): half for each
+        let most = batches::records_within(self.pool_binding(settings) / 2);
         let size = smaller
             .or(settings.batch_records)
             .or((b.num_records > most || !resident).then_some(most));
@@ -280,6 +277,21 @@ impl Renderer {
                 .collect(),
             _ => vec![None],
         }
+    }
+
+    /// The bytes the last frame's buffers hold on the GPU (with the
+    /// scene's, `PreparedScene::gpu_bytes`, what a frame takes).
+    pub fn frame_gpu_bytes(&self) -> u64 {
+        self.frame.as_ref().map_or(0, FrameBuffers::bytes)
+            + self.assembled.as_ref().map_or(0, |b| b.size())
+    }
+
+    /// The bytes each work queue, the patch pool and the point pool may
+    /// take: one binding, and a quarter of the GPU memory budget.
+    fn pool_binding(&self, settings: &RenderSettings) -> u64 {
+        self.ctx
+            .max_binding_bytes()
+            .min(settings.gpu_memory.map_or(u64::MAX, |m| m / 4))
     }
 
     /// A buffer on the GPU holding an image put together from buckets.
@@ -513,6 +525,7 @@ impl Renderer {
             let [w, h] = scene.camera.resolution;
             upload::frame_uniforms(&scene.camera, settings, 0)?;
             self.frame = None;
+            self.assembled = None;
             self.report(Progress::Compositing);
             let stats = RenderStats {
                 adapter: self.adapter(),
@@ -550,10 +563,7 @@ impl Renderer {
             .unwrap_or(n);
         // what one binding (and a quarter of the GPU memory budget) holds:
         // queue items, patch records, ring points
-        let binding = self
-            .ctx
-            .max_binding_bytes()
-            .min(settings.gpu_memory.map_or(u64::MAX, |m| m / 4));
+        let binding = self.pool_binding(settings);
         let room = [
             (binding / std::mem::size_of::<layout::WorkItem>() as u64).min(u32::MAX as u64) as u32,
             (binding / std::mem::size_of::<layout::GpuPatch>() as u64).min(u32::MAX as u64) as u32,
@@ -567,7 +577,8 @@ impl Renderer {
                     .max(1 << 14)
             })
             .max(2 * per_batch)
-            .max(64);
+            .max(64)
+            .min(room[0].max(64));
         // Table splits allocate records and points; a frame starts with
         // room for what the last ones needed.
         let records = batches
@@ -612,12 +623,13 @@ impl Renderer {
         // several buckets: their tiles come back and are put together here
         let assembling = buckets.len() > 1;
         let mut image = Vec::new();
-        if settings.read_back_image || assembling {
+        let mut depth_image = None;
+        if assembling {
             image = vec![0.0f32; w as usize * h as usize * 4];
+            depth_image = settings
+                .read_back_depth
+                .then(|| vec![f32::INFINITY; w as usize * h as usize]);
         }
-        let mut depth_image = settings
-            .read_back_depth
-            .then(|| vec![f32::INFINITY; w as usize * h as usize]);
         let mut variables: Vec<(crate::OutputVariable, Image)> = settings
             .output_variables
             .iter()
@@ -722,11 +734,13 @@ impl Renderer {
                         result = r;
                         break 'passes;
                     }
+                    // the counts are the last raster pass's (the fallback's
+                    // depth pass does the same work again)
                     if k + 1 == raster_passes.len() {
                         bucket_points.extend(run.captured(r.control.stats[stat::CAPTURED])?);
+                        merge_control(&mut result.control, &r.control);
+                        result.slices += r.slices;
                     }
-                    merge_control(&mut result.control, &r.control);
-                    result.slices += r.slices;
                 }
                 if solid_capacity > 0 && raster_pass != 2 {
                     // the solids' visible fragments join the z-test
@@ -775,39 +789,57 @@ impl Renderer {
                 if c.point_alloc > pools[1] {
                     wanted[2] = grow(pools[1], c.point_alloc);
                 }
-                let fit = [
-                    room[0],
-                    room[1].saturating_sub(pool_base[0]),
-                    room[2].saturating_sub(pool_base[1]),
-                ];
-                let most = batches
-                    .iter()
-                    .map(|b| b.map_or(u32::MAX, |b| b.records))
-                    .max();
-                if (0..3).any(|k| wanted[k] > fit[k])
-                    && scene.buffers.batchable
-                    && most.is_some_and(|m| m > 1)
-                {
-                    // past a binding: the same work in smaller batches
-                    let half = most.map_or(1, |m| m.min(scene.buffers.num_records).div_ceil(2));
-                    batches = self.batches_for(scene, settings, border, Some(half));
+                let fit = |pool_base: [u32; 2]| {
+                    [
+                        room[0],
+                        room[1].saturating_sub(pool_base[0]),
+                        room[2].saturating_sub(pool_base[1]),
+                    ]
+                };
+                // what the run needed, not what growing would ask for
+                let need = [needed, c.patch_alloc, c.point_alloc];
+                let past = (0..3)
+                    .filter(|&k| need[k] > fit(pool_base)[k])
+                    .collect::<Vec<_>>();
+                if past.contains(&2) {
+                    // ring points do not come in batches
+                    return Err(RenderError::Device(format!(
+                        "the subdivision splits need {} ring points; one binding holds {}",
+                        c.point_alloc as u64 + pool_base[1] as u64,
+                        room[2]
+                    )));
+                }
+                if !past.is_empty() {
+                    // past a binding: the same work in smaller batches,
+                    // where the scene has them (a batch's queue items and
+                    // split records scale with its records)
+                    let most = batches
+                        .iter()
+                        .map(|b| b.map_or(scene.buffers.num_records, |b| b.records))
+                        .max()
+                        .unwrap_or(1);
+                    batch_splits += 1;
+                    if !scene.buffers.batchable || most <= 1 || batch_splits > 24 {
+                        return Err(RenderError::Device(format!(
+                            "the frame's work does not fit the device's bindings ({} work items, {} split records{}); raise ShadingRate or lower the resolution",
+                            needed,
+                            c.patch_alloc,
+                            if scene.buffers.batchable { ", in batches of one record" } else { "; scenes with object instances or solids do not come in batches" }
+                        )));
+                    }
+                    batches = self.batches_for(scene, settings, border, Some(most.div_ceil(2)));
                     pool_base[0] = batches
                         .iter()
                         .map(|b| b.map_or(scene.buffers.num_records, |b| b.records))
                         .max()
                         .unwrap_or(0);
+                    // not a re-run for a larger size: the buckets done stay
+                    // (batches do not change them)
                     reruns -= 1;
-                    batch_splits += 1;
-                    if batch_splits > 32 {
-                        return Err(RenderError::Device(
-                            "a single patch record's work does not fit the device's bindings"
-                                .into(),
-                        ));
-                    }
-                    // (the buckets done stay: batches do not change them)
                 }
-                capacity = wanted[0].min(fit[0]).max(capacity);
-                pools = [wanted[1].min(fit[1].max(16)), wanted[2].min(fit[2].max(16))];
+                let fit = fit(pool_base);
+                capacity = wanted[0].min(fit[0]).max(capacity.min(fit[0]));
+                pools = [wanted[1].min(fit[1]).max(16), wanted[2].min(fit[2]).max(16)];
                 continue;
             }
             if let Some(sink) = self.progress.as_mut() {
@@ -884,9 +916,17 @@ impl Renderer {
             // a viewer presents the image on the GPU: several buckets' is
             // put there whole
             self.assembled = None;
-            if assembling && !settings.read_back_image {
-                self.assembled = Some(self.assembled_image(&image)?);
-                image = Vec::new();
+            if assembling {
+                // a viewer presents it from the GPU; a file render reads
+                // it back and needs no copy where none fits
+                match self.assembled_image(&image) {
+                    Ok(b) => self.assembled = Some(b),
+                    Err(e) if !settings.read_back_image => return Err(e),
+                    Err(_) => {}
+                }
+                if !settings.read_back_image {
+                    image = Vec::new();
+                }
             }
             let control = &total.control;
             let mut stats = stats_from(control, n, capacity);
