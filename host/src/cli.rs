@@ -152,10 +152,11 @@ pub struct RenderArgs {
     /// largest buckets that do. The image is the same either way.
     #[arg(long, num_args = 2, value_names = ["W", "H"], value_parser = clap::value_parser!(u32).range(1..=65536))]
     pub bucket_size: Option<Vec<u32>>,
-    /// The GPU memory budget in MiB: one bucket's sample and pixel buffers
-    /// take at most this together (smaller buckets where they would take
-    /// more), each work queue and pool a quarter (the patch records in
-    /// smaller batches where they would take more).
+    /// The GPU memory budget of a frame's buffers in MiB, a quarter each
+    /// for one bucket's samples and pixels (smaller buckets where they
+    /// would take more), the work queues, the patch pool (the patch
+    /// records in smaller batches where they would take more) and the
+    /// point pool.
     #[arg(long, value_name = "MIB", value_parser = clap::value_parser!(u64).range(1..=1 << 30))]
     pub gpu_memory: Option<u64>,
     /// How the Reyes stages are scheduled on the GPU.

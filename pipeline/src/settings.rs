@@ -220,10 +220,11 @@ pub struct RenderSettings {
     /// image where its samples fit the device's bindings and
     /// `gpu_memory`, else the largest tiles that do.
     pub bucket_size: Option<[u32; 2]>,
-    /// The GPU memory budget (`--gpu-memory`): a bucket's sample and pixel
-    /// buffers take at most this together; each work queue, the patch
-    /// pool (a batch's records and its splits' children, half each) and
-    /// the point pool a quarter; `None`: only the device's binding limit.
+    /// The GPU memory budget of a frame's buffers (`--gpu-memory`), a
+    /// quarter each: a bucket's sample and pixel buffers, the four work
+    /// queues together, the patch pool (a batch's records and its
+    /// splits' children, half each), the point pool; `None`: only the
+    /// device's binding limit. (The scene's own buffers are not in it.)
     pub gpu_memory: Option<u64>,
     /// Render the scene's patch records in batches of this many
     /// (`gpu::batches`; tests); `None`: batches only where the records do

@@ -84,13 +84,14 @@ fn a_small_gpu_memory_budget_renders_in_buckets() {
     let s = scene("96 64", "4 4");
     let whole = render("whole", &s, &RenderSettings::default());
     assert_eq!(whole.stats.buckets, 1);
-    // 96 x 64 pixels x 16 samples x 8 bytes: 786 kB; 256 kB for a bucket
+    // 96 x 64 pixels x 16 samples x 8 bytes: 786 kB; a quarter of a
+    // 2 MiB budget for a bucket
     let budget = RenderSettings {
-        gpu_memory: Some(256 << 10),
+        gpu_memory: Some(2 << 20),
         ..Default::default()
     };
     let tiled = render("budget", &s, &budget);
-    assert!(tiled.stats.buckets > 3, "{} buckets", tiled.stats.buckets);
+    assert!(tiled.stats.buckets > 1, "{} buckets", tiled.stats.buckets);
     assert!(
         whole
             .image

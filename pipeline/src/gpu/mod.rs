@@ -352,7 +352,9 @@ impl Renderer {
                     .limits
                     .max_storage_buffer_binding_size
                     .min(self.ctx.limits.max_buffer_size);
-                buckets::bucket_size(res, ps, fw, costs, binding, settings.gpu_memory)
+                // a quarter of the budget (the queues, the patch pool and
+                // the point pool take the other three)
+                buckets::bucket_size(res, ps, fw, costs, binding, settings.gpu_memory.map(|m| m / 4))
                     .ok_or_else(|| {
                         RenderError::Device(format!(
                             "not even a 16x16-pixel bucket's samples ({}x{} a pixel) fit this device's {binding}-byte bindings{}",
@@ -564,8 +566,15 @@ impl Renderer {
         // what one binding (and a quarter of the GPU memory budget) holds:
         // queue items, patch records, ring points
         let binding = self.pool_binding(settings);
+        // the four queues' items and ready flags share a quarter of the
+        // budget, each queue within a binding
+        let queues = self.ctx.max_binding_bytes() / std::mem::size_of::<layout::WorkItem>() as u64;
+        let queue_budget = settings.gpu_memory.map_or(u64::MAX, |m| {
+            m / 4
+                / (layout::NUM_QUEUES as u64 * (std::mem::size_of::<layout::WorkItem>() as u64 + 4))
+        });
         let room = [
-            (binding / std::mem::size_of::<layout::WorkItem>() as u64).min(u32::MAX as u64) as u32,
+            queues.min(queue_budget).min(u32::MAX as u64) as u32,
             (binding / std::mem::size_of::<layout::GpuPatch>() as u64).min(u32::MAX as u64) as u32,
             (binding / 16).min(u32::MAX as u64) as u32,
         ];
