@@ -217,6 +217,20 @@ pub struct WorkItem {
     pub v1: f32,
 }
 
+impl WorkItem {
+    /// A split-queue item over the whole of record (or virtual index) `i`.
+    pub fn whole(i: u32) -> WorkItem {
+        WorkItem {
+            patch_index: i,
+            info: 0,
+            u0: 0.0,
+            u1: 1.0,
+            v0: 0.0,
+            v1: 1.0,
+        }
+    }
+}
+
 /// A work item's `patch_index` naming an object instance's record
 /// (instance.wgsl): group in bits 24..30, instance * records + record in
 /// bits 0..23.

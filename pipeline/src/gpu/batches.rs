@@ -29,7 +29,7 @@ pub fn plan(num_records: u32, items: &[WorkItem], max_records: u32) -> Vec<Batch
     let mut out = Vec::new();
     let mut item = 0usize;
     let mut first = 0u32;
-    while first < num_records || (out.is_empty() && num_records == 0) {
+    loop {
         let end = first.saturating_add(max_records).min(num_records);
         let start = item;
         while item < items.len() && items[item].patch_index < end {
@@ -41,12 +41,12 @@ pub fn plan(num_records: u32, items: &[WorkItem], max_records: u32) -> Vec<Batch
             first_item: start as u32,
             items: (item - start) as u32,
         });
-        if end == first {
-            break;
+        // (no records: one empty batch)
+        if end >= num_records {
+            return out;
         }
         first = end;
     }
-    out
 }
 
 /// Whether the items name records in ascending order (what [`plan`]
@@ -78,14 +78,7 @@ mod tests {
     use super::*;
 
     fn item(i: u32) -> WorkItem {
-        WorkItem {
-            patch_index: i,
-            info: 0,
-            u0: 0.0,
-            u1: 1.0,
-            v0: 0.0,
-            v1: 1.0,
-        }
+        WorkItem::whole(i)
     }
 
     #[test]

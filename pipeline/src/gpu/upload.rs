@@ -416,14 +416,7 @@ pub fn scene_data_cached(
     for (i, l) in lights.iter_mut().enumerate() {
         l.instance = instance("light", i, scene.light_shaders.get(i).copied().flatten())?;
     }
-    let item = |i: u32| WorkItem {
-        patch_index: i,
-        info: 0,
-        u0: 0.0,
-        u1: 1.0,
-        v0: 0.0,
-        v1: 1.0,
-    };
+    let item = WorkItem::whole;
     let scene_items = (0..all_patches.len() as u32).map(item);
     let irregular = (0..subdiv.regular.len() as u32)
         .filter(|&i| !subdiv.regular[i as usize])
