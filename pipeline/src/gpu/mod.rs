@@ -718,6 +718,8 @@ impl Renderer {
             let mut bucket_points = Vec::new();
             'passes: for (k, &raster_pass) in raster_passes.iter().enumerate() {
                 uniforms.raster_pass = raster_pass;
+                // the solid fragments this pass pushed (its resolve's)
+                let mut fragments = 0;
                 for (bi, batch) in batches.iter().enumerate() {
                     uniforms.num_patches = batch.map_or(n, |b| b.items);
                     uniforms.record_offset = batch.map_or(0, |b| b.first_record);
@@ -743,6 +745,7 @@ impl Renderer {
                         result = r;
                         break 'passes;
                     }
+                    fragments = fragments.max(r.control.solid_alloc);
                     // the counts are the last raster pass's (the fallback's
                     // depth pass does the same work again)
                     if k + 1 == raster_passes.len() {
@@ -756,7 +759,7 @@ impl Renderer {
                     // before the colour pass (fallback) or composite
                     let c = run.resolve_solids(&mut passes)?;
                     solid_stats = [
-                        result.control.solid_alloc as u64,
+                        fragments as u64,
                         c.stats[stat::SOLID_SAMPLES] as u64,
                         c.stats[stat::SOLID_CROWDED] as u64,
                     ];
