@@ -183,3 +183,9 @@ fn diff_image(expected: &Image, differs: &[bool]) -> Image {
 
 #[cfg(test)]
 mod tests;
+
+/// Whether two float buffers (images, depths) are the same bit for bit
+/// (renders that must not depend on how the work was split).
+pub fn same_bits(a: &[f32], b: &[f32]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+}

@@ -13,7 +13,7 @@ mod refs;
 mod render;
 mod subdiv;
 
-pub use compare::{compare_images, diff_dir, Comparison, Tolerance};
+pub use compare::{compare_images, diff_dir, same_bits, Comparison, Tolerance};
 pub use refs::{check_ref, downsample, refs_dir, updating_refs, MAX_REF_PIXELS};
 pub use render::{
     default_scene_path, load_scene, overrides, render, render_all_paths, render_all_paths_with,

@@ -9,7 +9,7 @@
 
 use reyes::scene_builder::{build, BuildOptions, RibSource};
 use reyes_pipeline::{Exec, RenderSettings, Scene};
-use reyes_tests::render;
+use reyes_tests::{render, same_bits};
 
 /// A bumpy bilinear PatchMesh of `n` x `n` points, spheres, a
 /// subdivision cube and a transparent disk.
@@ -44,10 +44,6 @@ fn scene(n: usize) -> Scene {
     .unwrap_or_else(|e| panic!("{}", e.render(Some(&src))))
     .job
     .scene
-}
-
-fn same_bits(a: &[f32], b: &[f32]) -> bool {
-    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
 }
 
 #[test]

@@ -7,7 +7,7 @@
 
 use reyes::scene_builder::{build, BuildOptions, RibSource};
 use reyes_pipeline::{Exec, OutputVariable, RenderSettings, Scene};
-use reyes_tests::render;
+use reyes_tests::{render, same_bits};
 
 fn scene(format: &str, samples: &str) -> Scene {
     let src = format!(
@@ -59,21 +59,14 @@ fn many_buckets_render_the_image_of_one() {
             .filter(|(a, b)| a.to_bits() != b.to_bits())
             .count();
         assert_eq!(differ, 0, "{exec:?}: {differ} colour words differ");
-        assert_eq!(
-            one.depth
-                .as_deref()
-                .map(|d| d.iter().map(|x| x.to_bits()).collect::<Vec<_>>()),
-            many.depth
-                .as_deref()
-                .map(|d| d.iter().map(|x| x.to_bits()).collect::<Vec<_>>()),
+        let depth = |f: &reyes_pipeline::Frame| f.depth.clone().expect("depth read back");
+        assert!(
+            same_bits(&depth(&one), &depth(&many)),
             "{exec:?}: depths differ"
         );
         assert_eq!(one.variables.len(), 1);
         let (a, b) = (&one.variables[0].1.rgba, &many.variables[0].1.rgba);
-        assert!(
-            a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits()),
-            "{exec:?}: the N images differ"
-        );
+        assert!(same_bits(a, b), "{exec:?}: the N images differ");
     }
 }
 
@@ -93,12 +86,7 @@ fn a_small_gpu_memory_budget_renders_in_buckets() {
     let tiled = render("budget", &s, &budget);
     assert!(tiled.stats.buckets > 1, "{} buckets", tiled.stats.buckets);
     assert!(
-        whole
-            .image
-            .rgba
-            .iter()
-            .zip(&tiled.image.rgba)
-            .all(|(a, b)| a.to_bits() == b.to_bits()),
+        same_bits(&whole.image.rgba, &tiled.image.rgba),
         "the image changed"
     );
     // far too small for even a 16 x 16 bucket: an error that says so
