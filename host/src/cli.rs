@@ -159,6 +159,12 @@ pub struct RenderArgs {
     /// point pool.
     #[arg(long, value_name = "MIB", value_parser = clap::value_parser!(u64).range(1..=1 << 30))]
     pub gpu_memory: Option<u64>,
+    /// The GPU memory textures may take, in MiB (replaces `Option "limits"
+    /// "texturememory"`; default: what one buffer binding holds). Textures
+    /// past it are paged: the tiles lookups need are loaded as they need
+    /// them, at full resolution.
+    #[arg(long, value_name = "MIB", value_parser = clap::value_parser!(u64).range(1..=1 << 30))]
+    pub texture_memory: Option<u64>,
     /// How the Reyes stages are scheduled on the GPU.
     #[arg(long, value_enum, default_value_t = ExecArg::Auto)]
     pub exec: ExecArg,
@@ -320,6 +326,7 @@ impl RenderArgs {
             resolution: self.res.as_ref().map(|r| [r[0], r[1]]),
             pixel_samples: samples.map(pixel_samples_for),
             world: None,
+            texture_memory: self.texture_memory.map(|m| m << 20),
         }
     }
 

@@ -163,6 +163,7 @@ fn screen_window_follows_the_frame_aspect_ratio() {
         world: None,
         resolution: Some([100, 200]),
         pixel_samples: Some([3, 1]),
+        ..Overrides::default()
     };
     let c = job_with(
         "Format 640 480 1 PixelSamples 4 4\nWorldBegin\nWorldEnd",

@@ -4,10 +4,14 @@
 // buffers and holds the f64 reference of exactly this filter; keep the two
 // in step (tests/texture_filter.rs compares them on the GPU).
 //
-// texture_table: [count, version, 0, 0], then `count` records of 8 words
-//   [name hash, channels, format, levels, width, height, first level
-//   record, words per texel], then level records of 4 words [width, height,
-//   first texel word, 0], finest first.
+// texture_table: [count, version, first page-table entry, pages], then
+//   `count` records of 8 words [name hash, channels, format, levels | tail
+//   << 16, width, height, first level record, words per texel], then level
+//   records of 4 words [width, height, first texel word, 0], finest first,
+//   then the page table. A paged level (gpu/texture_pages.rs) is [width,
+//   height, first page-table entry, LEVEL_PAGED | tiles across]: tiles of
+//   64 x (128 / words) texels, each entry the first texel word of the
+//   tile's atlas slot or NOT_RESIDENT; levels from `tail` on are whole.
 // texture_texels: the levels' texels, row-major, top row first; format 0:
 //   rgba8 unorm in one word; 1: unorm16 pairs; 2: f16 pairs (one word for
 //   1-2 channels, two for 3-4), channel 0 in the low bits; 3: a shadow
@@ -23,10 +27,18 @@
 
 @group(0) @binding(16) var<storage, read> texture_table: array<u32>;
 @group(0) @binding(17) var<storage, read> texture_texels: array<u32>;
+// One bit a page of the paged textures: set by every fetch from the page
+// (gpu/texture_pages.rs reads it to load what lookups need).
+@group(0) @binding(32) var<storage, read_write> texture_pages: array<atomic<u32>>;
 
 const RSL_TEX_HEADER: u32 = 4u;
 const RSL_TEX_RECORD: u32 = 8u;
 const RSL_TEX_LEVEL: u32 = 4u;
+// texture_pages.rs LEVEL_PAGED, NOT_RESIDENT, TILE_WIDTH, PAGE_WORDS.
+const RSL_TEX_LEVEL_PAGED: u32 = 0x80000000u;
+const RSL_TEX_NOT_RESIDENT: u32 = 0xffffffffu;
+const RSL_TEX_TILE_WIDTH: u32 = 64u;
+const RSL_TEX_PAGE_WORDS: u32 = 8192u;
 // The search bound, texture.rs MAX_TEXTURES.
 const RSL_TEX_MAX_TEXTURES: u32 = 4096u;
 // The most taps a lookup takes, texture.rs MAX_TAPS.
@@ -48,6 +60,8 @@ struct RslTexRecord {
     channels: u32,
     format: u32,
     levels: u32,
+    // the first level stored whole (0 unless paged)
+    tail: u32,
     size: vec2<f32>,
     level_base: u32,
     words: u32,
@@ -55,7 +69,7 @@ struct RslTexRecord {
 
 // The first record of hash `name` (found = false if none).
 fn rsl_tex_find(name: u32) -> RslTexRecord {
-    var rec = RslTexRecord(false, 0u, 0u, 0u, 1u, vec2<f32>(1.0), 0u, 1u);
+    var rec = RslTexRecord(false, 0u, 0u, 0u, 1u, 0u, vec2<f32>(1.0), 0u, 1u);
     let count = min(texture_table[0], RSL_TEX_MAX_TEXTURES);
     for (var i = 0u; i < RSL_TEX_MAX_TEXTURES; i++) {
         if i >= count {
@@ -67,7 +81,8 @@ fn rsl_tex_find(name: u32) -> RslTexRecord {
             rec.found = true;
             rec.channels = texture_table[r + 1u];
             rec.format = texture_table[r + 2u];
-            rec.levels = max(texture_table[r + 3u], 1u);
+            rec.levels = max(texture_table[r + 3u] & 0xffffu, 1u);
+            rec.tail = texture_table[r + 3u] >> 16u;
             rec.size = vec2<f32>(f32(texture_table[r + 4u]), f32(texture_table[r + 5u]));
             rec.level_base = texture_table[r + 6u];
             rec.words = texture_table[r + 7u];
@@ -118,13 +133,42 @@ fn rsl_tex_wrap(i: i32, n: u32) -> u32 {
     return u32(((i % m) + m) % m);
 }
 
+// Texel (x, y) of `level` (its record at lr): stored whole, or through the
+// page table, marking the page touched; a page not resident gives the tail
+// level's texel at that place (the host loads the page and runs again).
+fn rsl_tex_at(rec: RslTexRecord, level: u32, lr: u32, x: u32, y: u32) -> vec4<f32> {
+    let w = max(texture_table[lr], 1u);
+    let flags = texture_table[lr + 3u];
+    if (flags & RSL_TEX_LEVEL_PAGED) == 0u {
+        return rsl_tex_texel(rec, texture_table[lr + 2u] + (y * w + x) * rec.words);
+    }
+    let th = RSL_TEX_PAGE_WORDS / RSL_TEX_TILE_WIDTH / rec.words;
+    let across = flags & ~RSL_TEX_LEVEL_PAGED;
+    let entry = texture_table[lr + 2u] + (y / th) * across + x / RSL_TEX_TILE_WIDTH;
+    let page = entry - texture_table[2];
+    let bit = 1u << (page & 31u);
+    if (atomicLoad(&texture_pages[page >> 5u]) & bit) == 0u {
+        atomicOr(&texture_pages[page >> 5u], bit);
+    }
+    let slot = texture_table[entry];
+    if slot != RSL_TEX_NOT_RESIDENT {
+        return rsl_tex_texel(rec, slot + ((y % th) * RSL_TEX_TILE_WIDTH + x % RSL_TEX_TILE_WIDTH) * rec.words);
+    }
+    let tl = rec.level_base + rec.tail * RSL_TEX_LEVEL;
+    let shift = min(rec.tail - min(level, rec.tail), 31u);
+    let tw = max(texture_table[tl], 1u);
+    let tht = max(texture_table[tl + 1u], 1u);
+    let tx = min(x >> shift, tw - 1u);
+    let ty = min(y >> shift, tht - 1u);
+    return rsl_tex_texel(rec, texture_table[tl + 2u] + (ty * tw + tx) * rec.words);
+}
+
 // Bilinear at one level; clamp_t clamps t (lat-long maps) instead of
 // wrapping it.
 fn rsl_tex_bilinear(rec: RslTexRecord, level: u32, st: vec2<f32>, clamp_t: bool) -> vec4<f32> {
     let lr = rec.level_base + level * RSL_TEX_LEVEL;
     let w = max(texture_table[lr], 1u);
     let h = max(texture_table[lr + 1u], 1u);
-    let off = texture_table[lr + 2u];
     let s = st.x - floor(st.x);
     var t = st.y - floor(st.y);
     if clamp_t {
@@ -144,10 +188,10 @@ fn rsl_tex_bilinear(rec: RslTexRecord, level: u32, st: vec2<f32>, clamp_t: bool)
         y0 = u32(clamp(i32(yf), 0, i32(h) - 1));
         y1 = u32(clamp(i32(yf) + 1, 0, i32(h) - 1));
     }
-    let v00 = rsl_tex_texel(rec, off + (y0 * w + x0) * rec.words);
-    let v10 = rsl_tex_texel(rec, off + (y0 * w + x1) * rec.words);
-    let v01 = rsl_tex_texel(rec, off + (y1 * w + x0) * rec.words);
-    let v11 = rsl_tex_texel(rec, off + (y1 * w + x1) * rec.words);
+    let v00 = rsl_tex_at(rec, level, lr, x0, y0);
+    let v10 = rsl_tex_at(rec, level, lr, x1, y0);
+    let v01 = rsl_tex_at(rec, level, lr, x0, y1);
+    let v11 = rsl_tex_at(rec, level, lr, x1, y1);
     let top = v00 + (v10 - v00) * fx;
     let bottom = v01 + (v11 - v01) * fx;
     return top + (bottom - top) * fy;

@@ -312,6 +312,10 @@ pub struct Scene {
     /// values as `<category>:<name>` (`"shadow:bias"` is also `shadow()`'s
     /// bias where a call gives none).
     pub option_lookups: Vec<LookupValue>,
+    /// The bytes textures may take on the GPU (`Option "limits"
+    /// "texturememory"`, `--texture-memory`); `None`: a device binding.
+    /// Textures past it are paged (`gpu::texture_pages`).
+    pub texture_memory: Option<u64>,
 }
 
 /// Primitives of the scene that are drawn again by [`Instance`]s: they are

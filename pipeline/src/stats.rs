@@ -47,6 +47,10 @@ pub struct RenderStats {
     /// its patch records were (`gpu::batches`).
     pub buckets: u64,
     pub batches: u64,
+    /// Paged textures (`gpu::texture_pages`): the pages loaded this frame,
+    /// and the bucket runs repeated to use them.
+    pub texture_pages_loaded: u64,
+    pub texture_reruns: u64,
     /// Per queue (split, dice16, dice8, dice4): items pushed, and capacity.
     pub queue_items: [u64; 4],
     pub queue_capacity: [u64; 4],
@@ -167,6 +171,13 @@ impl fmt::Display for RenderStats {
         writeln!(f, "slices               {}", self.slices)?;
         writeln!(f, "buckets              {}", self.buckets)?;
         writeln!(f, "batches              {}", self.batches)?;
+        if self.texture_pages_loaded > 0 || self.texture_reruns > 0 {
+            writeln!(
+                f,
+                "texture pages        {} loaded, {} bucket re-runs",
+                self.texture_pages_loaded, self.texture_reruns
+            )?;
+        }
         writeln!(
             f,
             "steps (idle)         {} ({})",

@@ -8,6 +8,10 @@ pub use crate::cpu::texture_filter::{
     latlong_st, sample_environment, sample_shadow, sample_texture, TexOpts,
 };
 pub use crate::gpu::texture_pack::*;
+pub use crate::gpu::texture_pages::{
+    fits_one_page, pack_for, page_count, tile_height, Admission, PageCache, PagedTexels,
+    LEVEL_PAGED, NOT_RESIDENT, PAGE_BYTES, PAGE_WORDS, TILE_WIDTH,
+};
 
 /// One decoded texture image, level 0 only; the pipeline builds the mips.
 #[derive(Clone, Debug, PartialEq)]

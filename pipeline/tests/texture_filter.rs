@@ -14,8 +14,8 @@ use glam::{DMat4, DVec3, DVec4};
 use reyes_pipeline::gpu::context::GpuContext;
 use reyes_pipeline::string_hash;
 use reyes_pipeline::texture::{
-    pack, sample_environment, sample_shadow, sample_texture, ShadowProjection, TexOpts, Texture,
-    TextureBuffers,
+    pack, pack_for, sample_environment, sample_shadow, sample_texture, PageCache, ShadowProjection,
+    TexOpts, Texture, TextureBuffers,
 };
 use wgpu::util::DeviceExt;
 
@@ -243,17 +243,13 @@ fn footprint(s: f32, t: f32, len: f32, ratio: f32, angle: f32, size: [f32; 2]) -
     }
 }
 
-fn queries() -> Vec<Query> {
-    let mut rng = Rng(0x5eed_7e57);
+/// 300 random footprints in each texture of `names` (name, size,
+/// channels): point, isotropic, anisotropic and grazing, every filter,
+/// blur, width and samples, across the edges.
+fn footprint_queries(names: &[(&'static str, [f32; 2], u32)], rng: &mut Rng) -> Vec<Query> {
     let mut out = Vec::new();
     let o = TexOpts::default();
-    let names: [(&str, [f32; 2], u32); 4] = [
-        ("checker", [64.0, 64.0], 3),
-        ("grey16", [37.0, 23.0], 1),
-        ("float4", [16.0, 8.0], 4),
-        ("ga", [5.0, 7.0], 2),
-    ];
-    for (name, size, channels) in names {
+    for &(name, size, channels) in names {
         for i in 0..300 {
             let s = rng.range(-2.0, 3.0);
             let t = rng.range(-2.0, 3.0);
@@ -286,6 +282,19 @@ fn queries() -> Vec<Query> {
             });
         }
     }
+    out
+}
+
+fn queries() -> Vec<Query> {
+    let o = TexOpts::default();
+    let names: [(&str, [f32; 2], u32); 4] = [
+        ("checker", [64.0, 64.0], 3),
+        ("grey16", [37.0, 23.0], 1),
+        ("float4", [16.0, 8.0], 4),
+        ("ga", [5.0, 7.0], 2),
+    ];
+    let mut rng = Rng(0x5eed_7e57);
+    let mut out = footprint_queries(&names, &mut rng);
     // Wrap across the edges (s and t near 0/1 and negative).
     for (s, t) in [(0.0, 0.0), (1.0, 1.0), (-0.01, 0.995), (0.999, -3.0005)] {
         for name in ["checker", "float4", "grey16"] {
@@ -455,6 +464,15 @@ fn texture_wgsl_validates_with_naga() {
 
 /// The results and each lookup's `ctx.iterations`.
 fn run_gpu(buffers: &TextureBuffers, queries: &[Query]) -> (Vec<[f32; 4]>, Vec<u32>) {
+    let (values, counts, _) = run_gpu_paged(buffers, queries);
+    (values, counts)
+}
+
+/// [`run_gpu`], and the bits of the pages the lookups touched.
+fn run_gpu_paged(
+    buffers: &TextureBuffers,
+    queries: &[Query],
+) -> (Vec<[f32; 4]>, Vec<u32>, Vec<u32>) {
     let ctx = GpuContext::new(&GpuContext::instance(), None).expect("a Vulkan adapter");
     let device = &ctx.device;
     let words: Vec<u32> = queries.iter().flat_map(|q| q.words()).collect();
@@ -468,6 +486,12 @@ fn run_gpu(buffers: &TextureBuffers, queries: &[Query]) -> (Vec<[f32; 4]>, Vec<u
     let table = storage("texture table", &buffers.table);
     let texels = storage("texture texels", &buffers.texels);
     let query_buf = storage("queries", &words);
+    let bitmap_words = buffers.paged.as_ref().map_or(1, |p| p.bitmap_words());
+    let pages = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("pages touched"),
+        contents: bytemuck::cast_slice(&vec![0u32; bitmap_words]),
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+    });
     let size = (queries.len() * 16) as u64;
     let results = device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("results"),
@@ -483,7 +507,7 @@ fn run_gpu(buffers: &TextureBuffers, queries: &[Query]) -> (Vec<[f32; 4]>, Vec<u
     });
     let readback = device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("readback"),
-        size: size + size / 4,
+        size: size + size / 4 + bitmap_words as u64 * 4,
         usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
         mapped_at_creation: false,
     });
@@ -505,6 +529,7 @@ fn run_gpu(buffers: &TextureBuffers, queries: &[Query]) -> (Vec<[f32; 4]>, Vec<u
         (3, &counts),
         (16, &table),
         (17, &texels),
+        (32, &pages),
     ]
     .into_iter()
     .map(|(binding, b)| wgpu::BindGroupEntry {
@@ -529,14 +554,22 @@ fn run_gpu(buffers: &TextureBuffers, queries: &[Query]) -> (Vec<[f32; 4]>, Vec<u
     }
     enc.copy_buffer_to_buffer(&results, 0, &readback, 0, size);
     enc.copy_buffer_to_buffer(&counts, 0, &readback, size, size / 4);
+    enc.copy_buffer_to_buffer(
+        &pages,
+        0,
+        &readback,
+        size + size / 4,
+        bitmap_words as u64 * 4,
+    );
     ctx.queue.submit([enc.finish()]);
     let flat: Vec<u32> = ctx.read_buffer_as(&readback).expect("readback");
-    let (values, counts) = flat.split_at(queries.len() * 4);
+    let (values, rest) = flat.split_at(queries.len() * 4);
+    let (counts, touched) = rest.split_at(queries.len());
     let values = values
         .chunks_exact(4)
         .map(|c| [0, 1, 2, 3].map(|k| f32::from_bits(c[k])))
         .collect();
-    (values, counts.to_vec())
+    (values, counts.to_vec(), touched.to_vec())
 }
 
 #[test]
@@ -609,4 +642,110 @@ fn texture_gpu_matches_cpu_reference() {
     assert_eq!(iterations[n - 203..n - 200], [6, 6, 6]);
     assert_eq!(iterations[0], 1 + 16 + 4); // "checker", the first texture
     assert_eq!(iterations[n - 1], 5 + 16 + 4); // "env", the last
+}
+
+/// Textures larger than a page: an 8-bit RGB one (one word a texel: pages
+/// of 64 x 128) and a float RGBA one (two words: 64 x 64), both with odd
+/// sizes, so their levels end in partial pages.
+fn large_textures() -> Vec<Texture> {
+    let mut out = textures();
+    let mut add = |name: &str, w: u32, h: u32, c: u32, f: &dyn Fn(u32, u32, u32) -> f32| {
+        let mut texels = Vec::new();
+        for y in 0..h {
+            for x in 0..w {
+                for k in 0..c {
+                    texels.push(f(x, y, k));
+                }
+            }
+        }
+        out.push(Texture::new(name, w, h, c, texels));
+    };
+    add("big8", 301, 203, 3, &|x, y, k| {
+        ((x * 7 + y * 13 + k * 91 + (x / 9) * (y / 5)) % 256) as f32 / 255.0
+    });
+    add("bigf", 203, 151, 4, &|x, y, k| {
+        (x as f32 * 0.11 + y as f32 * 0.23 + k as f32).sin() * 2.0 + 0.3
+    });
+    out
+}
+
+fn same_bits(a: &[[f32; 4]], b: &[[f32; 4]]) -> usize {
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(b)
+        .filter(|(x, y)| x.map(f32::to_bits) != y.map(f32::to_bits))
+        .count()
+}
+
+#[test]
+fn paged_textures_give_the_bits_of_whole_ones_once_their_pages_are_loaded() {
+    let textures = large_textures();
+    let whole = pack(&textures, camera_to_world());
+    assert!(whole.paged.is_none());
+    // a texture memory smaller than the whole texels pages the large two
+    let memory = whole.texels.len() as u64 * 4 - 4;
+    let (mut paged, notes) = pack_for(&textures, camera_to_world(), memory);
+    assert!(notes.is_empty(), "{notes:?}");
+    let p = paged.paged.clone().expect("paged");
+    // big8: levels 301x203 (5x2 pages), 150x101 (3x1), 75x50 (2x1), then
+    // whole; bigf: 203x151 (4x3), 101x75 (2x2), then whole
+    assert_eq!(p.pages(), 10 + 3 + 2 + 12 + 4);
+    assert!(p.slots >= 16 && u64::from(p.slots) * 32768 + u64::from(p.atlas_start) * 4 <= memory);
+    let names = [("big8", [301.0, 203.0], 3), ("bigf", [203.0, 151.0], 4)];
+    let mut queries = footprint_queries(&names, &mut Rng(0x9a6e_d000));
+    queries.extend(footprint_queries(
+        &[("checker", [64.0, 64.0], 3)],
+        &mut Rng(7),
+    ));
+    let (want, _) = run_gpu(&whole, &queries);
+
+    // Nothing resident: the lookups give the tail levels' texels, as the
+    // CPU reference does, and mark the pages they touched.
+    let (first, _, touched) = run_gpu_paged(&paged, &queries);
+    let mut failures = 0;
+    for (q, g) in queries.iter().zip(&first) {
+        let r = q.reference(&paged);
+        if (0..4).any(|k| !((g[k] - r[k]).abs() <= 1e-4 * r[k].abs().max(1.0))) {
+            failures += 1;
+        }
+    }
+    assert_eq!(
+        failures, 0,
+        "lookups without their pages differ from the CPU reference"
+    );
+    let marked = touched.iter().map(|w| w.count_ones()).sum::<u32>();
+    assert!(
+        marked > 8 && marked as usize <= p.pages(),
+        "{marked} pages touched"
+    );
+    assert!(
+        same_bits(&first, &want) > 100,
+        "the tail alone gave the whole texture's bits"
+    );
+
+    // Every touched page loaded (the atlas holds them all here): the same
+    // lookups give the bits of the whole textures, and touch no new page.
+    let mut all = p.clone();
+    all.slots = all.pages() as u32;
+    paged.paged = Some(all.clone());
+    let mut cache = PageCache::new(&all);
+    let admitted = cache.admit(&all, &touched);
+    assert_eq!(admitted.loaded.len(), marked as usize);
+    assert!(!admitted.overfull);
+    cache.apply(&mut paged);
+    let (second, _, touched_again) = run_gpu_paged(&paged, &queries);
+    assert_eq!(touched_again, touched);
+    assert_eq!(
+        same_bits(&second, &want),
+        0,
+        "lookups differ from the whole textures'"
+    );
+    for (q, g) in queries.iter().zip(&second) {
+        assert_eq!(q.reference(&paged), q.reference(&whole), "{q:?}");
+        let r = q.reference(&whole);
+        assert!(
+            (0..4).all(|k| (g[k] - r[k]).abs() <= 1e-4 * r[k].abs().max(1.0)),
+            "{q:?}"
+        );
+    }
 }

@@ -121,6 +121,7 @@ pub fn overrides(resolution: Option<[u32; 2]>, samples: Option<u32>) -> Override
         world: None,
         resolution,
         pixel_samples: samples.map(|n| [n, n]),
+        ..Overrides::default()
     }
 }
 

@@ -307,6 +307,10 @@ impl Frame {
         state.ctm = DMat4::IDENTITY;
         out.scene.camera = self.options.camera(&self.overrides);
         out.scene.option_lookups = super::attribute_lookups::options(&self.options.user);
+        out.scene.texture_memory = self
+            .overrides
+            .texture_memory
+            .or(self.options.texture_memory);
         self.frozen = Some(self.options.clone());
         Ok(())
     }

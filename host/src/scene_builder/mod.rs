@@ -57,6 +57,8 @@ pub struct Overrides {
     /// others silently; `None`: the first that is not a depth pass, later
     /// ones warned about (`reyes render` renders each block in turn).
     pub world: Option<usize>,
+    /// Replaces `Option "limits" "texturememory"` (bytes).
+    pub texture_memory: Option<u64>,
 }
 
 /// One world block of the input, as the build saw it.

@@ -132,6 +132,9 @@ pub(super) struct Options {
     pub shutter: [f64; 2],
     /// `RelativeDetail`: scales the raster areas `DetailRange` compares.
     pub relative_detail: f64,
+    /// `Option "limits" "texturememory"` (KiB, as PRMan's), in bytes: what
+    /// textures may take on the GPU before they are paged.
+    pub texture_memory: Option<u64>,
 }
 
 impl Default for Options {
@@ -162,6 +165,7 @@ impl Default for Options {
             jitter: true,
             shutter: [0.0, 0.0],
             relative_detail: 1.0,
+            texture_memory: None,
         }
     }
 }
@@ -648,6 +652,21 @@ impl Options {
     pub fn option(&mut self, name: &str, params: &ParamList, out: &mut Output) -> RiResult {
         if name == "searchpath" {
             self.searchpath_option(params, out)?;
+        }
+        if name == "limits" {
+            if let Some(p) = params.params.iter().find(|p| p.name == "texturememory") {
+                match p.floats().as_deref() {
+                    Some(&[kib]) if kib.is_finite() && kib >= 1.0 && kib <= (1u64 << 40) as f64 => {
+                        self.texture_memory = Some(kib as u64 * 1024)
+                    }
+                    _ => {
+                        return Err(Diagnostic::error(
+                            &p.loc,
+                            "\"texturememory\" takes one number of KiB, 1 or more".to_string(),
+                        ))
+                    }
+                }
+            }
         }
         self.user.push((name.to_string(), params.clone()));
         Ok(())

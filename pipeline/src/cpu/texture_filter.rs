@@ -8,6 +8,7 @@
 //! data; `tests/texture_filter.rs` checks that they agree.
 
 use crate::gpu::texture_pack::*;
+use crate::gpu::texture_pages::{tile_height, LEVEL_PAGED, NOT_RESIDENT, TILE_WIDTH};
 
 /// The options of a lookup: a mirror of WGSL's `RslTexOpts`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -46,6 +47,8 @@ struct Record {
     channels: u32,
     format: u32,
     levels: u32,
+    /// The first level stored whole (0 unless the texture is paged).
+    tail: u32,
     width: u32,
     height: u32,
     level_base: usize,
@@ -60,7 +63,8 @@ fn find(buffers: &TextureBuffers, name: u32) -> Option<Record> {
         (r[0] == name).then_some(Record {
             channels: r[1],
             format: r[2],
-            levels: r[3].max(1),
+            levels: (r[3] & 0xffff).max(1),
+            tail: r[3] >> 16,
             width: r[4],
             height: r[5],
             level_base: r[6] as usize,
@@ -91,7 +95,8 @@ fn select(v: [f64; 4], channels: u32, channel: u32, fill: f32) -> [f32; 4] {
 fn bilinear(b: &TextureBuffers, r: &Record, level: u32, st: [f64; 2], clamp_t: bool) -> [f64; 4] {
     let lr = r.level_base + level as usize * LEVEL_WORDS;
     let word = |i: usize| b.table.get(lr + i).copied().unwrap_or(0);
-    let (w, h, off) = (word(0).max(1), word(1).max(1), word(2) as usize);
+    let (w, h) = (word(0).max(1), word(1).max(1));
+    let off = lr;
     let s = st[0] - st[0].floor();
     let t = if clamp_t {
         st[1].clamp(0.0, 1.0)
@@ -109,14 +114,7 @@ fn bilinear(b: &TextureBuffers, r: &Record, level: u32, st: [f64; 2], clamp_t: b
     } else {
         (wrap(yf as i64, h), wrap(yf as i64 + 1, h))
     };
-    let texel = |x: usize, y: usize| {
-        decode(
-            r.format,
-            &b.texels,
-            off + (y * w as usize + x) * r.words as usize,
-            r.words,
-        )
-    };
+    let texel = |x: usize, y: usize| texel_at(b, r, level, off, x as u32, y as u32);
     let (v00, v10, v01, v11) = (texel(x0, y0), texel(x1, y0), texel(x0, y1), texel(x1, y1));
     let mut out = [0.0; 4];
     for k in 0..4 {
@@ -125,6 +123,42 @@ fn bilinear(b: &TextureBuffers, r: &Record, level: u32, st: [f64; 2], clamp_t: b
         out[k] = top + (bottom - top) * fy;
     }
     out
+}
+
+/// Texel (x, y) of `level` (its record at `lr`), as texture.wgsl's
+/// `rsl_tex_at`: stored whole, or through the page table; a page not
+/// resident gives the tail level's texel at that place.
+fn texel_at(b: &TextureBuffers, r: &Record, level: u32, lr: usize, x: u32, y: u32) -> [f64; 4] {
+    let word = |i: usize| b.table.get(i).copied().unwrap_or(0);
+    let (w, flags) = (word(lr).max(1), word(lr + 3));
+    let at = |first: u32, x: u32, y: u32, w: u32| {
+        decode(
+            r.format,
+            &b.texels,
+            first as usize + (y as usize * w as usize + x as usize) * r.words as usize,
+            r.words,
+        )
+    };
+    if flags & LEVEL_PAGED == 0 {
+        return at(word(lr + 2), x, y, w);
+    }
+    let th = tile_height(r.words);
+    let across = flags & !LEVEL_PAGED;
+    let entry = word(lr + 2) as usize + (y / th * across + x / TILE_WIDTH) as usize;
+    match word(entry) {
+        NOT_RESIDENT => {
+            let tl = r.level_base + r.tail as usize * LEVEL_WORDS;
+            let shift = r.tail.saturating_sub(level).min(31);
+            let (tw, th) = (word(tl).max(1), word(tl + 1).max(1));
+            at(
+                word(tl + 2),
+                (x >> shift).min(tw - 1),
+                (y >> shift).min(th - 1),
+                tw,
+            )
+        }
+        slot => at(slot, x % TILE_WIDTH, y % th, TILE_WIDTH),
+    }
 }
 
 fn trilinear(b: &TextureBuffers, r: &Record, st: [f64; 2], lod: f64, clamp_t: bool) -> [f64; 4] {

@@ -5,6 +5,7 @@
 use super::context::GpuContext;
 use super::layout::*;
 use super::pipelines::{Pipelines, Stages};
+use super::texture_pages::Paging;
 use super::upload::SceneData;
 use super::RenderError;
 use bytemuck::{bytes_of, cast_slice};
@@ -46,6 +47,10 @@ pub struct SceneBuffers {
     pub shader_instances: wgpu::Buffer,
     pub texture_table: wgpu::Buffer,
     pub texture_texels: wgpu::Buffer,
+    /// The bits of the pages lookups touched (`gpu::texture_pages`), and
+    /// the pages and their residency where textures are paged.
+    pub texture_pages: wgpu::Buffer,
+    pub paging: Option<std::sync::Mutex<Paging>>,
     pub space_matrices: wgpu::Buffer,
     /// The solids' trees (`solid.wgsl`'s `solid_nodes`).
     pub solid_nodes: wgpu::Buffer,
@@ -72,6 +77,7 @@ impl SceneBuffers {
             &self.shader_instances,
             &self.texture_table,
             &self.texture_texels,
+            &self.texture_pages,
             &self.space_matrices,
             &self.solid_nodes,
             &self.trim_data,
@@ -134,8 +140,49 @@ impl SceneBuffers {
             subdiv_tables: storage("subdivision tables", cast_slice(&data.subdiv_tables)),
             rsl_params: storage("rsl params", cast_slice(&data.shading.params)),
             shader_instances: storage("shader instances", cast_slice(&data.shading.instances)),
-            texture_table: storage("texture table", cast_slice(&data.textures.table)),
-            texture_texels: storage("texture texels", cast_slice(&data.textures.texels)),
+            // COPY_DST: the page table changes as pages load
+            texture_table: ctx
+                .device
+                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("texture table"),
+                    contents: cast_slice(&data.textures.table),
+                    usage: wgpu::BufferUsages::STORAGE
+                        | wgpu::BufferUsages::COPY_SRC
+                        | wgpu::BufferUsages::COPY_DST,
+                }),
+            texture_texels: match &data.textures.paged {
+                None => storage("texture texels", cast_slice(&data.textures.texels)),
+                Some(p) => {
+                    // the whole texels, then the atlas's slots
+                    let b = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+                        label: Some("texture texels and pages"),
+                        size: p.texel_words() * 4,
+                        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+                        mapped_at_creation: false,
+                    });
+                    ctx.queue
+                        .write_buffer(&b, 0, cast_slice(&data.textures.texels));
+                    b
+                }
+            },
+            texture_pages: ctx.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("texture pages touched"),
+                size: data
+                    .textures
+                    .paged
+                    .as_ref()
+                    .map_or(4, |p| p.bitmap_words() as u64 * 4),
+                usage: wgpu::BufferUsages::STORAGE
+                    | wgpu::BufferUsages::COPY_DST
+                    | wgpu::BufferUsages::COPY_SRC,
+                mapped_at_creation: false,
+            }),
+            paging: data.textures.paged.take().map(|p| {
+                std::sync::Mutex::new(Paging {
+                    cache: crate::texture::PageCache::new(&p),
+                    pages: p,
+                })
+            }),
             space_matrices: storage("space matrices", cast_slice(&data.shading.matrices)),
             solid_nodes: storage("solid nodes", cast_slice(&data.solid_nodes)),
             trim_data: storage("trim data", cast_slice(&data.trim_words)),
@@ -458,6 +505,7 @@ impl FrameBuffers {
                 (16, &scene.texture_table),
                 (17, &scene.texture_texels),
                 (18, &scene.space_matrices),
+                (32, &scene.texture_pages),
             ]);
         }
         list.extend_from_slice(extra);
@@ -538,6 +586,9 @@ impl FrameRun<'_> {
     /// Clears the samples: the start of a frame.
     pub fn clear_samples(&self) {
         let mut enc = self.ctx.device.create_command_encoder(&Default::default());
+        if self.scene.paging.is_some() {
+            enc.clear_buffer(&self.scene.texture_pages, 0, None);
+        }
         enc.clear_buffer(&self.fb.samples, 0, None);
         if let Some(c) = &self.fb.sample_colour {
             enc.clear_buffer(c, 0, None);
@@ -547,6 +598,49 @@ impl FrameRun<'_> {
             enc.clear_buffer(&self.fb.solid_fragments, 0, Some(self.fb.num_samples * 4));
         }
         self.ctx.queue.submit([enc.finish()]);
+    }
+
+    /// The pages the lookups since [`FrameRun::clear_samples`] touched,
+    /// made resident where the atlas has room (`gpu::texture_pages`): the
+    /// new page table and the loaded pages are written to the GPU, and the
+    /// bits cleared. `None` where no texture is paged.
+    pub fn admit_touched_pages(&self) -> Result<Option<crate::texture::Admission>, RenderError> {
+        let Some(paging) = &self.scene.paging else {
+            return Ok(None);
+        };
+        let ctx = self.ctx;
+        let bits = &self.scene.texture_pages;
+        let back = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("texture pages read-back"),
+            size: bits.size(),
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let mut enc = ctx.device.create_command_encoder(&Default::default());
+        enc.copy_buffer_to_buffer(bits, 0, &back, 0, bits.size());
+        enc.clear_buffer(bits, 0, None);
+        ctx.queue.submit([enc.finish()]);
+        let touched: Vec<u32> = ctx.read_buffer_as(&back)?;
+        let mut p = paging.lock().unwrap_or_else(|e| e.into_inner());
+        let Paging { pages, cache } = &mut *p;
+        let admission = cache.admit(pages, &touched);
+        if !admission.loaded.is_empty() {
+            ctx.queue.write_buffer(
+                &self.scene.texture_table,
+                pages.table_start as u64 * 4,
+                cast_slice(&cache.table(pages)),
+            );
+            for &page in &admission.loaded {
+                if let Some(at) = cache.texel_word(pages, page) {
+                    ctx.queue.write_buffer(
+                        &self.scene.texture_texels,
+                        at as u64 * 4,
+                        cast_slice(pages.page(page)),
+                    );
+                }
+            }
+        }
+        Ok(Some(admission))
     }
 
     /// Resolves the samples' solid fragments into the z-test (after the

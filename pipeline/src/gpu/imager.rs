@@ -139,6 +139,7 @@ impl Renderer {
                 entry(3, storage(false)),
                 entry(16, storage(true)),
                 entry(17, storage(true)),
+                entry(32, storage(false)),
             ],
         });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -212,6 +213,14 @@ impl Renderer {
             contents: bytemuck::cast_slice(&words(&textures.texels)),
             usage: wgpu::BufferUsages::STORAGE,
         });
+        // the imager's textures are never paged (made smaller instead): the
+        // page bits it binds stay unused
+        let pages_buf = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("imager texture pages"),
+            size: 4,
+            usage: wgpu::BufferUsages::STORAGE,
+            mapped_at_creation: false,
+        });
         let loop_limit = if ctx.is_cpu() { 12_000 } else { 1 << 24 };
         let floats_per_row = width as usize * 4;
         let mut row0 = 0u32;
@@ -261,6 +270,10 @@ impl Renderer {
                     wgpu::BindGroupEntry {
                         binding: 17,
                         resource: texels_buf.as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 32,
+                        resource: pages_buf.as_entire_binding(),
                     },
                 ],
             });

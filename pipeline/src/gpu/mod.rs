@@ -14,6 +14,7 @@ mod link_messages;
 pub mod pipelines;
 pub mod shaders;
 pub mod texture_pack;
+pub mod texture_pages;
 pub mod trim_pack;
 pub mod upload;
 pub mod upload_shading;
@@ -107,9 +108,25 @@ pub struct PreparedScene {
     /// Per shader instance, its shader's name and loop locations (the
     /// warning when a loop is cut at the loop budget).
     loop_sites: Vec<(String, Vec<String>)>,
+    /// The bytes the scene's texels may take (`Scene::texture_memory`
+    /// within a binding).
+    texture_memory: u64,
 }
 
 impl PreparedScene {
+    /// The texture memory, for notes.
+    fn texture_memory_text(&self) -> String {
+        match self.texture_memory >> 20 {
+            0 => format!("{} KiB", self.texture_memory >> 10),
+            mib => format!("{mib} MiB"),
+        }
+    }
+
+    /// Whether some texture is paged (`gpu::texture_pages`).
+    pub fn textures_paged(&self) -> bool {
+        self.buffers.paging.is_some()
+    }
+
     /// The bytes of the scene's GPU buffers (records, materials, items,
     /// instances, shading data).
     pub fn gpu_bytes(&self) -> u64 {
@@ -135,6 +152,9 @@ const MAX_PIPELINE_SETS: usize = 8;
 
 /// Overflow re-runs after which a frame gives up.
 const MAX_RERUNS: u32 = 12;
+/// The most runs of one bucket that load texture pages (a bucket's lookups
+/// touch new pages again only where textured values move its geometry).
+const MAX_TEXTURE_ROUNDS: u32 = 4;
 
 /// Owns the GPU device and the compiled pipelines; renders frames.
 pub struct Renderer {
@@ -394,14 +414,17 @@ impl Renderer {
                 .unwrap_or_else(|poisoned| poisoned.into_inner());
             upload::scene_data_cached(scene, &mut cache)?
         };
-        // Every scene buffer within what the device binds: textures made
-        // smaller to fit (with a note), anything else an error.
+        // Every scene buffer within what the device binds: textures paged
+        // (or made smaller, with a note) to fit the texture memory,
+        // anything else an error.
         let max = self.ctx.max_binding_bytes();
-        let mut notes = Vec::new();
-        if data.textures.texels.len() as u64 * 4 > max {
-            (data.textures, notes) =
-                crate::texture::pack_within(&scene.textures, scene.spaces.camera_to_world(), max);
-        }
+        let texture_memory = scene.texture_memory.unwrap_or(u64::MAX).min(max);
+        let notes;
+        (data.textures, notes) = crate::texture::pack_for(
+            &scene.textures,
+            scene.spaces.camera_to_world(),
+            texture_memory,
+        );
         data.check_sizes(max)?;
         let has_rsl = !scene.shaders.instances.is_empty();
         let chunk = |mode| has_rsl.then(|| keyed(link::chunk(&scene.shaders, mode)));
@@ -418,6 +441,7 @@ impl Renderer {
             link_chunk: chunk(link::LinkMode::Link),
             inline_chunk: chunk(link::LinkMode::Inline),
             notes,
+            texture_memory,
             loop_sites: scene
                 .shaders
                 .instances
@@ -650,6 +674,8 @@ impl Renderer {
         let mut reruns = 0;
         let mut batch_splits = 0;
         let mut solid_reruns = 0;
+        let (mut texture_rounds, mut texture_reruns, mut texture_pages_loaded) = (0, 0, 0);
+        let (mut texture_overfull, mut texture_unsettled) = (false, false);
         loop {
             let bucket = buckets[next];
             let fits = self.frame.as_ref().is_some_and(|f| {
@@ -854,6 +880,20 @@ impl Renderer {
                 pools = [wanted[1].min(fit[1]).max(16), wanted[2].min(fit[2]).max(16)];
                 continue;
             }
+            // paged textures: the pages the bucket touched, loaded, and the
+            // bucket again until it has them all (or the atlas is full)
+            if let Some(a) = run.admit_touched_pages()? {
+                texture_overfull |= a.overfull;
+                if !a.loaded.is_empty() {
+                    texture_pages_loaded += a.loaded.len() as u64;
+                    if texture_rounds < MAX_TEXTURE_ROUNDS {
+                        texture_rounds += 1;
+                        texture_reruns += 1;
+                        continue;
+                    }
+                    texture_unsettled = true;
+                }
+            }
             if let Some(sink) = self.progress.as_mut() {
                 sink(Progress::Compositing);
             }
@@ -915,6 +955,7 @@ impl Renderer {
                 gpu_ms,
             );
             next += 1;
+            texture_rounds = 0;
             if next < buckets.len() {
                 continue;
             }
@@ -951,6 +992,18 @@ impl Renderer {
             stats.pool_points = control.point_alloc as u64;
             stats.overflow_reruns = reruns;
             stats.notes = scene.notes.clone();
+            stats.texture_pages_loaded = texture_pages_loaded;
+            stats.texture_reruns = texture_reruns;
+            if texture_overfull {
+                stats.notes.push(format!(
+                    "textures: a bucket's lookups touched more texture pages than the texture memory holds ({}); some lookups used coarser levels (raise Option \"limits\" \"texturememory\" or --texture-memory, or use smaller buckets)",
+                    scene.texture_memory_text()
+                ));
+            } else if texture_unsettled {
+                stats.notes.push(format!(
+                    "textures: a bucket still touched new texture pages after {MAX_TEXTURE_ROUNDS} runs; some lookups used coarser levels"
+                ));
+            }
             if control.loop_cuts > 0 {
                 stats.notes.push(loop_cut_note(control, &scene.loop_sites));
             }

@@ -80,6 +80,8 @@ fn stage_slots(variant: Variant, extra: &[(u32, Slot)]) -> Vec<(u32, Slot)> {
     if variant.rsl {
         // rsl_params, instances, texture table and texels, space matrices
         s.extend([14, 15, 16, 17, 18].map(|b| (b, Slot::Read)));
+        // the paged textures' touched pages (texture.wgsl)
+        s.push((32, Slot::ReadWrite));
     }
     s.extend_from_slice(extra);
     s

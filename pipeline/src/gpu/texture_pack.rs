@@ -32,6 +32,10 @@
 //! are textures that fail [`Texture::validate`] (the host warns for both).
 //!
 
+use super::texture_pages::{
+    fits_one_page, page_count, tile_height, PagedTexels, LEVEL_PAGED, NOT_RESIDENT, PAGE_WORDS,
+    TILE_WIDTH,
+};
 use crate::shading::string_hash;
 use crate::texture::{mip_pyramid, ShadowProjection, Texture};
 use glam::DMat4;
@@ -42,7 +46,7 @@ pub const FORMAT_UNORM16: u32 = 1;
 pub const FORMAT_F16: u32 = 2;
 pub const FORMAT_DEPTH: u32 = 3;
 
-pub const TABLE_VERSION: u32 = 1;
+pub const TABLE_VERSION: u32 = 2;
 pub const HEADER_WORDS: usize = 4;
 pub const RECORD_WORDS: usize = 8;
 pub const LEVEL_WORDS: usize = 4;
@@ -57,7 +61,11 @@ pub const MAX_TAPS: u32 = 16;
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct TextureBuffers {
     pub table: Vec<u32>,
+    /// The texels stored whole; where textures are paged, the atlas's
+    /// slots follow them on the GPU (not here: see [`PagedTexels`]).
     pub texels: Vec<u32>,
+    /// The pages of the paged textures, `None` when there are none.
+    pub paged: Option<PagedTexels>,
 }
 
 /// Whether every sample is k/scale (k integer, 0 <= k <= scale) within
@@ -117,11 +125,25 @@ fn words_per_texel(format: u32, channels: u32) -> u32 {
 /// out, so lookups of them return the fill value. `camera_to_world` is the
 /// render's camera, the space shadow lookups are given points in.
 pub fn pack(textures: &[Texture], camera_to_world: DMat4) -> TextureBuffers {
+    pack_layout(textures, camera_to_world, &[], 0)
+}
+
+/// [`pack`], with the textures `paged[i]` marks (images only) in pages of
+/// an atlas of `slots` slots (see `gpu::texture_pages`): their levels
+/// larger than one page have page tables, the smaller ones (the tail) are
+/// stored whole.
+pub(crate) fn pack_layout(
+    textures: &[Texture],
+    camera_to_world: DMat4,
+    paged: &[bool],
+    slots: u32,
+) -> TextureBuffers {
     let mut records: Vec<[u32; RECORD_WORDS]> = Vec::new();
     let mut packed = std::collections::HashSet::new();
     let mut levels: Vec<[u32; LEVEL_WORDS]> = Vec::new();
     let mut texels: Vec<u32> = Vec::new();
-    for tex in textures {
+    let mut pages = PagedTexels::default();
+    for (ti, tex) in textures.iter().enumerate() {
         let hash = string_hash(&tex.name);
         if tex.validate().is_err() || records.len() >= MAX_TEXTURES || packed.contains(&hash) {
             continue;
@@ -137,11 +159,26 @@ pub fn pack(textures: &[Texture], camera_to_world: DMat4) -> TextureBuffers {
             }],
             None => mip_pyramid(tex),
         };
-        let total: u64 = pyramid
+        let is_paged = paged.get(ti) == Some(&true) && tex.shadow.is_none();
+        let tail = if is_paged {
+            pyramid
+                .iter()
+                .position(|l| fits_one_page(l.width, l.height, words))
+                .unwrap_or(pyramid.len() - 1)
+        } else {
+            0
+        };
+        let direct: u64 = pyramid[tail..]
             .iter()
             .map(|l| l.width as u64 * l.height as u64 * words as u64)
             .sum();
-        if texels.len() as u64 + total + 16 > u32::MAX as u64 {
+        let paged_words = pyramid[..tail]
+            .iter()
+            .map(|l| page_count(l.width, l.height, words) * PAGE_WORDS as u64)
+            .sum::<u64>();
+        if texels.len() as u64 + direct + 16 > u32::MAX as u64
+            || pages.words.len() as u64 + paged_words > u32::MAX as u64
+        {
             continue;
         }
         let rows = match &tex.shadow {
@@ -157,15 +194,50 @@ pub fn pack(textures: &[Texture], camera_to_world: DMat4) -> TextureBuffers {
             hash,
             tex.channels,
             format,
-            pyramid.len() as u32,
+            pyramid.len() as u32 | (tail as u32) << 16,
             tex.width,
             tex.height,
             levels.len() as u32, // made absolute below
             words,
         ]);
-        for level in &pyramid {
+        let c = tex.channels as usize;
+        let texel = |level: &crate::texture::MipLevel, x: u32, y: u32| {
+            let i = (y as usize * level.width as usize + x as usize) * c;
+            let mut v = [0.0f32; 4];
+            v[..c].copy_from_slice(&level.texels[i..i + c]);
+            v
+        };
+        for (li, level) in pyramid.iter().enumerate() {
+            if li < tail {
+                // page by page, each a tile of the level (zero past its
+                // edges); the entry is made absolute below
+                let tile = [TILE_WIDTH, tile_height(words)];
+                let across = level.width.div_ceil(tile[0]);
+                let down = level.height.div_ceil(tile[1]);
+                levels.push([
+                    level.width,
+                    level.height,
+                    pages.level.len() as u32,
+                    LEVEL_PAGED | across,
+                ]);
+                for ty in 0..down {
+                    for tx in 0..across {
+                        for row in 0..tile[1] {
+                            for col in 0..tile[0] {
+                                let (x, y) = (tx * tile[0] + col, ty * tile[1] + row);
+                                if x < level.width && y < level.height {
+                                    encode(format, words, texel(level, x, y), &mut pages.words);
+                                } else {
+                                    pages.words.extend((0..words).map(|_| 0));
+                                }
+                            }
+                        }
+                        pages.level.push(li as u8);
+                    }
+                }
+                continue;
+            }
             levels.push([level.width, level.height, texels.len() as u32, rows]);
-            let c = tex.channels as usize;
             for texel in level.texels.chunks_exact(c) {
                 let mut v = [0.0f32; 4];
                 v[..c].copy_from_slice(texel);
@@ -174,23 +246,44 @@ pub fn pack(textures: &[Texture], camera_to_world: DMat4) -> TextureBuffers {
         }
     }
     let level_base = HEADER_WORDS + records.len() * RECORD_WORDS;
-    let mut table = vec![records.len() as u32, TABLE_VERSION, 0, 0];
+    let page_table = level_base + levels.len() * LEVEL_WORDS;
+    let num_pages = pages.level.len();
+    let mut table = vec![
+        records.len() as u32,
+        TABLE_VERSION,
+        if num_pages > 0 { page_table as u32 } else { 0 },
+        num_pages as u32,
+    ];
     for mut r in records {
         r[6] = (level_base + r[6] as usize * LEVEL_WORDS) as u32;
         table.extend_from_slice(&r);
     }
-    for l in levels {
+    for mut l in levels {
+        if l[3] & LEVEL_PAGED != 0 {
+            l[2] += page_table as u32;
+        }
         table.extend_from_slice(&l);
     }
+    table.extend((0..num_pages).map(|_| NOT_RESIDENT));
     if texels.is_empty() {
         texels.push(0); // wgpu cannot bind an empty buffer
     }
-    TextureBuffers { table, texels }
+    let paged = (num_pages > 0).then(|| PagedTexels {
+        table_start: page_table as u32,
+        atlas_start: texels.len() as u32,
+        slots: slots.clamp(1, num_pages as u32),
+        ..pages
+    });
+    TextureBuffers {
+        table,
+        texels,
+        paged,
+    }
 }
 
 /// The texel words [`pack`] gives `tex` (its whole pyramid; a shadow
 /// map's one level and rows).
-fn packed_words(tex: &Texture) -> u64 {
+pub(crate) fn packed_words(tex: &Texture) -> u64 {
     let words = words_per_texel(texture_format(tex), tex.channels) as u64;
     if tex.shadow.is_some() {
         return tex.width as u64 * tex.height as u64 * words + 16;
@@ -203,6 +296,27 @@ fn packed_words(tex: &Texture) -> u64 {
         }
         (w, h) = ((w / 2).max(1), (h / 2).max(1));
     }
+}
+
+/// Which textures [`pack`] packs: what it leaves out (invalid, a hash
+/// already packed) takes no room.
+fn packed_ones(textures: &[Texture]) -> Vec<bool> {
+    let mut seen = std::collections::HashSet::new();
+    textures
+        .iter()
+        .map(|t| t.validate().is_ok() && seen.insert(string_hash(&t.name)))
+        .collect()
+}
+
+/// The texel words [`pack`] gives `textures`, but for the word it adds
+/// where there are none.
+pub(crate) fn packed_total(textures: &[Texture]) -> u64 {
+    textures
+        .iter()
+        .zip(packed_ones(textures))
+        .filter(|(_, p)| *p)
+        .map(|(t, _)| packed_words(t))
+        .sum()
 }
 
 /// Half of `tex` each way: its next mip level (a shadow map: the nearest
@@ -255,13 +369,7 @@ pub fn pack_within(
     max_bytes: u64,
 ) -> (TextureBuffers, Vec<String>) {
     let mut textures = textures.to_vec();
-    // what `pack` leaves out (invalid, a hash already packed) takes no
-    // room and is never halved
-    let mut seen = std::collections::HashSet::new();
-    let packs: Vec<bool> = textures
-        .iter()
-        .map(|t| t.validate().is_ok() && seen.insert(string_hash(&t.name)))
-        .collect();
+    let packs = packed_ones(&textures);
     let mut sizes: Vec<u64> = textures
         .iter()
         .zip(&packs)

@@ -491,6 +491,7 @@ fn main() {
             world: None,
             resolution: Some([args.res[0], args.res[1]]),
             pixel_samples: Some([args.spp[0], args.spp[1]]),
+            ..Overrides::default()
         };
         let job = build(
             &[RibSource::new(format!("{name}.rib"), &src)],

@@ -98,6 +98,7 @@ fn main() {
                     world: None,
                     resolution: Some(res),
                     pixel_samples: Some(spp),
+                    ..Overrides::default()
                 };
                 let job = match build(
                     &[RibSource::new(path.display().to_string(), &src)],

@@ -76,6 +76,7 @@ fn main() {
         world: None,
         resolution: Some(res),
         pixel_samples: Some([1, 1]),
+        ..Overrides::default()
     };
     let mut swaps = Vec::new();
     for (name, path, swap_shader) in &scenes {

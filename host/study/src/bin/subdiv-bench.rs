@@ -74,6 +74,7 @@ fn run(
         world: None,
         resolution: Some(res),
         pixel_samples: Some([spp, spp]),
+        ..Overrides::default()
     };
     let job = build(
         &[RibSource::new(path.display().to_string(), &src)],

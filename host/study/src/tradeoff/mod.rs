@@ -99,7 +99,7 @@ pub fn load_scene(rib: &Path, width: u32) -> Result<Scene, String> {
     let scene = built(&Overrides {
         world: None,
         resolution: Some([width, height]),
-        pixel_samples: None,
+        ..Overrides::default()
     })?
     .scene;
     Ok(scene)
