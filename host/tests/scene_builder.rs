@@ -521,6 +521,33 @@ fn exposure_quantize_and_options_are_kept() {
 }
 
 #[test]
+fn texture_memory_is_the_limits_option_in_kib_unless_overridden() {
+    let src = "Option \"limits\" \"texturememory\" [8192]\nWorldBegin\nWorldEnd";
+    assert_eq!(job(src).scene.texture_memory, Some(8 << 20));
+    assert_eq!(job("WorldBegin\nWorldEnd").scene.texture_memory, None);
+    let o = Overrides {
+        texture_memory: Some(3 << 20),
+        ..Overrides::default()
+    };
+    assert_eq!(job_with(src, &o).scene.texture_memory, Some(3 << 20));
+    // a bad value is an error at the value's parameter
+    for bad in ["[0]", "[-5]", "[1 2]", "[\"big\"]"] {
+        let src = format!("Option \"limits\" \"texturememory\" {bad}\nWorldBegin\nWorldEnd");
+        let e = build(
+            &[RibSource::new("test.rib", &src)],
+            &BuildOptions::default(),
+        )
+        .map(|_| ())
+        .expect_err(bad);
+        let text = e.render(Some(&src));
+        assert!(
+            text.starts_with("test.rib:1:17: error: \"texturememory\" takes one number of KiB"),
+            "{bad}: {text}"
+        );
+    }
+}
+
+#[test]
 fn shading_interpolation_is_an_attribute_smooth_until_given() {
     let s = job(&format!(
         "WorldBegin\n{UNIT}\nAttributeBegin\nShadingInterpolation \"constant\"\n{UNIT}\nAttributeEnd\n{UNIT}\nWorldEnd\n"

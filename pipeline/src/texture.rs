@@ -131,13 +131,24 @@ pub fn mip_pyramid(tex: &Texture) -> Vec<MipLevel> {
         height: tex.height,
         texels: tex.texels.clone(),
     }];
+    levels.extend(mip_levels_above(tex));
+    levels
+}
+
+/// [`mip_pyramid`] without level 0 (the texture's own texels, not copied).
+pub fn mip_levels_above(tex: &Texture) -> Vec<MipLevel> {
+    let c = tex.channels as usize;
+    let mut levels: Vec<MipLevel> = Vec::new();
     // At most 17 levels for MAX_SIZE; the bound keeps a bad size finite.
     for _ in 0..40 {
-        let last = &levels[levels.len() - 1];
-        if last.width <= 1 && last.height <= 1 {
+        let (w, h, texels) = match levels.last() {
+            Some(l) => (l.width, l.height, &l.texels[..]),
+            None => (tex.width, tex.height, &tex.texels[..]),
+        };
+        if w <= 1 && h <= 1 {
             break;
         }
-        let next = reduce(last, tex.channels as usize);
+        let next = reduce(w, h, texels, c);
         levels.push(next);
     }
     levels
@@ -161,13 +172,13 @@ fn box_weights(n: usize, m: usize) -> Vec<Vec<(usize, f64)>> {
 
 /// The next level: rows first (width halved), then columns, each output
 /// accumulated in f64.
-fn reduce(level: &MipLevel, c: usize) -> MipLevel {
-    let (w, h) = (level.width as usize, level.height as usize);
+fn reduce(width: u32, height: u32, texels: &[f32], c: usize) -> MipLevel {
+    let (w, h) = (width as usize, height as usize);
     let (nw, nh) = ((w / 2).max(1), (h / 2).max(1));
     let (wx, wy) = (box_weights(w, nw), box_weights(h, nh));
     let mut rows = vec![0.0f32; nw * h * c];
     for y in 0..h {
-        let src = &level.texels[y * w * c..(y + 1) * w * c];
+        let src = &texels[y * w * c..(y + 1) * w * c];
         for (j, taps) in wx.iter().enumerate() {
             for k in 0..c {
                 let sum: f64 = taps.iter().map(|&(i, wt)| wt * src[i * c + k] as f64).sum();

@@ -4,11 +4,18 @@
 //! (bindings 16 and 17 of the shading modules):
 //!
 //! - `texture_table`: a header of [`HEADER_WORDS`] words `[count, version,
-//!   0, 0]`, then `count` texture records of [`RECORD_WORDS`] words
-//!   `[name hash, channels, format, levels, width, height, first level
-//!   record, words per texel]`, then the level records of [`LEVEL_WORDS`]
-//!   words `[width, height, first texel word, 0]`, finest level first.
+//!   first page-table entry, pages]`, then `count` texture records of
+//!   [`RECORD_WORDS`] words `[name hash, channels, format, levels | tail <<
+//!   16, width, height, first level record, words per texel]`, then the
+//!   level records of [`LEVEL_WORDS`] words `[width, height, first texel
+//!   word, 0]`, finest level first, then the page table.
 //! - `texture_texels`: the levels' texels, row-major, top row first.
+//!
+//! Textures past the texture memory are paged (`gpu::texture_pages`, which
+//! says how; [`pack_layout`] lays them out): their levels larger than a
+//! page have paged level records and page-table entries, their pages go
+//! to the atlas after the texels as lookups need them, and `tail` is their
+//! first level stored whole (0 for every other texture).
 //!
 //! The format of a texture is chosen by its values, not by the file it came
 //! from (so [`Texture`] needs no bit-depth field): when every texel is a
@@ -37,7 +44,7 @@ use super::texture_pages::{
     TILE_WIDTH,
 };
 use crate::shading::string_hash;
-use crate::texture::{mip_pyramid, ShadowProjection, Texture};
+use crate::texture::{mip_levels_above, mip_pyramid, ShadowProjection, Texture};
 use glam::DMat4;
 
 /// Texel formats of the table's `format` word.
@@ -119,6 +126,13 @@ fn words_per_texel(format: u32, channels: u32) -> u32 {
     }
 }
 
+/// A mip level's texels, borrowed (level 0 is the texture's own).
+struct LevelView<'a> {
+    width: u32,
+    height: u32,
+    texels: &'a [f32],
+}
+
 /// Packs the textures for the GPU (see the module documentation). Invalid
 /// textures, later textures of an already packed name hash, textures past
 /// [`MAX_TEXTURES`] and textures whose texels would pass 2^32 words are left
@@ -150,15 +164,22 @@ pub(crate) fn pack_layout(
         }
         let format = texture_format(tex);
         let words = words_per_texel(format, tex.channels);
-        let pyramid = match tex.shadow {
-            // depths do not average: one level
-            Some(_) => vec![crate::texture::MipLevel {
-                width: tex.width,
-                height: tex.height,
-                texels: tex.texels.clone(),
-            }],
-            None => mip_pyramid(tex),
+        // depths do not average: a shadow map has one level
+        let above = match tex.shadow {
+            Some(_) => Vec::new(),
+            None => mip_levels_above(tex),
         };
+        let pyramid: Vec<LevelView> = std::iter::once(LevelView {
+            width: tex.width,
+            height: tex.height,
+            texels: &tex.texels,
+        })
+        .chain(above.iter().map(|l| LevelView {
+            width: l.width,
+            height: l.height,
+            texels: &l.texels,
+        }))
+        .collect();
         let is_paged = paged.get(ti) == Some(&true) && tex.shadow.is_none();
         let tail = if is_paged {
             pyramid
@@ -201,7 +222,7 @@ pub(crate) fn pack_layout(
             words,
         ]);
         let c = tex.channels as usize;
-        let texel = |level: &crate::texture::MipLevel, x: u32, y: u32| {
+        let texel = |level: &LevelView, x: u32, y: u32| {
             let i = (y as usize * level.width as usize + x as usize) * c;
             let mut v = [0.0f32; 4];
             v[..c].copy_from_slice(&level.texels[i..i + c]);

@@ -105,7 +105,16 @@ impl SceneData {
             ),
             ("space matrices", bytes(self.shading.matrices.len(), 64)),
             ("texture table", bytes(self.textures.table.len(), 4)),
-            ("texture texels", bytes(self.textures.texels.len(), 4)),
+            (
+                "texture texels",
+                bytes(
+                    self.textures
+                        .paged
+                        .as_ref()
+                        .map_or(self.textures.texels.len(), |p| p.texel_words() as usize),
+                    4,
+                ),
+            ),
             ("solid trees", bytes(self.solid_nodes.len(), 4)),
             ("trim curves", bytes(self.trim_words.len(), 16)),
             (
@@ -467,7 +476,8 @@ pub fn scene_data_cached(
         light_indices,
         initial_items,
         shading,
-        textures: crate::texture::pack(&scene.textures, scene.spaces.camera_to_world()),
+        // packed by `Renderer::prepare`, which knows the device's binding
+        textures: Default::default(),
         solid_nodes: crate::solid::solid_words(&scene.solids).map_err(RenderError::Scene)?,
         trim_words: trim_words_packed,
         instances,
