@@ -1,10 +1,13 @@
 // Frame start: the split queue already holds one item per input patch
-// (copied by the host); mark them ready and count them outstanding.
+// (copied by the host); rebase them to the batch's records (a batch's
+// records are at the front of the patch pool; gpu/batches.rs), mark them
+// ready and count them outstanding.
 
 @compute @workgroup_size(256)
 fn init_frame(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
     if i < frame.num_patches {
+        items_split[i].patch_index -= frame.record_offset;
         atomicStore(&ready[slot(Q_SPLIT, i)], 1u);
     }
     if i == 0u {

@@ -705,7 +705,8 @@ fn paged_textures_give_the_bits_of_whole_ones_once_their_pages_are_loaded() {
     let mut failures = 0;
     for (q, g) in queries.iter().zip(&first) {
         let r = q.reference(&paged);
-        if (0..4).any(|k| !((g[k] - r[k]).abs() <= 1e-4 * r[k].abs().max(1.0))) {
+        let err = (0..4).map(|k| (g[k] - r[k]).abs() / r[k].abs().max(1.0));
+        if err.clone().any(f32::is_nan) || err.fold(0.0, f32::max) > 1e-4 {
             failures += 1;
         }
     }

@@ -2,8 +2,9 @@
 //! the device's bindings (a 600x600 `PatchMesh` is 360,000 records of 400
 //! bytes) renders its records in batches, one after another, into the same
 //! sample buffers: each batch's records go to the front of the frame's
-//! patch pool and its initial work items (rebased to them) to the split
-//! queue, and every stage runs over them. The z-test merges the batches
+//! patch pool and its initial work items to the split queue (copied by
+//! the GPU, from the GPU or from host memory: `gpu::staged`; rebased to
+//! the batch's records by `init_frame`), and every stage runs over them. The z-test merges the batches
 //! as it merges any fragments, and seeds and captured points use
 //! scene-wide record indices (`FrameUniforms::record_offset`), so the
 //! image does not depend on the batches (`tests/tests/batches.rs`).
@@ -57,17 +58,6 @@ pub fn ascending(items: &[WorkItem]) -> bool {
         .all(|w| w[0].patch_index <= w[1].patch_index)
 }
 
-/// The batch's items, their records renumbered from the batch's first.
-pub fn rebased(items: &[WorkItem], b: &Batch) -> Vec<WorkItem> {
-    items[b.first_item as usize..(b.first_item + b.items) as usize]
-        .iter()
-        .map(|it| WorkItem {
-            patch_index: it.patch_index - b.first_record,
-            ..*it
-        })
-        .collect()
-}
-
 /// Records per batch so that a batch's records take at most `bytes`.
 pub fn records_within(bytes: u64) -> u32 {
     (bytes / std::mem::size_of::<GpuPatch>() as u64).clamp(1, u32::MAX as u64 / 4) as u32
@@ -102,10 +92,13 @@ mod tests {
                 items: 4
             }
         );
-        let r = rebased(&items, &b[1]);
+        let range = b[1].first_item as usize..(b[1].first_item + b[1].items) as usize;
         assert_eq!(
-            r.iter().map(|i| i.patch_index).collect::<Vec<_>>(),
-            vec![0, 1, 2, 3]
+            items[range]
+                .iter()
+                .map(|i| i.patch_index)
+                .collect::<Vec<_>>(),
+            vec![5, 6, 7, 8]
         );
         assert!(ascending(&items));
         assert_eq!(plan(4, &items[..4], 100).len(), 1);

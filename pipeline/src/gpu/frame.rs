@@ -5,6 +5,7 @@
 use super::context::GpuContext;
 use super::layout::*;
 use super::pipelines::{Pipelines, Stages};
+use super::staged::Staged;
 use super::texture_pages::Paging;
 use super::upload::SceneData;
 use super::RenderError;
@@ -19,22 +20,23 @@ const MAX_TIMED_PASSES: u32 = 512;
 
 /// The scene's static buffers.
 pub struct SceneBuffers {
-    pub patches: wgpu::Buffer,
+    /// The scene's patch records, on the GPU or (past a binding) on the
+    /// host, copied to the patch pool's front per batch.
+    pub patches: Staged,
     pub materials: wgpu::Buffer,
     pub lights: wgpu::Buffer,
     pub light_indices: wgpu::Buffer,
-    pub initial_items: Option<wgpu::Buffer>,
+    /// The initial work items (none for an empty scene), as the records.
+    pub initial_items: Option<Staged>,
     pub num_patches: u32,
     /// The Only Border start (every subdivision face a table patch).
-    pub initial_items_border: Option<wgpu::Buffer>,
+    pub initial_items_border: Option<Staged>,
     pub num_patches_border: u32,
-    /// Both starts on the host, where batches take theirs from
-    /// (`gpu::batches`); the records too where they do not fit one
-    /// binding (`patches` is then a placeholder), and whether the scene
-    /// may render in batches at all.
+    /// Both starts on the host too, which batches are planned from
+    /// (`gpu::batches`), and whether the scene may render in batches at
+    /// all.
     pub host_items: Vec<WorkItem>,
     pub host_items_border: Vec<WorkItem>,
-    pub host_records: Option<Vec<GpuPatch>>,
     pub batchable: bool,
     /// Scene patch records and base ring points (copied to the front of
     /// the frame's pools), and the subdivision tables.
@@ -65,45 +67,42 @@ impl SceneBuffers {
     /// The bytes the scene's buffers hold on the GPU (the frame's pools
     /// copy the patch records and ring points once more).
     pub fn bytes(&self) -> u64 {
-        let items = [&self.initial_items, &self.initial_items_border];
-        [
-            &self.patches,
-            &self.materials,
-            &self.lights,
-            &self.light_indices,
-            &self.subdiv_points,
-            &self.subdiv_tables,
-            &self.rsl_params,
-            &self.shader_instances,
-            &self.texture_table,
-            &self.texture_texels,
-            &self.texture_pages,
-            &self.space_matrices,
-            &self.solid_nodes,
-            &self.trim_data,
-            &self.instance_groups,
-            &self.object_instances,
-        ]
-        .into_iter()
-        .chain(items.into_iter().flatten())
-        .map(|b| b.size())
-        .sum()
+        let staged = [&self.initial_items, &self.initial_items_border]
+            .into_iter()
+            .flatten()
+            .chain([&self.patches])
+            .map(Staged::gpu_bytes)
+            .sum::<u64>();
+        staged
+            + [
+                &self.materials,
+                &self.lights,
+                &self.light_indices,
+                &self.subdiv_points,
+                &self.subdiv_tables,
+                &self.rsl_params,
+                &self.shader_instances,
+                &self.texture_table,
+                &self.texture_texels,
+                &self.texture_pages,
+                &self.space_matrices,
+                &self.solid_nodes,
+                &self.trim_data,
+                &self.instance_groups,
+                &self.object_instances,
+            ]
+            .into_iter()
+            .map(|b| b.size())
+            .sum::<u64>()
     }
 
     /// The buffers of `data`, whose records move to the host where they
     /// do not fit one binding (they come in batches then).
-    pub fn new(ctx: &GpuContext, data: &mut SceneData) -> SceneBuffers {
+    pub fn new(ctx: &GpuContext, data: &mut SceneData) -> Result<SceneBuffers, RenderError> {
         let max = ctx.max_binding_bytes();
-        let fits = |bytes: &[u8]| bytes.len() as u64 <= max;
         let num_records = data.patches.len() as u32;
         let batchable = data.batchable();
-        let host_records =
-            (!fits(cast_slice(&data.patches))).then(|| std::mem::take(&mut data.patches));
-        let records: &[u8] = if host_records.is_some() {
-            &[0; 16]
-        } else {
-            cast_slice(&data.patches)
-        };
+        let staged = |label: &str, bytes: &[u8]| Staged::new(ctx, label, bytes, max);
         let storage = |label: &str, bytes: &[u8]| {
             ctx.device
                 .create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -112,27 +111,26 @@ impl SceneBuffers {
                     usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
                 })
         };
-        SceneBuffers {
-            patches: storage("patches", records),
+        Ok(SceneBuffers {
+            patches: staged("patches", cast_slice(&std::mem::take(&mut data.patches)))?,
             materials: storage("materials", cast_slice(&data.materials)),
             lights: storage("lights", cast_slice(&data.lights)),
             light_indices: storage("light indices", cast_slice(&data.light_indices)),
-            initial_items: (!data.initial_items.is_empty()
-                && fits(cast_slice(&data.initial_items)))
-            .then(|| storage("initial items", cast_slice(&data.initial_items))),
+            initial_items: (!data.initial_items.is_empty())
+                .then(|| staged("initial items", cast_slice(&data.initial_items)))
+                .transpose()?,
             num_patches: data.initial_items.len() as u32,
-            initial_items_border: (!data.initial_items_border.is_empty()
-                && fits(cast_slice(&data.initial_items_border)))
-            .then(|| {
-                storage(
-                    "initial items (only border)",
-                    cast_slice(&data.initial_items_border),
-                )
-            }),
+            initial_items_border: (!data.initial_items_border.is_empty())
+                .then(|| {
+                    staged(
+                        "initial items (only border)",
+                        cast_slice(&data.initial_items_border),
+                    )
+                })
+                .transpose()?,
             num_patches_border: data.initial_items_border.len() as u32,
             host_items: std::mem::take(&mut data.initial_items),
             host_items_border: std::mem::take(&mut data.initial_items_border),
-            host_records,
             batchable,
             num_records,
             num_points: data.subdiv_points.len() as u32,
@@ -203,7 +201,7 @@ impl SceneBuffers {
                     cast_slice(&data.instances.instances)
                 },
             ),
-        }
+        })
     }
 }
 
@@ -747,27 +745,17 @@ impl FrameRun<'_> {
         enc.clear_buffer(&fb.wg_state, 0, None);
         let scene = self.scene;
         let record = std::mem::size_of::<GpuPatch>() as u64;
-        match (batch, &scene.host_records) {
-            (None, _) => enc.copy_buffer_to_buffer(
-                &scene.patches,
-                0,
-                &fb.patch_pool,
-                0,
-                scene.num_records as u64 * record,
-            ),
-            (Some(b), None) => enc.copy_buffer_to_buffer(
-                &scene.patches,
-                b.first_record as u64 * record,
-                &fb.patch_pool,
-                0,
-                b.records as u64 * record,
-            ),
-            (Some(b), Some(host)) => {
-                let range = b.first_record as usize..(b.first_record + b.records) as usize;
-                ctx.queue
-                    .write_buffer(&fb.patch_pool, 0, cast_slice(&host[range]));
-            }
-        }
+        // a batch's records and items (rebased to its records by
+        // `init_frame`, which subtracts `record_offset`)
+        let (first_record, records) =
+            batch.map_or((0, scene.num_records), |b| (b.first_record, b.records));
+        scene.patches.copy_to(
+            &mut enc,
+            first_record as u64 * record,
+            records as u64 * record,
+            &fb.patch_pool,
+            0,
+        );
         enc.copy_buffer_to_buffer(
             &scene.subdiv_points,
             0,
@@ -780,26 +768,16 @@ impl FrameRun<'_> {
         } else {
             (&scene.initial_items, scene.num_patches)
         };
-        match batch {
-            None => {
-                if let Some(items) = initial {
-                    let n =
-                        (count.min(fb.capacity) as u64) * std::mem::size_of::<WorkItem>() as u64;
-                    enc.copy_buffer_to_buffer(items, 0, &fb.items[0], 0, n);
-                }
-            }
-            Some(b) => {
-                let all = if border {
-                    &scene.host_items_border
-                } else {
-                    &scene.host_items
-                };
-                let mut items = super::batches::rebased(all, b);
-                items.truncate(fb.capacity as usize);
-                if !items.is_empty() {
-                    ctx.queue.write_buffer(&fb.items[0], 0, cast_slice(&items));
-                }
-            }
+        if let Some(items) = initial {
+            let (first, n) = batch.map_or((0, count), |b| (b.first_item, b.items));
+            let each = std::mem::size_of::<WorkItem>() as u64;
+            items.copy_to(
+                &mut enc,
+                first as u64 * each,
+                n.min(fb.capacity) as u64 * each,
+                &fb.items[0],
+                0,
+            );
         }
         {
             let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {

@@ -13,6 +13,7 @@ pub mod link;
 mod link_messages;
 pub mod pipelines;
 pub mod shaders;
+pub mod staged;
 pub mod texture_pack;
 pub mod texture_pages;
 pub mod trim_pack;
@@ -234,6 +235,13 @@ impl Renderer {
         }
     }
 
+    /// Lets the frame's buffers go (queues, pools, samples, images); the
+    /// next frame makes new ones.
+    pub fn release_frame_buffers(&mut self) {
+        self.frame = None;
+        self.assembled = None;
+    }
+
     /// Forgets every built pipeline (the next frame builds them again).
     pub fn clear_pipelines(&mut self) {
         self.pipelines.clear();
@@ -278,12 +286,12 @@ impl Renderer {
         } else {
             &b.host_items
         };
-        let resident = b.host_records.is_none()
-            && if border {
-                b.initial_items_border.is_some()
-            } else {
-                b.initial_items.is_some()
-            };
+        let items_staged = if border {
+            &b.initial_items_border
+        } else {
+            &b.initial_items
+        };
+        let resident = !b.patches.on_host() && !items_staged.as_ref().is_some_and(|i| i.on_host());
         // the patch pool takes a batch's records and its splits' children
         // in one binding (and a quarter of the budget): half for each
         let most = batches::records_within(self.pool_binding(settings) / 2);
@@ -431,7 +439,7 @@ impl Renderer {
         let kinds =
             shaders::SceneKinds::of(&data.patches, &data.materials, data.instances.groups.len());
         Ok(PreparedScene {
-            buffers: SceneBuffers::new(&self.ctx, &mut data),
+            buffers: SceneBuffers::new(&self.ctx, &mut data)?,
             camera: scene.camera.clone(),
             subdivision_patches: data.subdivision_patches,
             subdiv_configs: data.subdiv_configs as u64,

@@ -1,17 +1,22 @@
 //! The scale benchmark (issue 17): generated scenes past one binding —
 //! a bilinear `PatchMesh` of N x N points, a `SubdivisionMesh` of N x N
-//! faces, and an image of many samples — rendered once each after a
-//! warm-up frame, with an optional GPU memory budget. Per case: patch
+//! faces, an image of many samples, and a plane under a generated texture
+//! of T x T texels (16384: a 16K texture, past one binding on many GPUs,
+//! paged within `--texture-memory`) — rendered once each after a warm-up
+//! frame, with an optional GPU memory budget. The texture case's warm-up
+//! frame is its first, which loads the pages its lookups touch: its time
+//! and pages are a row of their own. Per case: patch
 //! records, buckets and batches, wall and GPU ms of the frame,
 //! micropolygons per second, the GPU bytes of the scene and the frame, and
 //! the process's peak host memory so far (VmHWM: run one case per process,
 //! `--only`, for each case's own).
 //!
 //! `cargo run --release -p reyes-study --bin scale-bench -- [--patches N]
-//! [--faces N] [--image W H SPP] [--gpu-memory MIB] [--only NAME]`
+//! [--faces N] [--image W H SPP] [--texture T] [--gpu-memory MIB]
+//! [--texture-memory MIB] [--only NAME]`
 
 use clap::Parser;
-use reyes::scene_builder::{build, BuildOptions, RibSource};
+use reyes::scene_builder::{build, BuildOptions, Overrides, RibSource};
 use reyes_pipeline::{RenderSettings, Shading};
 use reyes_study::bench::renderer_or_exit;
 use std::fmt::Write;
@@ -29,10 +34,17 @@ struct Args {
     /// The many-sample image: width, height, samples per pixel (a square).
     #[arg(long, num_args = 3, value_names = ["W", "H", "SPP"], default_values_t = [1920, 1080, 16])]
     image: Vec<u32>,
+    /// The texture's side in texels (8-bit RGB).
+    #[arg(long, default_value_t = 4096)]
+    texture: u32,
     /// The GPU memory budget in MiB (`--gpu-memory`); default: the
     /// device's binding limit only.
     #[arg(long)]
     gpu_memory: Option<u64>,
+    /// The texture memory in MiB (`--texture-memory`); default: one
+    /// binding.
+    #[arg(long)]
+    texture_memory: Option<u64>,
     /// Only the cases whose names contain this.
     #[arg(long)]
     only: Option<String>,
@@ -95,6 +107,38 @@ fn many_samples(w: u32, h: u32, spp: u32) -> String {
     s + "WorldEnd\n"
 }
 
+/// The textured plane: seen from near its edge to the horizon (so every
+/// mip level is read, level 0 at the bottom of the image), one texture
+/// over it.
+fn textured_plane() -> String {
+    format!(
+        "Format 1920 1080 1\nPixelSamples 2 2\nProjection \"perspective\" \"fov\" 40\nClipping 0.1 1000\nWorldBegin\n\
+         LightSource \"ambientlight\" 1 \"intensity\" [1]\n\
+         Surface \"paintedplastic\" \"texturename\" \"{TEXTURE_NAME}\" \"Ka\" [1] \"Kd\" [0] \"Ks\" [0]\n\
+         Patch \"bilinear\" \"P\" [-100 -1 2  100 -1 2  -100 -1 202  100 -1 202]\nWorldEnd\n"
+    )
+}
+
+const TEXTURE_NAME: &str = "scale-bench.tx";
+
+/// A `side` x `side` 8-bit RGB texture of fine lines over colour ramps
+/// (so every texel's value is a multiple of 1/255: stored as 8-bit).
+fn texture(side: u32) -> reyes_pipeline::texture::Texture {
+    let n = side as usize;
+    let mut texels = Vec::with_capacity(n * n * 3);
+    for y in 0..side {
+        for x in 0..side {
+            let line = x % 16 == 0 || y % 16 == 0;
+            for k in 0..3u32 {
+                let ramp = (x * (k + 1) + y * (3 - k)) / 32 % 256;
+                let v = if line { 255 - ramp / 4 } else { ramp };
+                texels.push(v as f32 / 255.0);
+            }
+        }
+    }
+    reyes_pipeline::texture::Texture::new(TEXTURE_NAME, side, side, 3, texels)
+}
+
 /// The process's peak resident memory in MB (VmHWM), if known.
 fn peak_rss_mb() -> Option<f64> {
     let status = std::fs::read_to_string("/proc/self/status").ok()?;
@@ -130,7 +174,14 @@ fn main() {
             format!("{w}x{h} at {spp} spp"),
             Box::new(move || many_samples(w, h, spp)),
         ),
+        (
+            format!("{t}x{t} texture", t = args.texture),
+            Box::new(textured_plane),
+        ),
     ];
+    if let Some(m) = args.texture_memory {
+        println!("texture memory: {m} MiB\n");
+    }
     println!("| case | patch records | buckets | batches | wall ms | GPU ms | micropolygons | Mmp/s | scene GPU MB | frame GPU MB | peak RSS MB |");
     println!("|---|---|---|---|---|---|---|---|---|---|---|");
     for (name, make) in &cases {
@@ -142,25 +193,63 @@ fn main() {
             continue;
         }
         let src = make();
-        let job = build(
+        let textured = name.ends_with("texture");
+        let overrides = Overrides {
+            texture_memory: args.texture_memory.map(|m| m << 20),
+            ..Overrides::default()
+        };
+        let mut job = build(
             &[RibSource::new("scale.rib", &src)],
-            &BuildOptions::default(),
+            &BuildOptions::with_overrides(&overrides),
         )
         .map(|b| b.job)
         .unwrap_or_else(|e| fail(format!("{name}: {}", e.render(None))));
         drop(src);
+        if textured {
+            // made here, not read from a file (a 16K one is 805 MB)
+            job.scene.textures = vec![texture(args.texture)];
+        }
         let settings = RenderSettings {
-            shading: Shading::Builtin,
+            shading: if textured {
+                Shading::Link
+            } else {
+                Shading::Builtin
+            },
             gpu_memory: args.gpu_memory.map(|m| m << 20),
             ..Default::default()
         };
         let prepared = renderer
             .prepare(&job.scene)
             .unwrap_or_else(|e| fail(format!("{name}: {e}")));
-        // one untimed frame (pipelines, queue sizes), then the timed one
-        renderer
+        drop(job);
+        // one untimed frame (pipelines, queue sizes, texture pages), then
+        // the timed one
+        let start = Instant::now();
+        let first = renderer
             .render_prepared(&prepared, &settings)
             .unwrap_or_else(|e| fail(format!("{name}: {e}")));
+        if textured {
+            let s = &first.stats;
+            println!(
+                "| {name}, first frame (less {:.0} ms of pipeline build): {} pages loaded, {} bucket re-runs, paged: {} | {} | {} | {} | {:.0} | {:.1} | {} | | {:.1} | {:.1} | {} |",
+                s.pipeline_build_ms,
+                s.texture_pages_loaded,
+                s.texture_reruns,
+                prepared.textures_paged(),
+                prepared.patch_records(),
+                s.buckets,
+                s.batches,
+                start.elapsed().as_secs_f64() * 1e3 - s.pipeline_build_ms,
+                s.gpu_ms,
+                s.micropolygons,
+                prepared.gpu_bytes() as f64 / 1e6,
+                renderer.frame_gpu_bytes() as f64 / 1e6,
+                peak_rss_mb().map_or("?".into(), |m| format!("{m:.0}")),
+            );
+            for n in &s.notes {
+                println!("note: {n}");
+            }
+        }
         let start = Instant::now();
         let frame = renderer
             .render_prepared(&prepared, &settings)
