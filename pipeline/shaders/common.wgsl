@@ -106,7 +106,13 @@ struct FrameUniforms {
     // (gpu/batches.rs), record 0 of the patch buffer being this one
     // (seeds and captures use scene-wide indices). 0: one batch.
     record_offset: u32,
-    pad_end: u32,
+    // The batch's first ring point and its records: init_frame rebases the
+    // records' rings to the point pool's front. 0 and all: one batch.
+    point_offset: u32,
+    batch_records: u32,
+    pad_end0: u32,
+    pad_end1: u32,
+    pad_end2: u32,
 }
 
 // The samples the buffers hold (the bucket's window).

@@ -6,6 +6,12 @@
 @compute @workgroup_size(256)
 fn init_frame(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
+    if i < frame.batch_records && frame.point_offset != 0u {
+        let kind = patches[i].kind;
+        if is_table(kind) && patches[i].ring != 0xffffffffu {
+            patches[i].ring -= frame.point_offset;
+        }
+    }
     if i < frame.num_patches {
         items_split[i].patch_index -= frame.record_offset;
         atomicStore(&ready[slot(Q_SPLIT, i)], 1u);

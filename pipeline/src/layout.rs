@@ -51,7 +51,11 @@ pub struct FrameUniforms {
     pub window_size: [u32; 2],
     /// The batch's first scene record (`gpu::batches`); 0: one batch.
     pub record_offset: u32,
-    pub pad_end: u32,
+    /// The batch's first ring point and its records (`init_frame` rebases
+    /// their rings to the point pool's front); 0 and all: one batch.
+    pub point_offset: u32,
+    pub batch_records: u32,
+    pub pad_end: [u32; 3],
 }
 
 #[repr(C)]
@@ -414,6 +418,8 @@ mod tests {
                 window_origin,
                 window_size,
                 record_offset,
+                point_offset,
+                batch_records,
             ]
         );
         check!(

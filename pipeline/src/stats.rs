@@ -47,6 +47,9 @@ pub struct RenderStats {
     /// its patch records were (`gpu::batches`).
     pub buckets: u64,
     pub batches: u64,
+    /// The most scene ring points one batch copied to the point pool (all
+    /// of them in one batch).
+    pub batch_ring_points: u64,
     /// Paged textures (`gpu::texture_pages`): the pages loaded this frame,
     /// and the bucket runs repeated to use them.
     pub texture_pages_loaded: u64,

@@ -104,7 +104,7 @@ fn a_small_budget_renders_the_records_in_batches() {
 
 /// A subdivision mesh whose splits need more pool than a quarter of a
 /// 1 MiB budget holds renders in smaller batches (the pools filled afresh
-/// per batch) to the image of one.
+/// per batch, each with its records' rings) to the image of one.
 #[test]
 fn pools_past_the_budget_make_the_batches_smaller() {
     let n = 40;
@@ -149,6 +149,17 @@ fn pools_past_the_budget_make_the_batches_smaller() {
     // holds, more once the splits overflow the pool's other half and the
     // batches halve
     assert!(small.stats.batches > 10, "{} batches", small.stats.batches);
+    // the rings come in batches too: each batch copies its own
+    eprintln!(
+        "{} batches, at most {} of the {} ring points each",
+        small.stats.batches, small.stats.batch_ring_points, whole.stats.batch_ring_points
+    );
+    assert!(
+        small.stats.batch_ring_points * 4 < whole.stats.batch_ring_points,
+        "{} of {} ring points in a batch",
+        small.stats.batch_ring_points,
+        whole.stats.batch_ring_points
+    );
     assert!(
         same_bits(&whole.image.rgba, &small.image.rgba),
         "the image changed"

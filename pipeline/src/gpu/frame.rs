@@ -38,11 +38,14 @@ pub struct SceneBuffers {
     pub host_items: Vec<WorkItem>,
     pub host_items_border: Vec<WorkItem>,
     pub batchable: bool,
+    /// The table records' rings (`batches::ring_spans`; empty when the
+    /// scene never comes in batches).
+    pub ring_spans: Vec<super::batches::RingSpan>,
     /// Scene patch records and base ring points (copied to the front of
     /// the frame's pools), and the subdivision tables.
     pub num_records: u32,
     pub num_points: u32,
-    pub subdiv_points: wgpu::Buffer,
+    pub subdiv_points: Staged,
     pub subdiv_tables: wgpu::Buffer,
     /// RSL shading: parameter words, instances, textures, space matrices.
     pub rsl_params: wgpu::Buffer,
@@ -70,7 +73,7 @@ impl SceneBuffers {
         let staged = [&self.initial_items, &self.initial_items_border]
             .into_iter()
             .flatten()
-            .chain([&self.patches])
+            .chain([&self.patches, &self.subdiv_points])
             .map(Staged::gpu_bytes)
             .sum::<u64>();
         staged
@@ -78,7 +81,6 @@ impl SceneBuffers {
                 &self.materials,
                 &self.lights,
                 &self.light_indices,
-                &self.subdiv_points,
                 &self.subdiv_tables,
                 &self.rsl_params,
                 &self.shader_instances,
@@ -102,6 +104,11 @@ impl SceneBuffers {
         let max = ctx.max_binding_bytes();
         let num_records = data.patches.len() as u32;
         let batchable = data.batchable();
+        let ring_spans = if batchable {
+            super::batches::ring_spans(&data.patches, data.subdiv_points.len() as u32)
+        } else {
+            Vec::new()
+        };
         let staged = |label: &str, bytes: &[u8]| Staged::new(ctx, label, bytes, max);
         let storage = |label: &str, bytes: &[u8]| {
             ctx.device
@@ -132,9 +139,10 @@ impl SceneBuffers {
             host_items: std::mem::take(&mut data.initial_items),
             host_items_border: std::mem::take(&mut data.initial_items_border),
             batchable,
+            ring_spans,
             num_records,
             num_points: data.subdiv_points.len() as u32,
-            subdiv_points: storage("subdivision points", cast_slice(&data.subdiv_points)),
+            subdiv_points: staged("subdivision points", cast_slice(&data.subdiv_points))?,
             subdiv_tables: storage("subdivision tables", cast_slice(&data.subdiv_tables)),
             rsl_params: storage("rsl params", cast_slice(&data.shading.params)),
             shader_instances: storage("shader instances", cast_slice(&data.shading.instances)),
@@ -756,12 +764,14 @@ impl FrameRun<'_> {
             &fb.patch_pool,
             0,
         );
-        enc.copy_buffer_to_buffer(
-            &scene.subdiv_points,
-            0,
+        let (first_point, points) =
+            batch.map_or((0, scene.num_points), |b| (b.first_point, b.points));
+        scene.subdiv_points.copy_to(
+            &mut enc,
+            first_point as u64 * 16,
+            points as u64 * 16,
             &fb.point_pool,
             0,
-            scene.num_points as u64 * 16,
         );
         let (initial, count) = if border {
             (&scene.initial_items_border, scene.num_patches_border)
@@ -786,7 +796,8 @@ impl FrameRun<'_> {
             });
             pass.set_pipeline(init);
             pass.set_bind_group(0, &bind, &[]);
-            pass.dispatch_workgroups(uniforms.num_patches.div_ceil(256).max(1), 1, 1);
+            let threads = uniforms.num_patches.max(uniforms.batch_records);
+            pass.dispatch_workgroups(threads.div_ceil(256).max(1), 1, 1);
         }
         let start = std::time::Instant::now();
         ctx.queue.submit([enc.finish()]);

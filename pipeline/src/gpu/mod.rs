@@ -291,18 +291,25 @@ impl Renderer {
         } else {
             &b.initial_items
         };
-        let resident = !b.patches.on_host() && !items_staged.as_ref().is_some_and(|i| i.on_host());
+        let resident = !b.patches.on_host()
+            && !b.subdiv_points.on_host()
+            && !items_staged.as_ref().is_some_and(|i| i.on_host());
         // the patch pool takes a batch's records and its splits' children
-        // in one binding (and a quarter of the budget): half for each
-        let most = batches::records_within(self.pool_binding(settings) / 2);
+        // in one binding (and a quarter of the budget): half for each; the
+        // point pool likewise its rings' points
+        let pool = self.pool_binding(settings);
+        let most = batches::records_within(pool / 2);
+        let most_points = (pool / 2 / 16).min(u32::MAX as u64) as u32;
         let size = smaller
             .or(settings.batch_records)
-            .or((b.num_records > most || !resident).then_some(most));
+            .or((b.num_records > most || b.num_points > most_points || !resident).then_some(most));
         match size {
-            Some(size) if b.batchable => batches::plan(b.num_records, items, size)
-                .into_iter()
-                .map(Some)
-                .collect(),
+            Some(size) if b.batchable => {
+                batches::plan(b.num_records, items, size, &b.ring_spans, most_points)
+                    .into_iter()
+                    .map(Some)
+                    .collect()
+            }
             _ => vec![None],
         }
     }
@@ -627,7 +634,14 @@ impl Renderer {
             .map(|b| b.map_or(scene.buffers.num_records, |b| b.records))
             .max()
             .unwrap_or(0);
-        let mut pool_base = [records, scene.buffers.num_points];
+        let points = |batches: &[Option<batches::Batch>]| {
+            batches
+                .iter()
+                .map(|b| b.map_or(scene.buffers.num_points, |b| b.points))
+                .max()
+                .unwrap_or(0)
+        };
+        let mut pool_base = [records, points(&batches)];
         let has_tables =
             scene.subdivision_patches.iter().any(|&c| c > 0) || border || scene.kinds.tables;
         let mut pools = if let Some(p) = settings.pool_capacity {
@@ -757,6 +771,8 @@ impl Renderer {
                 for (bi, batch) in batches.iter().enumerate() {
                     uniforms.num_patches = batch.map_or(n, |b| b.items);
                     uniforms.record_offset = batch.map_or(0, |b| b.first_record);
+                    uniforms.point_offset = batch.map_or(0, |b| b.first_point);
+                    uniforms.batch_records = batch.map_or(0, |b| b.records);
                     let share = (raster_passes.len() * batches.len()) as f64;
                     let step = (k * batches.len() + bi) as f64;
                     let sink = &mut self.progress;
@@ -847,10 +863,10 @@ impl Renderer {
                 let past = (0..3)
                     .filter(|&k| need[k] > fit(pool_base)[k])
                     .collect::<Vec<_>>();
-                if past.contains(&2) {
-                    // ring points do not come in batches
+                if past.contains(&2) && !scene.buffers.batchable {
+                    // ring points come in batches only with their records
                     return Err(RenderError::Device(format!(
-                        "the subdivision splits need {} ring points; one binding holds {}",
+                        "the subdivision splits need {} ring points; one binding holds {} (scenes with object instances or solids do not come in batches)",
                         c.point_alloc as u64 + pool_base[1] as u64,
                         room[2]
                     )));
@@ -879,6 +895,7 @@ impl Renderer {
                         .map(|b| b.map_or(scene.buffers.num_records, |b| b.records))
                         .max()
                         .unwrap_or(0);
+                    pool_base[1] = points(&batches);
                     // not a re-run for a larger size: the buckets done stay
                     // (batches do not change them)
                     reruns -= 1;
@@ -950,6 +967,8 @@ impl Renderer {
                 for batch in &batches {
                     u.num_patches = batch.map_or(n, |b| b.items);
                     u.record_offset = batch.map_or(0, |b| b.first_record);
+                    u.point_offset = batch.map_or(0, |b| b.first_point);
+                    u.batch_records = batch.map_or(0, |b| b.records);
                     run.run_stages(&u, border, batch.as_ref(), &mut ignored_passes, &mut |_| {})?;
                 }
                 let rgba = run.composite_variable(&u)?;
@@ -994,6 +1013,7 @@ impl Renderer {
             stats.slices = total.slices;
             stats.buckets = buckets.len() as u64;
             stats.batches = batches.len() as u64;
+            stats.batch_ring_points = pool_base[1] as u64;
             stats.subdivision_patches = scene.subdivision_patches;
             stats.subdivision_configs = scene.subdiv_configs;
             stats.pool_records = control.patch_alloc as u64;

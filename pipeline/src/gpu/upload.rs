@@ -59,8 +59,9 @@ impl SceneData {
             && super::batches::ascending(&self.initial_items_border)
     }
 
-    /// Whether every buffer fits a binding of `max` bytes (the records and
-    /// work items of a batchable scene come in batches); the error names
+    /// Whether every buffer fits a binding of `max` bytes (the records,
+    /// ring points and work items of a batchable scene come in batches);
+    /// the error names
     /// the first that does not.
     pub fn check_sizes(&self, max: u64) -> Result<(), RenderError> {
         let bytes = |n: usize, each: usize| n as u64 * each as u64;
@@ -93,7 +94,10 @@ impl SceneData {
                     std::mem::size_of::<WorkItem>(),
                 )),
             ),
-            ("subdivision points", bytes(self.subdiv_points.len(), 16)),
+            (
+                "subdivision points",
+                batched(bytes(self.subdiv_points.len(), 16)),
+            ),
             ("subdivision tables", bytes(self.subdiv_tables.len(), 4)),
             ("shader parameters", bytes(self.shading.params.len(), 4)),
             (
@@ -1018,7 +1022,9 @@ pub fn frame_uniforms(
         window_origin: [0, 0],
         window_size: [w * sx, h * sy],
         record_offset: 0,
-        pad_end: 0,
+        point_offset: 0,
+        batch_records: 0,
+        pad_end: [0; 3],
     })
 }
 
