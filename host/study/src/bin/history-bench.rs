@@ -32,6 +32,10 @@ struct Args {
     /// Timed frames per series.
     #[arg(long, default_value_t = 9)]
     frames: usize,
+    /// Series 0 first: multipass in the new renderer, before its
+    /// megakernel.
+    #[arg(long)]
+    multipass_first: bool,
 }
 
 fn fail(what: String) -> ! {
@@ -97,6 +101,9 @@ fn main() {
         println!("| {what} | {exec:?} | {gpu:.3} | {composite:.3} | {wall:.3} |");
     };
     let p = &prepared;
+    if args.multipass_first {
+        row("0. new renderer", &mut renderer, p, Exec::Multipass);
+    }
     row("1. new renderer", &mut renderer, p, Exec::Megakernel);
     row("2. then multipass", &mut renderer, p, Exec::Multipass);
     row("3. megakernel again", &mut renderer, p, Exec::Megakernel);
