@@ -7,13 +7,14 @@
 //! sized, and the GPU under steady load, whatever ran before.
 //!
 //! This does not undo the one history effect measured so far: on the H100
-//! and H200, frames of a renderer that has run both executors (megakernel
-//! and multipass) took 1.5–5x longer than the same frames in a new
-//! renderer, while nvidia-smi showed the GPU in P0 and mostly at its top
-//! clock. So `reyes-bench`, which compares executors, makes a new renderer
-//! for every case, and the study (`tradeoff`) renders its multipass points
-//! in a renderer of their own (its H100 run in `docs/tradeoff_h100.md`
-//! predates that and carries the effect).
+//! and H200, frames right after the driver's first (cold) compile of an
+//! executor's pipelines in a process that has already rendered took up to
+//! 5x longer, fading within about a second (`history-bench`, BENCHMARKS.md
+//! "Performance history"); pipelines from the driver's disk cache do not
+//! show it. So `reyes-bench`, which compares executors, makes a new
+//! renderer for every case, and the study (`tradeoff`) renders its
+//! multipass points in a renderer of their own (its H100 run in
+//! `docs/tradeoff_h100.md` predates that and carries the effect).
 
 use reyes_pipeline::{PreparedScene, RenderError, RenderSettings, Renderer};
 use std::time::{Duration, Instant};
