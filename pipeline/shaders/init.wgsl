@@ -12,7 +12,8 @@ fn init_frame(@builtin(global_invocation_id) gid: vec3<u32>) {
             patches[i].ring -= frame.point_offset;
         }
     }
-    if i < frame.num_patches {
+    // (the host copies at most queue_capacity items)
+    if i < min(frame.num_patches, frame.queue_capacity) {
         items_split[i].patch_index -= frame.record_offset;
         atomicStore(&ready[slot(Q_SPLIT, i)], 1u);
     }

@@ -8,7 +8,7 @@
 //! to the horizon, so the lookups reach every mip level, the finest at the
 //! bottom rows) with `Surface "showtex"` reading a generated 1024x1024
 //! 8-bit RGB TIFF (a page is 64 x 128 texels of it: 128 pages at level 0,
-//! 171 in all before the tail of 64x64 and smaller, which is stored whole).
+//! 170 in all before the tail of 64x64 and smaller, which is stored whole).
 
 use reyes::scene_builder::{build, BuildOptions, Overrides, RibSource};
 use reyes_pipeline::{Exec, RenderSettings, Scene, Shading};

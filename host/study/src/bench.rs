@@ -6,12 +6,11 @@
 //! (at least one frame): the pipelines are compiled, the queues and pools
 //! sized, and the GPU under steady load, whatever ran before.
 //!
-//! This does not undo the one history effect measured so far: on the H100
-//! and H200, frames right after the driver's first (cold) compile of an
-//! executor's pipelines in a process that has already rendered took up to
-//! 5x longer, fading within about a second (`history-bench`, BENCHMARKS.md
-//! "Performance history"); pipelines from the driver's disk cache do not
-//! show it. So `reyes-bench`, which compares executors, makes a new
+//! A short warm-up does not undo the one history effect measured so far:
+//! on the H100 and H200, frames right after any cold compile of a
+//! pipeline by the driver took up to 6x longer, fading over a second or
+//! two (`history-bench`, BENCHMARKS.md "Performance history"); pipelines
+//! from the driver's disk cache do not show it. So `reyes-bench`, which compares executors, makes a new
 //! renderer for every case, and the study (`tradeoff`) renders its
 //! multipass points in a renderer of their own (its H100 run in
 //! `docs/tradeoff_h100.md` predates that and carries the effect).

@@ -1,5 +1,5 @@
-//! Batches: a scene whose patch records or work items do not fit one of
-//! the device's bindings (a 600x600 `PatchMesh` is 360,000 records of 400
+//! Batches: a scene whose patch records, ring points or work items do not
+//! fit one of the device's bindings (a 600x600 `PatchMesh` is 360,000 records of 400
 //! bytes) renders its records in batches, one after another, into the same
 //! sample buffers: each batch's records go to the front of the frame's
 //! patch pool and its initial work items to the split queue (copied by

@@ -609,8 +609,12 @@ impl FrameRun<'_> {
     /// The pages the lookups since [`FrameRun::clear_samples`] touched,
     /// made resident where the atlas has room (`gpu::texture_pages`): the
     /// new page table and the loaded pages are written to the GPU, and the
-    /// bits cleared. `None` where no texture is paged.
-    pub fn admit_touched_pages(&self) -> Result<Option<crate::texture::Admission>, RenderError> {
+    /// bits cleared; with `load` false only counted. `None` where no
+    /// texture is paged.
+    pub fn admit_touched_pages(
+        &self,
+        load: bool,
+    ) -> Result<Option<crate::texture::Admission>, RenderError> {
         let Some(paging) = &self.scene.paging else {
             return Ok(None);
         };
@@ -629,7 +633,11 @@ impl FrameRun<'_> {
         let touched: Vec<u32> = ctx.read_buffer_as(&back)?;
         let mut p = paging.lock().unwrap_or_else(|e| e.into_inner());
         let Paging { pages, cache } = &mut *p;
-        let admission = cache.admit(pages, &touched);
+        let admission = if load {
+            cache.admit(pages, &touched)
+        } else {
+            cache.count(pages, &touched)
+        };
         if !admission.loaded.is_empty() {
             ctx.queue.write_buffer(
                 &self.scene.texture_table,

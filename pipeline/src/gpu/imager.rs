@@ -196,7 +196,8 @@ impl Renderer {
             usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        // the scene's textures, as the render packs them
+        // the scene's textures, whole or made smaller within one binding
+        // (the imager does not page them)
         let (textures, _) = crate::texture::pack_within(
             &scene.textures,
             scene.spaces.camera_to_world(),

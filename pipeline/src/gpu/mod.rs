@@ -154,7 +154,8 @@ const MAX_PIPELINE_SETS: usize = 8;
 /// Overflow re-runs after which a frame gives up.
 const MAX_RERUNS: u32 = 12;
 /// The most runs of one bucket that load texture pages (a bucket's lookups
-/// touch new pages again only where textured values move its geometry).
+/// touch new pages again only where looked-up values move its geometry or
+/// feed other lookups).
 const MAX_TEXTURE_ROUNDS: u32 = 4;
 
 /// Owns the GPU device and the compiled pipelines; renders frames.
@@ -907,17 +908,18 @@ impl Renderer {
             }
             // paged textures: the pages the bucket touched, loaded, and the
             // bucket again until it has them all (or the atlas is full)
-            if let Some(a) = run.admit_touched_pages()? {
-                texture_overfull |= a.overfull;
+            // (past the last round nothing loads, so the output variables'
+            // passes see the pages the image did)
+            if let Some(a) = run.admit_touched_pages(texture_rounds < MAX_TEXTURE_ROUNDS)? {
                 if !a.loaded.is_empty() {
                     texture_pages_loaded += a.loaded.len() as u64;
-                    if texture_rounds < MAX_TEXTURE_ROUNDS {
-                        texture_rounds += 1;
-                        texture_reruns += 1;
-                        continue;
-                    }
-                    texture_unsettled = true;
+                    texture_rounds += 1;
+                    texture_reruns += 1;
+                    continue;
                 }
+                // the bucket's last run: what it still lacked
+                texture_overfull |= a.overfull;
+                texture_unsettled |= a.missing > 0 && !a.overfull;
             }
             if let Some(sink) = self.progress.as_mut() {
                 sink(Progress::Compositing);
@@ -1024,7 +1026,7 @@ impl Renderer {
             stats.texture_reruns = texture_reruns;
             if texture_overfull {
                 stats.notes.push(format!(
-                    "textures: a bucket's lookups touched more texture pages than the texture memory holds ({}); some lookups used coarser levels (raise Option \"limits\" \"texturememory\" or --texture-memory, or use smaller buckets)",
+                    "textures: a bucket's lookups touched more texture pages than the texture memory holds ({}); some lookups used coarser levels (use smaller buckets, --bucket-size, or raise Option \"limits\" \"texturememory\" or --texture-memory where it is below one binding)",
                     scene.texture_memory_text()
                 ));
             } else if texture_unsettled {

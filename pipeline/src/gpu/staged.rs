@@ -1,9 +1,14 @@
 //! Scene arrays the frame copies from, batch by batch (`gpu::batches`):
-//! on the GPU where they fit one binding, else in host memory the GPU
-//! reads (mappable staging buffers, filled once when the scene is
-//! prepared). Either way a batch's range reaches the frame's pools by a
-//! copy the GPU does, so a frame uploads nothing from the CPU and the GPU
-//! memory the scene takes stays within a binding.
+//! on the GPU where they fit one binding, else in mappable memory
+//! (`MAP_WRITE` buffers, filled once when the scene is prepared). Either
+//! way a batch's range reaches the frame's pools by a copy the GPU does,
+//! so a frame uploads nothing from the CPU.
+//!
+//! Where mappable memory lives is the driver's choice: host memory on
+//! most devices, but wgpu asks for host-visible memory on the card first,
+//! which devices that map all of their memory to the host (resizable BAR)
+//! give. So [`Staged::gpu_bytes`] counts such arrays as none, and the
+//! scene's GPU bytes reported for them may be low there.
 
 use super::context::GpuContext;
 use super::RenderError;

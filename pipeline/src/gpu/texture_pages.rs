@@ -19,10 +19,15 @@
 //! stages the host reads the bitmap ([`PageCache::admit`]): pages touched
 //! but not resident are loaded into free slots or slots of pages this
 //! bucket did not touch, and the bucket runs again, until every page it
-//! touches is resident; the image is then the bits of an unpaged render.
-//! When one bucket touches more pages than the atlas holds, the coarser
-//! levels' pages are loaded first, the bucket renders with what fits, and a
-//! note says so.
+//! touches is resident (at most `MAX_TEXTURE_ROUNDS` runs: new pages come
+//! only where looked-up values move geometry or other lookups); the image
+//! is then the bits of an unpaged render. When one bucket touches more
+//! pages than the atlas holds, the missing pages of coarser levels are
+//! loaded first (resident pages it touched stay), the bucket renders with
+//! what fits, and a note says so.
+//!
+//! Where even the tails and the other textures pass the texture memory,
+//! every texture is made smaller instead (`texture_pack::pack_within`).
 
 use super::texture_pack::{
     pack, pack_layout, pack_within, packed_total, packed_words, TextureBuffers,
@@ -147,6 +152,8 @@ pub struct Admission {
     pub loaded: Vec<u32>,
     /// The touched pages passed the atlas: some stay out.
     pub overfull: bool,
+    /// The pages touched that were not resident (before any loading).
+    pub missing: usize,
 }
 
 impl PageCache {
@@ -161,6 +168,15 @@ impl PageCache {
     /// atlas has room: free slots first, then those of pages not touched;
     /// when all do not fit, coarser levels first.
     pub fn admit(&mut self, paged: &PagedTexels, touched: &[u32]) -> Admission {
+        self.admit_or_count(paged, touched, true)
+    }
+
+    /// What [`PageCache::admit`] would find, loading nothing.
+    pub fn count(&mut self, paged: &PagedTexels, touched: &[u32]) -> Admission {
+        self.admit_or_count(paged, touched, false)
+    }
+
+    fn admit_or_count(&mut self, paged: &PagedTexels, touched: &[u32], load: bool) -> Admission {
         let pages = self.slot_of.len();
         let is_touched = |p: usize| touched.get(p / 32).is_some_and(|w| w >> (p % 32) & 1 != 0);
         let mut missing: Vec<u32> = (0..pages)
@@ -172,6 +188,14 @@ impl PageCache {
         }
         let needed = (0..pages).filter(|&p| is_touched(p)).count();
         let overfull = needed > self.page_in.len();
+        let count = missing.len();
+        if !load {
+            return Admission {
+                loaded: Vec::new(),
+                overfull,
+                missing: count,
+            };
+        }
         // slots to fill: free ones, then those of untouched pages
         let mut free: Vec<u32> = (0..self.page_in.len() as u32)
             .filter(|&s| self.page_in[s as usize] == NOT_RESIDENT)
@@ -201,6 +225,7 @@ impl PageCache {
         Admission {
             loaded: missing,
             overfull,
+            missing: count,
         }
     }
 
@@ -276,6 +301,10 @@ mod tests {
         assert_eq!(c.texel_word(&p, 33), Some(10 + PAGE_WORDS));
         // resident already: nothing to do
         assert_eq!(c.admit(&p, &bits(&[3, 33])), Admission::default());
+        // counting loads nothing
+        let counted = c.count(&p, &bits(&[3, 5]));
+        assert_eq!((counted.loaded.len(), counted.missing), (0, 1));
+        assert_eq!(c.texel_word(&p, 5), None);
         // two more fill the atlas; a fifth takes the slot of a page the
         // bucket did not touch, never of one it did
         assert_eq!(c.admit(&p, &bits(&[3, 5, 6])).loaded, vec![5, 6]);

@@ -8,8 +8,9 @@
 //! ms of the frame and of its composite pass, and the wall ms.
 //!
 //! `cargo run --release -p reyes-study --bin history-bench -- [SCENE.rib]
-//! [--res W H] [--spp N] [--frames N]` (default: `scenes/default.rib`,
-//! 1280x720, 16 spp, 9 frames a series after 300 ms of warm-up).
+//! [--res W H] [--spp N] [--frames N] [--warmup-ms MS]
+//! [--multipass-first]` (default: `scenes/default.rib`, 1280x720, 16 spp,
+//! 9 frames a series after 300 ms of warm-up).
 
 use clap::Parser;
 use reyes::scene_builder::{build, BuildOptions, Overrides, RibSource};
@@ -36,6 +37,9 @@ struct Args {
     /// megakernel.
     #[arg(long)]
     multipass_first: bool,
+    /// Untimed frames for at least this long before each series.
+    #[arg(long, default_value_t = 300)]
+    warmup_ms: u64,
 }
 
 fn fail(what: String) -> ! {
@@ -45,14 +49,19 @@ fn fail(what: String) -> ! {
 
 /// One series: warm-up, then `frames` timed frames; (GPU ms, composite GPU
 /// ms, wall ms), medians.
-fn series(renderer: &mut Renderer, scene: &PreparedScene, exec: Exec, frames: usize) -> [f64; 3] {
+fn series(
+    renderer: &mut Renderer,
+    scene: &PreparedScene,
+    exec: Exec,
+    frames: usize,
+    warmup: Duration,
+) -> [f64; 3] {
     let settings = RenderSettings {
         exec,
         shading: Shading::Builtin,
         ..Default::default()
     };
-    warm_up(renderer, scene, &settings, 1, Duration::from_millis(300))
-        .unwrap_or_else(|e| fail(e.to_string()));
+    warm_up(renderer, scene, &settings, 1, warmup).unwrap_or_else(|e| fail(e.to_string()));
     let mut out = [Vec::new(), Vec::new(), Vec::new()];
     for _ in 0..frames {
         let start = Instant::now();
@@ -96,8 +105,9 @@ fn main() {
         .prepare(&scene)
         .unwrap_or_else(|e| fail(e.to_string()));
     let frames = args.frames;
+    let warmup = Duration::from_millis(args.warmup_ms);
     let row = |what: &str, renderer: &mut Renderer, prepared: &PreparedScene, exec: Exec| {
-        let [gpu, composite, wall] = series(renderer, prepared, exec, frames);
+        let [gpu, composite, wall] = series(renderer, prepared, exec, frames, warmup);
         println!("| {what} | {exec:?} | {gpu:.3} | {composite:.3} | {wall:.3} |");
     };
     let p = &prepared;
