@@ -133,18 +133,29 @@ fn rsl_tex_wrap(i: i32, n: u32) -> u32 {
     return u32(((i % m) + m) % m);
 }
 
-// Texel (x, y) of `level` (its record at lr): stored whole, or through the
+// One level's record: [width, height, first texel word or page-table
+// entry, flags (0, or RSL_TEX_LEVEL_PAGED | tiles across)].
+struct RslTexLevel {
+    w: u32,
+    h: u32,
+    first: u32,
+    flags: u32,
+}
+
+fn rsl_tex_level(lr: u32) -> RslTexLevel {
+    return RslTexLevel(max(texture_table[lr], 1u), max(texture_table[lr + 1u], 1u), texture_table[lr + 2u], texture_table[lr + 3u]);
+}
+
+// Texel (x, y) of `level` (its record lv): stored whole, or through the
 // page table, marking the page touched; a page not resident gives the tail
 // level's texel at that place (the host loads the page and runs again).
-fn rsl_tex_at(rec: RslTexRecord, level: u32, lr: u32, x: u32, y: u32) -> vec4<f32> {
-    let w = max(texture_table[lr], 1u);
-    let flags = texture_table[lr + 3u];
-    if (flags & RSL_TEX_LEVEL_PAGED) == 0u {
-        return rsl_tex_texel(rec, texture_table[lr + 2u] + (y * w + x) * rec.words);
+fn rsl_tex_at(rec: RslTexRecord, level: u32, lv: RslTexLevel, x: u32, y: u32) -> vec4<f32> {
+    if (lv.flags & RSL_TEX_LEVEL_PAGED) == 0u {
+        return rsl_tex_texel(rec, lv.first + (y * lv.w + x) * rec.words);
     }
     let th = RSL_TEX_PAGE_WORDS / RSL_TEX_TILE_WIDTH / rec.words;
-    let across = flags & ~RSL_TEX_LEVEL_PAGED;
-    let entry = texture_table[lr + 2u] + (y / th) * across + x / RSL_TEX_TILE_WIDTH;
+    let across = lv.flags & ~RSL_TEX_LEVEL_PAGED;
+    let entry = lv.first + (y / th) * across + x / RSL_TEX_TILE_WIDTH;
     let page = entry - texture_table[2];
     let bit = 1u << (page & 31u);
     if (atomicLoad(&texture_pages[page >> 5u]) & bit) == 0u {
@@ -154,21 +165,19 @@ fn rsl_tex_at(rec: RslTexRecord, level: u32, lr: u32, x: u32, y: u32) -> vec4<f3
     if slot != RSL_TEX_NOT_RESIDENT {
         return rsl_tex_texel(rec, slot + ((y % th) * RSL_TEX_TILE_WIDTH + x % RSL_TEX_TILE_WIDTH) * rec.words);
     }
-    let tl = rec.level_base + rec.tail * RSL_TEX_LEVEL;
+    let tail = rsl_tex_level(rec.level_base + rec.tail * RSL_TEX_LEVEL);
     let shift = min(rec.tail - min(level, rec.tail), 31u);
-    let tw = max(texture_table[tl], 1u);
-    let tht = max(texture_table[tl + 1u], 1u);
-    let tx = min(x >> shift, tw - 1u);
-    let ty = min(y >> shift, tht - 1u);
-    return rsl_tex_texel(rec, texture_table[tl + 2u] + (ty * tw + tx) * rec.words);
+    let tx = min(x >> shift, tail.w - 1u);
+    let ty = min(y >> shift, tail.h - 1u);
+    return rsl_tex_texel(rec, tail.first + (ty * tail.w + tx) * rec.words);
 }
 
 // Bilinear at one level; clamp_t clamps t (lat-long maps) instead of
 // wrapping it.
 fn rsl_tex_bilinear(rec: RslTexRecord, level: u32, st: vec2<f32>, clamp_t: bool) -> vec4<f32> {
-    let lr = rec.level_base + level * RSL_TEX_LEVEL;
-    let w = max(texture_table[lr], 1u);
-    let h = max(texture_table[lr + 1u], 1u);
+    let lv = rsl_tex_level(rec.level_base + level * RSL_TEX_LEVEL);
+    let w = lv.w;
+    let h = lv.h;
     let s = st.x - floor(st.x);
     var t = st.y - floor(st.y);
     if clamp_t {
@@ -188,10 +197,10 @@ fn rsl_tex_bilinear(rec: RslTexRecord, level: u32, st: vec2<f32>, clamp_t: bool)
         y0 = u32(clamp(i32(yf), 0, i32(h) - 1));
         y1 = u32(clamp(i32(yf) + 1, 0, i32(h) - 1));
     }
-    let v00 = rsl_tex_at(rec, level, lr, x0, y0);
-    let v10 = rsl_tex_at(rec, level, lr, x1, y0);
-    let v01 = rsl_tex_at(rec, level, lr, x0, y1);
-    let v11 = rsl_tex_at(rec, level, lr, x1, y1);
+    let v00 = rsl_tex_at(rec, level, lv, x0, y0);
+    let v10 = rsl_tex_at(rec, level, lv, x1, y0);
+    let v01 = rsl_tex_at(rec, level, lv, x0, y1);
+    let v11 = rsl_tex_at(rec, level, lv, x1, y1);
     let top = v00 + (v10 - v00) * fx;
     let bottom = v01 + (v11 - v01) * fx;
     return top + (bottom - top) * fy;
