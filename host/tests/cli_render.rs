@@ -553,3 +553,86 @@ fn a_600x600_patch_mesh_renders_in_batches() {
     );
     assert_eq!(image.pixel(2, 2)[3], 0.0);
 }
+
+/// A texture past `--texture-memory` (or `Option "limits"
+/// "texturememory"`) is paged: the render loads the pages its lookups
+/// touch, says so in `--stats`, and writes the float TIFF the whole
+/// texture gives, to the bit.
+#[test]
+fn texture_memory_pages_a_texture_to_the_same_file() {
+    use tiff::encoder::{colortype::RGB8, TiffEncoder};
+    let dir = temp_dir("texturememory");
+    // 512 x 512 8-bit RGB: 1.4 MB with its mip levels, past 1 MiB
+    let n = 512u32;
+    let data: Vec<u8> = (0..n * n * 3)
+        .map(|i| {
+            let (t, k) = (i / 3, i % 3);
+            let (x, y) = (t % n, t / n);
+            if x % 8 == 0 || y % 8 == 0 {
+                255
+            } else {
+                ((x * (k + 1) + y * (3 - k)) % 256) as u8
+            }
+        })
+        .collect();
+    let file = std::fs::File::create(dir.join("lines.tif")).unwrap();
+    TiffEncoder::new(std::io::BufWriter::new(file))
+        .unwrap()
+        .write_image::<RGB8>(n, n, &data)
+        .unwrap();
+    // a tenth of the texture across the square: its finest level, paged
+    let world = "WorldBegin\nLightSource \"ambientlight\" 1 \"intensity\" [1]\n\
+        Surface \"paintedplastic\" \"texturename\" \"lines.tif\" \"Ka\" [1] \"Kd\" [0] \"Ks\" [0]\n\
+        Patch \"bilinear\" \"P\" [-1 -1 0  1 -1 0  -1 1 0  1 1 0] \"st\" [0 0  0.1 0  0 0.1  0.1 0.1]\nWorldEnd\n";
+    std::fs::write(dir.join("whole.rib"), format!("{OPTIONS}{world}")).unwrap();
+    std::fs::write(
+        dir.join("option.rib"),
+        format!("Option \"limits\" \"texturememory\" [1024]\n{OPTIONS}{world}"),
+    )
+    .unwrap();
+    let render = |rib: &str, extra: &[&str], out: &str| {
+        let mut args = vec!["render", rib, "-o", out, "--float", "--stats"];
+        args.extend_from_slice(extra);
+        let o = reyes_in(&dir, &args, None);
+        assert_clean_success(&o);
+        String::from_utf8_lossy(&o.stdout).into_owned() + &stderr(&o)
+    };
+    let whole = render("whole.rib", &[], "whole.tif");
+    assert!(!whole.contains("texture pages"), "{whole}");
+    let reference = read_image(&dir.join("whole.tif")).unwrap();
+    // the texture's lines and ramps show (not one flat colour)
+    let mut reds: Vec<u32> = reference
+        .rgba
+        .chunks(4)
+        .map(|p| (p[0] * 255.0) as u32)
+        .collect();
+    reds.sort_unstable();
+    reds.dedup();
+    assert!(reds.len() > 20, "{} distinct reds", reds.len());
+    for (rib, extra, out) in [
+        ("whole.rib", &["--texture-memory", "1"][..], "flag.tif"),
+        ("option.rib", &[][..], "option.tif"),
+    ] {
+        let stats = render(rib, extra, out);
+        let loaded: u32 = stats
+            .lines()
+            .find_map(|l| {
+                l.strip_prefix("texture pages")?
+                    .split_whitespace()
+                    .next()?
+                    .parse()
+                    .ok()
+            })
+            .unwrap_or_else(|| panic!("{out}: no texture pages line:\n{stats}"));
+        assert!(loaded >= 1, "{out}: {loaded} pages");
+        let image = read_image(&dir.join(out)).unwrap();
+        assert!(
+            image
+                .rgba
+                .iter()
+                .zip(&reference.rgba)
+                .all(|(a, b)| a.to_bits() == b.to_bits()),
+            "{out} differs from the whole texture's image"
+        );
+    }
+}
