@@ -147,15 +147,8 @@ fn too_little_texture_memory_renders_coarser_with_a_note() {
     );
     assert!(small.stats.texture_pages_loaded >= 18);
     assert!(small.image.rgba.iter().all(|v| v.is_finite()));
-    let differ = whole
-        .image
-        .rgba
-        .iter()
-        .zip(&small.image.rgba)
-        .filter(|(a, b)| a.to_bits() != b.to_bits())
-        .count();
     assert!(
-        differ > 0,
+        !same_bits(&whole.image.rgba, &small.image.rgba),
         "the coarse fallback gave the full texture's bits"
     );
     // the coverage is the scene's either way

@@ -55,6 +55,7 @@ pub struct SceneBuffers {
     /// The bits of the pages lookups touched (`gpu::texture_pages`), and
     /// the pages and their residency where textures are paged.
     pub texture_pages: wgpu::Buffer,
+    pub texture_pages_readback: wgpu::Buffer,
     pub paging: Option<std::sync::Mutex<Paging>>,
     pub space_matrices: wgpu::Buffer,
     /// The solids' trees (`solid.wgsl`'s `solid_nodes`).
@@ -104,6 +105,11 @@ impl SceneBuffers {
         let max = ctx.max_binding_bytes();
         let num_records = data.patches.len() as u32;
         let batchable = data.batchable();
+        let bitmap_bytes = data
+            .textures
+            .paged
+            .as_ref()
+            .map_or(4, |p| p.bitmap_words() as u64 * 4);
         let ring_spans = if batchable {
             super::batches::ring_spans(&data.patches, data.subdiv_points.len() as u32)
         } else {
@@ -173,14 +179,16 @@ impl SceneBuffers {
             },
             texture_pages: ctx.device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("texture pages touched"),
-                size: data
-                    .textures
-                    .paged
-                    .as_ref()
-                    .map_or(4, |p| p.bitmap_words() as u64 * 4),
+                size: bitmap_bytes,
                 usage: wgpu::BufferUsages::STORAGE
                     | wgpu::BufferUsages::COPY_DST
                     | wgpu::BufferUsages::COPY_SRC,
+                mapped_at_creation: false,
+            }),
+            texture_pages_readback: ctx.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("texture pages read-back"),
+                size: bitmap_bytes,
+                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
                 mapped_at_creation: false,
             }),
             paging: data.textures.paged.take().map(|p| {
@@ -620,17 +628,12 @@ impl FrameRun<'_> {
         };
         let ctx = self.ctx;
         let bits = &self.scene.texture_pages;
-        let back = ctx.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("texture pages read-back"),
-            size: bits.size(),
-            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
+        let back = &self.scene.texture_pages_readback;
         let mut enc = ctx.device.create_command_encoder(&Default::default());
-        enc.copy_buffer_to_buffer(bits, 0, &back, 0, bits.size());
+        enc.copy_buffer_to_buffer(bits, 0, back, 0, bits.size());
         enc.clear_buffer(bits, 0, None);
         ctx.queue.submit([enc.finish()]);
-        let touched: Vec<u32> = ctx.read_buffer_as(&back)?;
+        let touched: Vec<u32> = ctx.read_buffer_as(back)?;
         let mut p = paging.lock().unwrap_or_else(|e| e.into_inner());
         let Paging { pages, cache } = &mut *p;
         let admission = if load {
