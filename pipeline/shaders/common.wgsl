@@ -395,7 +395,17 @@ struct Control {
     stats: array<atomic<u32>, NUM_STATS>,
 }
 
+// On a CPU adapter the frame's values are a storage buffer: Mesa's
+// lavapipe (22.3) compiles a shader anew, and keeps it, each time a
+// uniform buffer whose values steer its loops or branches is bound, so
+// every bucket or slice cost a full LLVM compile and about 10 MB of host
+// memory (BENCHMARKS.md "Host memory on lavapipe"). It does not inline
+// storage buffers. GPUs keep the uniform buffer.
+#ifdef CPU_ADAPTER
+@group(0) @binding(0) var<storage, read> frame: FrameUniforms;
+#else
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
+#endif
 #ifdef COHERENT
 @group(0) @binding(1) @coherent var<storage, read_write> patches: array<Patch>;
 #else

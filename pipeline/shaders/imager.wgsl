@@ -34,7 +34,9 @@ struct ImagerBand {
 
 @group(0) @binding(0) var<storage, read> rsl_params: array<u32>;
 @group(0) @binding(1) var<storage, read_write> pixels: array<vec4<f32>>;
-@group(0) @binding(2) var<uniform> band: ImagerBand;
+// A storage buffer, not a uniform one: lavapipe compiles a shader anew for
+// every uniform buffer bound (see common.wgsl `frame`), here once a band.
+@group(0) @binding(2) var<storage, read> band: ImagerBand;
 // [0]: lanes cut at the loop budget, [1]: 1 + the largest cut loop's index
 @group(0) @binding(3) var<storage, read_write> imager_status: array<atomic<u32>, 2>;
 

@@ -54,7 +54,7 @@ impl Blitter {
                     binding: 0,
                     visibility: wgpu::ShaderStages::FRAGMENT,
                     ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
+                        ty: wgpu::BufferBindingType::Storage { read_only: true },
                         has_dynamic_offset: false,
                         min_binding_size: None,
                     },
@@ -116,7 +116,7 @@ impl Blitter {
             uniform: buffer(
                 "blit uniform",
                 std::mem::size_of::<BlitUniform>() as u64,
-                wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
             ),
             empty: buffer("blit empty image", 16, wgpu::BufferUsages::STORAGE),
             srgb: format.is_srgb(),
@@ -199,5 +199,7 @@ mod tests {
         Validator::new(ValidationFlags::all(), Capabilities::empty())
             .validate(&module)
             .unwrap_or_else(|e| panic!("{}", e.emit_to_string(source)));
+        // a uniform buffer would be a shader compile a frame on lavapipe
+        assert!(reyes_pipeline::gpu::validate::uniform_buffers(&module).is_empty());
     }
 }

@@ -15,7 +15,10 @@ struct Blit {
     _pad2: u32,
 }
 
-@group(0) @binding(0) var<uniform> blit: Blit;
+// A storage buffer, not a uniform one: lavapipe compiles a shader anew each
+// time a uniform buffer that steers its branches is bound (see the
+// pipeline's common.wgsl `frame`), here every frame.
+@group(0) @binding(0) var<storage, read> blit: Blit;
 @group(0) @binding(1) var<storage, read> image: array<vec4<f32>>;
 
 @vertex

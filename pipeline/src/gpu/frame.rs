@@ -427,7 +427,8 @@ impl FrameBuffers {
             uniforms: buffer(
                 "frame uniforms",
                 std::mem::size_of::<FrameUniforms>() as u64,
-                U::UNIFORM | U::COPY_DST,
+                // bound as either (`pipelines::frame_slot`)
+                U::UNIFORM | U::STORAGE | U::COPY_DST,
             ),
             items: ["split", "dice 16", "dice 8", "dice 4"].map(|q| {
                 buffer(

@@ -135,7 +135,7 @@ impl Renderer {
             entries: &[
                 entry(0, storage(true)),
                 entry(1, storage(false)),
-                entry(2, wgpu::BufferBindingType::Uniform),
+                entry(2, storage(true)),
                 entry(3, storage(false)),
                 entry(16, storage(true)),
                 entry(17, storage(true)),
@@ -242,7 +242,7 @@ impl Renderer {
             let band = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("imager band"),
                 contents: bytemuck::bytes_of(&uniform),
-                usage: wgpu::BufferUsages::UNIFORM,
+                usage: wgpu::BufferUsages::STORAGE,
             });
             let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("imager"),
@@ -303,5 +303,47 @@ impl Renderer {
                 .checked_sub(1)
                 .and_then(|i| program.code.loops.get(i as usize).cloned()),
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shading::{ShaderCode, ShaderKind};
+
+    /// The pass's module validates with an empty imager, and has no
+    /// uniform buffer (lavapipe would compile it anew for every band).
+    #[test]
+    fn imager_module_validates_without_uniform_buffers() {
+        let program = ImagerProgram {
+            code: ShaderCode {
+                name: "empty".into(),
+                kind: ShaderKind::Imager,
+                entry: "sh_empty".into(),
+                wgsl: "fn sh_empty(ctx: ptr<function, ShadingContext>, base: u32) {}\n".into(),
+                params: Vec::new(),
+                param_words: 0,
+                globals_read: Vec::new(),
+                needs_derivatives: false,
+                source_hash: String::new(),
+                loops: Vec::new(),
+                messages: Vec::new(),
+                attributes: Vec::new(),
+            },
+            params: Vec::new(),
+            runtime: String::new(),
+            writes_alpha: false,
+            writes_oi: false,
+        };
+        let text = module_source(&program);
+        let module = naga::front::wgsl::parse_str(&text)
+            .unwrap_or_else(|e| panic!("{}", e.emit_to_string(&text)));
+        naga::valid::Validator::new(
+            naga::valid::ValidationFlags::all(),
+            naga::valid::Capabilities::empty(),
+        )
+        .validate(&module)
+        .unwrap_or_else(|e| panic!("{}", e.emit_to_string(&text)));
+        assert!(super::super::validate::uniform_buffers(&module).is_empty());
     }
 }

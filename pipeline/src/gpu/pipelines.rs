@@ -38,13 +38,24 @@ fn layout(ctx: &GpuContext, label: &str, slots: &[(u32, Slot)]) -> wgpu::BindGro
         })
 }
 
+/// Binding 0, the frame's values: a storage buffer on a CPU adapter, where
+/// lavapipe compiles a shader anew for every uniform buffer bound (see
+/// `frame` in common.wgsl), a uniform buffer on a GPU.
+fn frame_slot(variant: Variant) -> Slot {
+    if variant.cpu_adapter {
+        Slot::Read
+    } else {
+        Slot::Uniform
+    }
+}
+
 /// Bindings of the stage modules: uniforms, scene, queues, samples, grid
 /// capture (13), subdivision tables and points (19, 20), solid fragments
 /// (21), trim segments (23), and binding 10 (+11) that differ between megakernel and multipass.
 fn stage_slots(variant: Variant, extra: &[(u32, Slot)]) -> Vec<(u32, Slot)> {
     let int64 = variant.int64;
     let mut s = vec![
-        (0, Slot::Uniform),
+        (0, frame_slot(variant)),
         // patch records: the scene's, then those table splits write
         (1, Slot::ReadWrite),
         (2, Slot::Read),
@@ -143,7 +154,7 @@ impl Pipelines {
             "levels",
             &stage_slots(variant, &[(10, Slot::ReadWrite)]),
         );
-        let mut composite_slots = vec![(0, Slot::Uniform), (8, Slot::Read)];
+        let mut composite_slots = vec![(0, frame_slot(variant)), (8, Slot::Read)];
         if !int64 {
             composite_slots.push((9, Slot::Read));
         }
@@ -208,7 +219,7 @@ impl Pipelines {
         let comp = module(ModuleKind::Composite);
         let solid = variant.kinds.solids.then(|| {
             let mut slots = vec![
-                (0, Slot::Uniform),
+                (0, frame_slot(variant)),
                 (7, Slot::ReadWrite),
                 (8, Slot::ReadWrite),
             ];

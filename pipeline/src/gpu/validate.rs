@@ -34,6 +34,16 @@ pub fn validate_with(
     Ok(module)
 }
 
+/// The names of `module`'s variables in the uniform address space.
+pub fn uniform_buffers(module: &naga::Module) -> Vec<String> {
+    module
+        .global_variables
+        .iter()
+        .filter(|(_, g)| g.space == naga::AddressSpace::Uniform)
+        .map(|(_, g)| g.name.clone().unwrap_or_default())
+        .collect()
+}
+
 pub fn all_variants() -> Vec<Variant> {
     let mut out = Vec::new();
     for rsl in [false, true] {
@@ -71,5 +81,24 @@ mod tests {
             }
         }
         assert!(errors.is_empty(), "{}", errors.join("\n\n"));
+    }
+
+    /// lavapipe compiles a shader anew (and keeps it) for every uniform
+    /// buffer bound whose values steer it: ~10 MB and a full compile a
+    /// bucket or slice. On a CPU adapter no stage module may have one.
+    #[test]
+    fn no_module_has_a_uniform_buffer_on_a_cpu_adapter() {
+        for kind in ModuleKind::ALL {
+            for variant in all_variants() {
+                let module = validate(kind, variant).unwrap();
+                let uniforms = uniform_buffers(&module);
+                if variant.cpu_adapter {
+                    assert!(uniforms.is_empty(), "{kind:?} {variant:?}: {uniforms:?}");
+                } else {
+                    // the GPUs keep `frame` a uniform buffer
+                    assert_eq!(uniforms, ["frame"], "{kind:?} {variant:?}");
+                }
+            }
+        }
     }
 }
