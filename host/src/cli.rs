@@ -14,6 +14,7 @@ use crate::quality::{pixel_samples_for, Quality};
 use crate::scene_builder::{self, BuildOptions, DisplaySpec, Overrides, RenderJob, RibSource};
 use crate::shadow_map;
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use reyes_pipeline::gpu::exec_choice::ExecChoices;
 use reyes_pipeline::{BoundFormula, Exec, RenderError, RenderSettings, Renderer};
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
@@ -270,8 +271,10 @@ impl ModeArg {
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum ExecArg {
-    /// The megakernel on a GPU, multipass on a CPU adapter (lavapipe runs
-    /// every stage's code at every megakernel step)
+    /// The faster for the scene on this device, measured on its first
+    /// render (both executors) and kept in $REYES_EXEC_CHOICES or
+    /// $XDG_CACHE_HOME/reyes/exec-choices.txt; without either, the
+    /// megakernel on a GPU and multipass on a CPU adapter
     Auto,
     /// One persistent megakernel.
     Mega,
@@ -890,7 +893,12 @@ fn render_job(
     let mut own = None;
     let slot = renderer.unwrap_or(&mut own);
     if slot.is_none() {
-        *slot = Some(Renderer::new().map_err(|e| render_error(&e))?);
+        let mut r = Renderer::new().map_err(|e| render_error(&e))?;
+        // `--exec auto` measures each scene once where the choices can be
+        // kept for the next render (a one-frame render would pay both
+        // executors every time otherwise)
+        r.set_exec_choices(ExecChoices::file_from_env().map(|f| ExecChoices::with_file(&f)));
+        *slot = Some(r);
     }
     let renderer = slot.as_mut().expect("made above");
     let label = out.display().to_string();

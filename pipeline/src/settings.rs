@@ -4,7 +4,10 @@
 /// How the Reyes stages are scheduled on the GPU.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Exec {
-    /// The megakernel on a GPU, multipass on a CPU adapter (Mesa
+    /// The faster executor for the scene on this device, measured where
+    /// the renderer keeps choices ([`crate::gpu::exec_choice`],
+    /// [`crate::Renderer::set_exec_choices`]). Where it does not: the
+    /// megakernel on a GPU, multipass on a CPU adapter (Mesa
     /// lavapipe/llvmpipe). llvmpipe does not branch around the untaken side
     /// of an `if`: it runs both under a lane mask, so every step of the
     /// megakernel pays for every stage's code (split, dice, shading,

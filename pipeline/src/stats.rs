@@ -73,6 +73,10 @@ pub struct RenderStats {
     pub composite_wall_ms: f64,
     /// "megakernel" or "multipass".
     pub exec: &'static str,
+    /// How `Exec::Auto` chose `exec` where it measured
+    /// ([`crate::gpu::exec_choice`]): "measured: megakernel 2.1 ms,
+    /// multipass 3.0 ms: megakernel", or "recorded: ..."; empty otherwise.
+    pub exec_choice: String,
     /// Megakernel workgroup steps that did work, and that found none.
     pub steps: u64,
     pub idle_steps: u64,
@@ -168,6 +172,9 @@ impl fmt::Display for RenderStats {
         writeln!(f)?;
         writeln!(f, "clamped micropolys   {}", self.clamped_micropolygons)?;
         writeln!(f, "execution            {}", self.exec)?;
+        if !self.exec_choice.is_empty() {
+            writeln!(f, "execution chosen     {}", self.exec_choice)?;
+        }
         writeln!(f, "shading              {}", self.shading)?;
         writeln!(f, "pipeline build       {:.1} ms", self.pipeline_build_ms)?;
         writeln!(f, "over displacement bd {}", self.displacement_over_bound)?;

@@ -11,6 +11,7 @@ use super::{screenshot, ViewOptions};
 use crate::quality::{pixel_samples_for, shading_name};
 use crate::scene_builder::Overrides;
 use glam::DVec3;
+use reyes_pipeline::gpu::exec_choice::ExecChoices;
 use reyes_pipeline::{RenderError, Renderer, Shading};
 use std::collections::HashSet;
 use std::path::PathBuf;
@@ -105,7 +106,7 @@ impl App {
             .instance
             .create_surface(window.clone())
             .map_err(|e| (format!("cannot create a surface for the window: {e}"), 1))?;
-        let renderer = Renderer::for_surface(&self.instance, Some(&surface)).map_err(|e| {
+        let mut renderer = Renderer::for_surface(&self.instance, Some(&surface)).map_err(|e| {
             let code = if matches!(e, RenderError::NoAdapter(_)) {
                 2
             } else {
@@ -113,6 +114,12 @@ impl App {
             };
             (e.to_string(), code)
         })?;
+        // a viewer renders many frames: `Auto` measures each scene's first
+        // (kept for later runs where a choices file is set)
+        renderer.set_exec_choices(Some(
+            ExecChoices::file_from_env()
+                .map_or_else(ExecChoices::in_memory, |f| ExecChoices::with_file(&f)),
+        ));
         let caps = surface.get_capabilities(renderer.wgpu_adapter());
         let format = pick_format(&caps.formats)
             .ok_or_else(|| ("the adapter cannot present to this window".to_string(), 1))?;

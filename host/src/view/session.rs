@@ -84,8 +84,17 @@ impl Session {
     }
 
     pub fn toggle_exec(&mut self) {
-        // From `Auto`, to the executor it does not run here.
-        self.settings.exec = match self.renderer.resolve_exec(self.settings.exec) {
+        // From `Auto`, to the executor it does not run for this scene (the
+        // measured choice, else the adapter's default).
+        let measured = match (&self.prepared, self.settings.exec) {
+            (Some((_, scene, _)), Exec::Auto) => self.renderer.exec_choice(scene, &self.settings),
+            _ => None,
+        };
+        let running = measured.map_or_else(
+            || self.renderer.resolve_exec(self.settings.exec),
+            |c| c.exec,
+        );
+        self.settings.exec = match running {
             Exec::Multipass => Exec::Megakernel,
             Exec::Megakernel | Exec::Auto => Exec::Multipass,
         };

@@ -3,6 +3,7 @@
 pub mod batches;
 pub mod buckets;
 pub mod context;
+pub mod exec_choice;
 pub mod frame;
 pub mod instance_pack;
 // The GPU struct mirrors are data, not GPU code: `crate::layout`, so that
@@ -178,6 +179,9 @@ pub struct Renderer {
     subdiv_cache: std::sync::Mutex<Option<crate::subdiv_gpu::SubdivTopology>>,
     /// Where frames report their progress ([`Renderer::set_progress`]).
     progress: Option<ProgressSink>,
+    /// `Exec::Auto` measured per scene where set
+    /// ([`Renderer::set_exec_choices`]).
+    exec_choices: Option<exec_choice::ExecChoices>,
 }
 
 impl Renderer {
@@ -208,6 +212,7 @@ impl Renderer {
             solid_hint: 0,
             subdiv_cache: Default::default(),
             progress: None,
+            exec_choices: None,
         })
     }
 
@@ -222,6 +227,97 @@ impl Renderer {
     /// The pipeline cache's contents, to seed a later renderer.
     pub fn pipeline_cache_data(&self) -> Option<Vec<u8>> {
         self.ctx.pipeline_cache_data()
+    }
+
+    /// Measures `Exec::Auto` per scene and keeps the choices in `choices`
+    /// (see [`exec_choice`]); `None` (the default) makes `Auto` the
+    /// adapter's default ([`Renderer::resolve_exec`]) without measuring.
+    pub fn set_exec_choices(&mut self, choices: Option<exec_choice::ExecChoices>) {
+        self.exec_choices = choices;
+    }
+
+    /// The executor `Auto` chose for `scene` with `settings`, if measured.
+    pub fn exec_choice(
+        &self,
+        scene: &PreparedScene,
+        settings: &RenderSettings,
+    ) -> Option<exec_choice::ExecChoice> {
+        let choices = self.exec_choices.as_ref()?;
+        choices.get(self.exec_fingerprint(scene, settings))
+    }
+
+    fn exec_fingerprint(&self, scene: &PreparedScene, settings: &RenderSettings) -> u64 {
+        let (variant, chunk) = self.variant_for(scene, settings);
+        let settings = RenderSettings {
+            exec: Exec::Auto,
+            ..settings.clone()
+        };
+        let b = &scene.buffers;
+        exec_choice::fingerprint(&[
+            &self.adapter(),
+            &variant,
+            &chunk.map(|c| c.0),
+            &(
+                b.num_patches,
+                b.num_patches_border,
+                b.num_records,
+                b.num_points,
+            ),
+            &scene.camera,
+            &settings,
+        ])
+    }
+
+    /// An `Auto` frame where measuring is on: with the recorded choice, or
+    /// measured now (both executors; each twice on a GPU, after both
+    /// pipelines are built, so that neither pays the driver's first frames
+    /// after a compile) and the faster's frame returned.
+    fn render_measured(
+        &mut self,
+        scene: &PreparedScene,
+        settings: &RenderSettings,
+    ) -> Result<Frame, RenderError> {
+        let key = self.exec_fingerprint(scene, settings);
+        let with = |exec| RenderSettings {
+            exec,
+            ..settings.clone()
+        };
+        let recorded = self.exec_choices.as_ref().and_then(|c| c.get(key));
+        if let Some(choice) = recorded {
+            let mut frame = self.render_prepared(scene, &with(choice.exec))?;
+            frame.stats.exec_choice = format!("recorded: {}", choice.describe());
+            return Ok(frame);
+        }
+        let runs = [with(Exec::Megakernel), with(Exec::Multipass)];
+        let build_ms: f64 = runs.iter().map(|s| self.build_pipelines(scene, s)).sum();
+        let rounds = if self.ctx.is_cpu() { 1 } else { 2 };
+        let mut best: [Option<Frame>; 2] = [None, None];
+        for _ in 0..rounds {
+            for (run, best) in runs.iter().zip(&mut best) {
+                let frame = self.render_prepared(scene, run)?;
+                if best
+                    .as_ref()
+                    .is_none_or(|b| frame.stats.wall_ms < b.stats.wall_ms)
+                {
+                    *best = Some(frame);
+                }
+            }
+        }
+        let [Some(mega), Some(multi)] = best else {
+            unreachable!("every round renders both")
+        };
+        let choice = exec_choice::ExecChoice::of(mega.stats.wall_ms, multi.stats.wall_ms);
+        if let Some(choices) = &mut self.exec_choices {
+            choices.record(key, choice);
+        }
+        let mut frame = if choice.exec == Exec::Multipass {
+            multi
+        } else {
+            mega
+        };
+        frame.stats.exec_choice = format!("measured: {}", choice.describe());
+        frame.stats.pipeline_build_ms = build_ms;
+        Ok(frame)
     }
 
     /// Sends the progress of every later frame (pipeline builds, work
@@ -542,6 +638,9 @@ impl Renderer {
         scene: &PreparedScene,
         settings: &RenderSettings,
     ) -> Result<Frame, RenderError> {
+        if settings.exec == Exec::Auto && self.exec_choices.is_some() {
+            return self.render_measured(scene, settings);
+        }
         // an error wgpu reported on the way (the scene's buffers too) is
         // this render's error, never a panic
         let frame = self.render_prepared_unchecked(scene, settings);
