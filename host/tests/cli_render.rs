@@ -636,3 +636,39 @@ fn texture_memory_pages_a_texture_to_the_same_file() {
         );
     }
 }
+
+/// `--exec auto` with a place to keep choices: the first render measures
+/// both executors and says so, the second uses the recorded choice, and
+/// both write the same image.
+#[test]
+fn exec_auto_measures_once_then_uses_the_recorded_choice() {
+    let dir = temp_dir("execauto");
+    std::fs::write(dir.join("scene.rib"), format!("{OPTIONS}{WORLD}")).unwrap();
+    let render = |out: &str| {
+        let o = Command::new(env!("CARGO_BIN_EXE_reyes"))
+            .args(["render", "scene.rib", "-o", out, "--stats"])
+            .env("REYES_EXEC_CHOICES", dir.join("choices.txt"))
+            .current_dir(&dir)
+            .stdin(Stdio::null())
+            .output()
+            .expect("run reyes");
+        assert_clean_success(&o);
+        String::from_utf8_lossy(&o.stdout).into_owned() + &stderr(&o)
+    };
+    let first = render("a.png");
+    assert!(first.contains("execution chosen     measured: megakernel "), "{first}");
+    let choices = std::fs::read_to_string(dir.join("choices.txt")).unwrap();
+    assert_eq!(choices.lines().count(), 1, "{choices}");
+    let second = render("b.png");
+    assert!(second.contains("execution chosen     recorded: megakernel "), "{second}");
+    let chosen = choices.split_whitespace().nth(1).unwrap();
+    assert!(
+        second.contains(&format!("execution            {chosen}")),
+        "{second}"
+    );
+    assert_eq!(
+        std::fs::read(dir.join("a.png")).unwrap(),
+        std::fs::read(dir.join("b.png")).unwrap()
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
