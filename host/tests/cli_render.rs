@@ -656,11 +656,17 @@ fn exec_auto_measures_once_then_uses_the_recorded_choice() {
         String::from_utf8_lossy(&o.stdout).into_owned() + &stderr(&o)
     };
     let first = render("a.png");
-    assert!(first.contains("execution chosen     measured: megakernel "), "{first}");
+    assert!(
+        first.contains("execution chosen     measured: megakernel "),
+        "{first}"
+    );
     let choices = std::fs::read_to_string(dir.join("choices.txt")).unwrap();
     assert_eq!(choices.lines().count(), 1, "{choices}");
     let second = render("b.png");
-    assert!(second.contains("execution chosen     recorded: megakernel "), "{second}");
+    assert!(
+        second.contains("execution chosen     recorded: megakernel "),
+        "{second}"
+    );
     let chosen = choices.split_whitespace().nth(1).unwrap();
     assert!(
         second.contains(&format!("execution            {chosen}")),

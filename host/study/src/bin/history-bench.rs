@@ -9,8 +9,13 @@
 //!
 //! `cargo run --release -p reyes-study --bin history-bench -- [SCENE.rib]
 //! [--res W H] [--spp N] [--frames N] [--warmup-ms MS]
-//! [--multipass-first]` (default: `scenes/default.rib`, 1280x720, 16 spp,
-//! 9 frames a series after 300 ms of warm-up).
+//! [--multipass-first] [--idle-ms MS]` (default: `scenes/default.rib`,
+//! 1280x720, 16 spp, 9 frames a series after 300 ms of warm-up).
+//! `--idle-ms` adds two series to the new renderer's, with no pipeline
+//! build before them and no warm-up: after the GPU sat idle for MS ms, and
+//! after the host's threads were busy for MS ms (what a driver compile
+//! does to both), with the first frames' GPU ms, so that a slowdown after
+//! a compile can be told from one after any pause.
 
 use clap::Parser;
 use reyes::scene_builder::{build, BuildOptions, Overrides, RibSource};
@@ -40,6 +45,9 @@ struct Args {
     /// Untimed frames for at least this long before each series.
     #[arg(long, default_value_t = 300)]
     warmup_ms: u64,
+    /// Add the series after an idle GPU and after a busy host, this long.
+    #[arg(long)]
+    idle_ms: Option<u64>,
 }
 
 fn fail(what: String) -> ! {
@@ -48,14 +56,14 @@ fn fail(what: String) -> ! {
 }
 
 /// One series: warm-up, then `frames` timed frames; (GPU ms, composite GPU
-/// ms, wall ms), medians.
+/// ms, wall ms) of each frame.
 fn series(
     renderer: &mut Renderer,
     scene: &PreparedScene,
     exec: Exec,
     frames: usize,
     warmup: Duration,
-) -> [f64; 3] {
+) -> [Vec<f64>; 3] {
     let settings = RenderSettings {
         exec,
         shading: Shading::Builtin,
@@ -72,7 +80,26 @@ fn series(
         out[1].push(f.stats.gpu_composite_ms);
         out[2].push(start.elapsed().as_secs_f64() * 1e3);
     }
-    out.map(|v| median(&v))
+    out
+}
+
+/// Keeps every host thread busy for `length` (as a driver compile does).
+fn busy_host(length: Duration) {
+    let threads = std::thread::available_parallelism().map_or(4, |n| n.get());
+    let end = Instant::now() + length;
+    std::thread::scope(|s| {
+        for _ in 0..threads {
+            s.spawn(|| {
+                let mut x = 1u64;
+                while Instant::now() < end {
+                    for _ in 0..10_000 {
+                        x = x.wrapping_mul(6364136223846793005).wrapping_add(1);
+                    }
+                    std::hint::black_box(x);
+                }
+            });
+        }
+    });
 }
 
 fn main() {
@@ -99,16 +126,23 @@ fn main() {
         "{name}, {}x{}, {side}x{side} spp, {} frames a series (medians)\n",
         args.res[0], args.res[1], args.frames
     );
-    println!("| series | exec | GPU ms | composite GPU ms | wall ms |");
-    println!("|---|---|---|---|---|");
+    // when each series ended, to set beside a log of the GPU's clocks
+    let t0 = Instant::now();
+    let at = || format!("{:.1}", t0.elapsed().as_secs_f64());
+    println!("| series | exec | GPU ms | composite GPU ms | wall ms | ended at s |");
+    println!("|---|---|---|---|---|---|");
     let prepared = renderer
         .prepare(&scene)
         .unwrap_or_else(|e| fail(e.to_string()));
     let frames = args.frames;
     let warmup = Duration::from_millis(args.warmup_ms);
     let row = |what: &str, renderer: &mut Renderer, prepared: &PreparedScene, exec: Exec| {
-        let [gpu, composite, wall] = series(renderer, prepared, exec, frames, warmup);
-        println!("| {what} | {exec:?} | {gpu:.3} | {composite:.3} | {wall:.3} |");
+        let [gpu, composite, wall] =
+            series(renderer, prepared, exec, frames, warmup).map(|v| median(&v));
+        println!(
+            "| {what} | {exec:?} | {gpu:.3} | {composite:.3} | {wall:.3} | {} |",
+            at()
+        );
     };
     let p = &prepared;
     if args.multipass_first {
@@ -152,4 +186,27 @@ fn main() {
     row("6. another new renderer", &mut fresh, &p, Exec::Megakernel);
     row("7. its multipass", &mut fresh, &p, Exec::Multipass);
     row("8. its megakernel again", &mut fresh, &p, Exec::Megakernel);
+    if let Some(ms) = args.idle_ms {
+        let pause = Duration::from_millis(ms);
+        let after = |what: &str, fresh: &mut Renderer| {
+            let [gpu, composite, wall] =
+                series(fresh, &p, Exec::Megakernel, frames, Duration::ZERO);
+            let first: Vec<String> = gpu.iter().take(4).map(|g| format!("{g:.2}")).collect();
+            println!(
+                "| {what} (first frames {}) | Megakernel | {:.3} | {:.3} | {:.3} | {} |",
+                first.join(", "),
+                median(&gpu),
+                median(&composite),
+                median(&wall),
+                at()
+            );
+        };
+        std::thread::sleep(pause);
+        after(&format!("9. after {ms} ms idle"), &mut fresh);
+        busy_host(pause);
+        after(
+            &format!("10. after {ms} ms of busy host threads"),
+            &mut fresh,
+        );
+    }
 }
