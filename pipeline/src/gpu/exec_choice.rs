@@ -192,12 +192,12 @@ fn parse_line(line: &str) -> Option<(u64, ExecChoice)> {
     ))
 }
 
-/// The key of one measurement: everything that decides how long a frame
-/// takes (the adapter and driver, the pipeline variant and shading chunk,
-/// the scene's sizes, the camera and the settings, with `exec` left out).
-/// `Debug` text of the camera and settings, so that a field added later
-/// is in the key without anyone remembering to add it: a key that changes
-/// only costs one more measurement.
+/// The key of one measurement, from what decides how long a frame takes
+/// (the renderer passes the adapter and driver, the pipeline variant, the
+/// scene's sizes, the image's size, samples and filter, and the settings
+/// with `exec` left out). `Debug` text of each part, so that a settings
+/// field added later is in the key without anyone remembering to add it:
+/// a key that changes only costs one more measurement.
 pub fn fingerprint(parts: &[&dyn std::fmt::Debug]) -> u64 {
     let mut text = String::new();
     for p in parts {

@@ -247,23 +247,26 @@ impl Renderer {
     }
 
     fn exec_fingerprint(&self, scene: &PreparedScene, settings: &RenderSettings) -> u64 {
-        let (variant, chunk) = self.variant_for(scene, settings);
+        // Not the shader code nor the camera's placement: a viewer's
+        // shader edit or camera move keeps the scene's choice (measuring
+        // again would cost both executors' pipelines and frames).
+        let (variant, _) = self.variant_for(scene, settings);
         let settings = RenderSettings {
             exec: Exec::Auto,
             ..settings.clone()
         };
         let b = &scene.buffers;
+        let c = &scene.camera;
         exec_choice::fingerprint(&[
             &self.adapter(),
             &variant,
-            &chunk.map(|c| c.0),
             &(
                 b.num_patches,
                 b.num_patches_border,
                 b.num_records,
                 b.num_points,
             ),
-            &scene.camera,
+            &(c.resolution, c.pixel_samples, &c.filter),
             &settings,
         ])
     }
