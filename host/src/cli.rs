@@ -273,8 +273,9 @@ impl ModeArg {
 pub enum ExecArg {
     /// The faster for the scene on this device, measured on its first
     /// render (both executors) and kept in $REYES_EXEC_CHOICES or
-    /// $XDG_CACHE_HOME/reyes/exec-choices.txt; without either, the
-    /// megakernel on a GPU and multipass on a CPU adapter
+    /// $XDG_CACHE_HOME/reyes/exec-choices.txt (`reyes view` measures each
+    /// scene's first frame in any case); without either, the megakernel
+    /// on a GPU and multipass on a CPU adapter
     Auto,
     /// One persistent megakernel.
     Mega,

@@ -22,6 +22,8 @@ fn temp_dir(name: &str) -> PathBuf {
 fn reyes_in(dir: &Path, args: &[&str], stdin: Option<&str>) -> Output {
     let mut child = Command::new(env!("CARGO_BIN_EXE_reyes"))
         .args(args)
+        // `--exec auto` unmeasured whatever the user's cache says
+        .env("REYES_EXEC_CHOICES", "")
         .current_dir(dir)
         .stdin(if stdin.is_some() {
             Stdio::piped()
@@ -655,23 +657,27 @@ fn exec_auto_measures_once_then_uses_the_recorded_choice() {
         assert_clean_success(&o);
         String::from_utf8_lossy(&o.stdout).into_owned() + &stderr(&o)
     };
+    // "execution chosen     measured: megakernel 1.2 ms, multipass 3.4 ms: megakernel"
+    let chosen = |out: &str, how: &str| -> String {
+        let line = out
+            .lines()
+            .find_map(|l| l.strip_prefix("execution chosen     "))
+            .unwrap_or_else(|| panic!("no choice line:\n{out}"));
+        assert!(line.starts_with(&format!("{how}: megakernel ")), "{line}");
+        let exec = line.rsplit(": ").next().unwrap().to_string();
+        assert!(
+            out.contains(&format!("execution            {exec}\n")),
+            "the frame ran {exec}:\n{out}"
+        );
+        exec
+    };
     let first = render("a.png");
-    assert!(
-        first.contains("execution chosen     measured: megakernel "),
-        "{first}"
-    );
+    let choice = chosen(&first, "measured");
     let choices = std::fs::read_to_string(dir.join("choices.txt")).unwrap();
     assert_eq!(choices.lines().count(), 1, "{choices}");
+    assert_eq!(choices.split_whitespace().nth(1), Some(choice.as_str()));
     let second = render("b.png");
-    assert!(
-        second.contains("execution chosen     recorded: megakernel "),
-        "{second}"
-    );
-    let chosen = choices.split_whitespace().nth(1).unwrap();
-    assert!(
-        second.contains(&format!("execution            {chosen}")),
-        "{second}"
-    );
+    assert_eq!(chosen(&second, "recorded"), choice);
     assert_eq!(
         std::fs::read(dir.join("a.png")).unwrap(),
         std::fs::read(dir.join("b.png")).unwrap()

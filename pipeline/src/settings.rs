@@ -14,7 +14,8 @@ pub enum Exec {
     /// sampling) while a multipass dispatch holds one stage. Measured 1.9x
     /// (builtin) and 2.0x (link) faster there on a 21,600-patch scene at
     /// ShadingRate 0.25 (BENCHMARKS.md). [`crate::Renderer::resolve_exec`]
-    /// tells which one a renderer runs. The CLI's default; the library's
+    /// tells which one a renderer runs unmeasured, and
+    /// [`crate::Renderer::exec_choice`] the measured choice. The CLI's default; the library's
     /// default stays the megakernel, so that tests exercise it on lavapipe
     /// (the only driver that enforces the back-edge limit it budgets for).
     Auto,

@@ -76,6 +76,7 @@ pub struct RenderStats {
     /// How `Exec::Auto` chose `exec` where it measured
     /// ([`crate::gpu::exec_choice`]): "measured: megakernel 2.1 ms,
     /// multipass 3.0 ms: megakernel", or "recorded: ..."; empty otherwise.
+    /// A measured frame's `pipeline_build_ms` counts both executors'.
     pub exec_choice: String,
     /// Megakernel workgroup steps that did work, and that found none.
     pub steps: u64,

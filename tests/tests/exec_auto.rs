@@ -1,6 +1,7 @@
 //! `Exec::Auto` measured (`gpu::exec_choice`): the first frame of a scene
 //! renders with both executors and keeps the faster; later frames of the
-//! same scene use the recorded choice; another scene is measured again.
+//! same scene use the recorded choice; another scene (here: 4x the
+//! samples) is measured again.
 //! The image is the one either executor renders (they are bit-identical).
 
 use reyes_pipeline::gpu::exec_choice::ExecChoices;
@@ -11,7 +12,7 @@ use reyes_tests::{default_scene_path, load_scene, overrides, renderer};
 fn auto_measures_a_scene_once_and_keeps_the_faster() {
     let path = default_scene_path();
     let scene = load_scene(&path, &overrides(Some([48, 32]), Some(1)));
-    let other = load_scene(&path, &overrides(Some([40, 32]), Some(1)));
+    let other = load_scene(&path, &overrides(Some([96, 64]), Some(1)));
     let mut r = renderer();
     let dir = std::env::temp_dir().join(format!("reyes-exec-auto-{}", std::process::id()));
     let file = dir.join("exec-choices.txt");
@@ -51,6 +52,12 @@ fn auto_measures_a_scene_once_and_keeps_the_faster() {
     r.set_exec_choices(Some(ExecChoices::with_file(&file)));
     let again = r.render_prepared(&prepared, &auto).unwrap();
     assert!(again.stats.exec_choice.starts_with("recorded: "));
+    // a viewer's window a little larger keeps the choice (the key holds
+    // the samples to within a factor of two)
+    let wider = load_scene(&path, &overrides(Some([56, 32]), Some(1)));
+    let wider = r.prepare(&wider).unwrap();
+    let kept = r.render_prepared(&wider, &auto).unwrap();
+    assert!(kept.stats.exec_choice.starts_with("recorded: "));
     let other = r.prepare(&other).unwrap();
     let measured = r.render_prepared(&other, &auto).unwrap();
     assert!(measured.stats.exec_choice.starts_with("measured: "));

@@ -7,10 +7,14 @@
 //! scene and the megakernel on a light one), so it is measured, not
 //! guessed. Where measuring is on ([`crate::Renderer::set_exec_choices`]),
 //! the first `Auto` frame of a scene renders with both executors (their
-//! images are bit-identical), each twice after both pipelines are built so
-//! that neither pays the driver's cold start, and the one with the shorter
-//! wall time (first submission to image read back) renders that scene
-//! from then on. Choices are kept by [`fingerprint`] in memory, and in a
+//! images are bit-identical) after both pipelines are built, on a GPU
+//! twice each in the order M, P, P, M (the slow frames after a driver
+//! compile then fall on both), and the one with the shorter wall time
+//! (first submission to image read back) renders that scene from then on.
+//! What the key leaves out (the shaders' code, the camera's placement,
+//! the exact image size) can change which is faster without a new
+//! measurement: two scenes of the same sizes under different shaders
+//! share one choice. Choices are kept by [`fingerprint`] in memory, and in a
 //! file when the store has one, so the next process renders the scene with
 //! its choice at once.
 //!
@@ -142,6 +146,18 @@ impl ExecChoices {
     /// Records a measurement, and writes the file (a failure to write only
     /// loses the record: the next process measures again).
     pub fn record(&mut self, key: u64, choice: ExecChoice) {
+        if let Some(text) = self
+            .file
+            .as_ref()
+            .and_then(|f| std::fs::read_to_string(f).ok())
+        {
+            // what other processes recorded since this store read the file
+            for (k, c) in text.lines().filter_map(parse_line) {
+                if !self.index.contains_key(&k) {
+                    self.insert(k, c);
+                }
+            }
+        }
         self.insert(key, choice);
         let Some(file) = &self.file else { return };
         let mut text = String::new();
@@ -153,7 +169,9 @@ impl ExecChoices {
             let _ = std::fs::create_dir_all(dir);
         }
         // written beside and renamed: a reader never sees half a file
-        let tmp = file.with_extension(format!("tmp{}", std::process::id()));
+        static WRITES: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+        let n = WRITES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let tmp = file.with_extension(format!("tmp{}-{n}", std::process::id()));
         if std::fs::write(&tmp, text).is_ok() && std::fs::rename(&tmp, file).is_err() {
             let _ = std::fs::remove_file(&tmp);
         }
@@ -224,13 +242,16 @@ mod tests {
         let _ = std::fs::remove_dir_all(&dir);
         let mut a = ExecChoices::with_file(&file);
         assert!(a.is_empty());
+        // another process's record, written after `a` read the file, stays
+        let mut other = ExecChoices::with_file(&file);
+        other.record(3, ExecChoice::of(5.0, 1.0));
         a.record(7, ExecChoice::of(3.0, 2.5));
         a.record(9, ExecChoice::of(1.0, 2.0));
         a.record(7, ExecChoice::of(3.0, 4.0));
         let text = std::fs::read_to_string(&file).unwrap();
         assert_eq!(
             text,
-            "0000000000000009 megakernel 1.000 2.000\n0000000000000007 megakernel 3.000 4.000\n"
+            "0000000000000003 multipass 5.000 1.000\n0000000000000009 megakernel 1.000 2.000\n0000000000000007 megakernel 3.000 4.000\n"
         );
         std::fs::write(
             &file,
@@ -238,7 +259,7 @@ mod tests {
         )
         .unwrap();
         let b = ExecChoices::with_file(&file);
-        assert_eq!(b.len(), 3);
+        assert_eq!(b.len(), 4);
         assert_eq!(b.get(7), Some(ExecChoice::of(3.0, 4.0)));
         assert_eq!(b.get(8).map(|c| c.exec), Some(Exec::Multipass));
         assert_eq!(b.get(5), None);

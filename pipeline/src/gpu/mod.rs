@@ -249,14 +249,25 @@ impl Renderer {
     fn exec_fingerprint(&self, scene: &PreparedScene, settings: &RenderSettings) -> u64 {
         // Not the shader code nor the camera's placement: a viewer's
         // shader edit or camera move keeps the scene's choice (measuring
-        // again would cost both executors' pipelines and frames).
+        // again would cost both executors' pipelines and frames). Nor
+        // what a viewer changes between frames of one scene: what is read
+        // back, the AOV shown, the window's size (the samples count to
+        // within a factor of two).
         let (variant, _) = self.variant_for(scene, settings);
         let settings = RenderSettings {
             exec: Exec::Auto,
+            aov: Default::default(),
+            read_back_image: false,
+            read_back_depth: false,
+            capture_grid_points: 0,
             ..settings.clone()
         };
         let b = &scene.buffers;
         let c = &scene.camera;
+        let samples = u64::from(c.resolution[0])
+            * u64::from(c.resolution[1])
+            * u64::from(c.pixel_samples[0])
+            * u64::from(c.pixel_samples[1]);
         exec_choice::fingerprint(&[
             &self.adapter(),
             &variant,
@@ -266,25 +277,40 @@ impl Renderer {
                 b.num_records,
                 b.num_points,
             ),
-            &(c.resolution, c.pixel_samples, &c.filter),
+            &(samples.max(1).ilog2(), &c.filter),
             &settings,
         ])
     }
 
     /// An `Auto` frame where measuring is on: with the recorded choice, or
-    /// measured now (both executors; each twice on a GPU, after both
-    /// pipelines are built, so that neither pays the driver's first frames
-    /// after a compile) and the faster's frame returned.
+    /// measured now and the faster's frame returned. Both executors'
+    /// pipelines are built first; on a GPU each executor renders twice, in
+    /// the order M, P, P, M, and keeps its faster frame, so that the slow
+    /// frames after the driver's compiles (BENCHMARKS.md "Performance
+    /// history") do not fall on one executor only. Only the first run
+    /// reports progress. An executor that fails leaves the frame to the
+    /// other, and nothing is recorded.
     fn render_measured(
         &mut self,
         scene: &PreparedScene,
         settings: &RenderSettings,
     ) -> Result<Frame, RenderError> {
-        let key = self.exec_fingerprint(scene, settings);
         let with = |exec| RenderSettings {
             exec,
             ..settings.clone()
         };
+        let border = settings.subdiv_kinds == SubdivKinds::OnlyBorder;
+        let b = &scene.buffers;
+        if (if border {
+            b.num_patches_border
+        } else {
+            b.num_patches
+        }) == 0
+        {
+            // nothing to draw: nothing to measure or build
+            return self.render_prepared(scene, &with(self.resolve_exec(Exec::Auto)));
+        }
+        let key = self.exec_fingerprint(scene, settings);
         let recorded = self.exec_choices.as_ref().and_then(|c| c.get(key));
         if let Some(choice) = recorded {
             let mut frame = self.render_prepared(scene, &with(choice.exec))?;
@@ -293,21 +319,37 @@ impl Renderer {
         }
         let runs = [with(Exec::Megakernel), with(Exec::Multipass)];
         let build_ms: f64 = runs.iter().map(|s| self.build_pipelines(scene, s)).sum();
-        let rounds = if self.ctx.is_cpu() { 1 } else { 2 };
-        let mut best: [Option<Frame>; 2] = [None, None];
-        for _ in 0..rounds {
-            for (run, best) in runs.iter().zip(&mut best) {
-                let frame = self.render_prepared(scene, run)?;
-                if best
-                    .as_ref()
-                    .is_none_or(|b| frame.stats.wall_ms < b.stats.wall_ms)
-                {
-                    *best = Some(frame);
-                }
+        let order: &[usize] = if self.ctx.is_cpu() {
+            &[0, 1]
+        } else {
+            &[0, 1, 1, 0]
+        };
+        let mut best: [Option<Result<Frame, RenderError>>; 2] = [None, None];
+        let mut progress = None;
+        for (n, &i) in order.iter().enumerate() {
+            if n == 1 {
+                progress = self.progress.take();
+            }
+            let frame = self.render_prepared(scene, &runs[i]);
+            let better = match (&best[i], &frame) {
+                (None, _) | (Some(Err(_)), Ok(_)) => true,
+                (Some(Ok(b)), Ok(f)) => f.stats.wall_ms < b.stats.wall_ms,
+                _ => false,
+            };
+            if better {
+                best[i] = Some(frame);
             }
         }
+        if progress.is_some() {
+            self.progress = progress;
+        }
         let [Some(mega), Some(multi)] = best else {
-            unreachable!("every round renders both")
+            unreachable!("the order renders both")
+        };
+        let (mega, multi) = match (mega, multi) {
+            (Ok(a), Ok(b)) => (a, b),
+            (Ok(only), Err(_)) | (Err(_), Ok(only)) => return Ok(only),
+            (Err(e), Err(_)) => return Err(e),
         };
         let choice = exec_choice::ExecChoice::of(mega.stats.wall_ms, multi.stats.wall_ms);
         if let Some(choices) = &mut self.exec_choices {
@@ -511,8 +553,10 @@ impl Renderer {
         format!("{} ({:?}, {})", i.name, i.backend, i.driver_info)
     }
 
-    /// The executor `exec` means on this renderer's adapter: `Auto` is the
-    /// megakernel on a GPU and multipass on a CPU adapter (see [`Exec::Auto`]).
+    /// The executor `exec` means on this renderer's adapter without a
+    /// measurement: `Auto` is the megakernel on a GPU and multipass on a
+    /// CPU adapter (see [`Exec::Auto`]; a measured choice for a scene:
+    /// [`Renderer::exec_choice`]).
     pub fn resolve_exec(&self, exec: Exec) -> Exec {
         match exec {
             Exec::Auto if self.ctx.is_cpu() => Exec::Multipass,

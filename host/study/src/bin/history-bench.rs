@@ -69,7 +69,14 @@ fn series(
         shading: Shading::Builtin,
         ..Default::default()
     };
-    warm_up(renderer, scene, &settings, 1, warmup).unwrap_or_else(|e| fail(e.to_string()));
+    warm_up(
+        renderer,
+        scene,
+        &settings,
+        usize::from(!warmup.is_zero()),
+        warmup,
+    )
+    .unwrap_or_else(|e| fail(e.to_string()));
     let mut out = [Vec::new(), Vec::new(), Vec::new()];
     for _ in 0..frames {
         let start = Instant::now();
