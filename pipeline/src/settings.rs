@@ -28,6 +28,17 @@ pub enum Exec {
     Multipass,
 }
 
+impl Exec {
+    /// The executor's name in stats and the choices file: "multipass", or
+    /// "megakernel" (which `Auto` is once resolved on a GPU).
+    pub fn executor_name(self) -> &'static str {
+        match self {
+            Exec::Multipass => "multipass",
+            Exec::Megakernel | Exec::Auto => "megakernel",
+        }
+    }
+}
+
 /// The screen-space test that decides between split and dice.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum BoundFormula {

@@ -444,14 +444,12 @@ fn texture_wgsl_validates_with_naga() {
         ("texture.wgsl", module_source("")),
         ("test entry", module_source(ENTRY)),
     ] {
-        let module = naga::front::wgsl::parse_str(&text)
-            .unwrap_or_else(|e| panic!("{what}: {}", e.emit_to_string(&text)));
-        naga::valid::Validator::new(
-            naga::valid::ValidationFlags::all(),
+        reyes_pipeline::gpu::validate::validate_text(
+            what,
+            &text,
             naga::valid::Capabilities::empty(),
         )
-        .validate(&module)
-        .unwrap_or_else(|e| panic!("{what}: {}", e.emit_to_string(&text)));
+        .unwrap_or_else(|e| panic!("{e}"));
     }
     // The bindings the pipeline relies on.
     for decl in [

@@ -189,17 +189,17 @@ impl Blitter {
 
 #[cfg(test)]
 mod tests {
-    use naga::valid::{Capabilities, ValidationFlags, Validator};
+    use reyes_pipeline::gpu::validate::{uniform_buffers, validate_text};
 
     #[test]
     fn blit_shader_validates() {
-        let source = include_str!("blit.wgsl");
-        let module = naga::front::wgsl::parse_str(source)
-            .unwrap_or_else(|e| panic!("{}", e.emit_to_string(source)));
-        Validator::new(ValidationFlags::all(), Capabilities::empty())
-            .validate(&module)
-            .unwrap_or_else(|e| panic!("{}", e.emit_to_string(source)));
+        let module = validate_text(
+            "blit.wgsl",
+            include_str!("blit.wgsl"),
+            naga::valid::Capabilities::empty(),
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
         // a uniform buffer would be a shader compile a frame on lavapipe
-        assert!(reyes_pipeline::gpu::validate::uniform_buffers(&module).is_empty());
+        assert!(uniform_buffers(&module).is_empty());
     }
 }

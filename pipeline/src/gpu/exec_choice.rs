@@ -24,7 +24,6 @@
 
 use crate::Exec;
 use reyes_shaderlibs::hash::fnv1a64;
-use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 /// At most this many choices are kept in the file (the most recent).
@@ -58,15 +57,8 @@ impl ExecChoice {
             "megakernel {:.1} ms, multipass {:.1} ms: {}",
             self.megakernel_ms,
             self.multipass_ms,
-            exec_name(self.exec)
+            self.exec.executor_name()
         )
-    }
-}
-
-fn exec_name(exec: Exec) -> &'static str {
-    match exec {
-        Exec::Multipass => "multipass",
-        _ => "megakernel",
     }
 }
 
@@ -74,9 +66,9 @@ fn exec_name(exec: Exec) -> &'static str {
 #[derive(Debug, Default)]
 pub struct ExecChoices {
     file: Option<PathBuf>,
-    /// In the order they were measured or read (the oldest first).
+    /// In the order they were measured or read (the oldest first), one
+    /// per key; at most `MAX_STORED`, so a scan finds a key.
     choices: Vec<(u64, ExecChoice)>,
-    index: HashMap<u64, usize>,
 }
 
 impl ExecChoices {
@@ -116,7 +108,10 @@ impl ExecChoices {
     }
 
     pub fn get(&self, key: u64) -> Option<ExecChoice> {
-        self.index.get(&key).map(|&i| self.choices[i].1)
+        self.choices
+            .iter()
+            .find(|(k, _)| *k == key)
+            .map(|(_, c)| *c)
     }
 
     pub fn len(&self) -> usize {
@@ -128,19 +123,11 @@ impl ExecChoices {
     }
 
     fn insert(&mut self, key: u64, choice: ExecChoice) {
-        if let Some(&i) = self.index.get(&key) {
-            self.choices.remove(i);
-        }
+        self.choices.retain(|(k, _)| *k != key);
         self.choices.push((key, choice));
         if self.choices.len() > MAX_STORED {
             self.choices.remove(0);
         }
-        self.index = self
-            .choices
-            .iter()
-            .enumerate()
-            .map(|(i, (k, _))| (*k, i))
-            .collect();
     }
 
     /// Records a measurement, and writes the file (a failure to write only
@@ -153,7 +140,7 @@ impl ExecChoices {
         {
             // what other processes recorded since this store read the file
             for (k, c) in text.lines().filter_map(parse_line) {
-                if !self.index.contains_key(&k) {
+                if self.get(k).is_none() {
                     self.insert(k, c);
                 }
             }
@@ -181,7 +168,7 @@ impl ExecChoices {
 fn format_line(key: u64, c: &ExecChoice) -> String {
     format!(
         "{key:016x} {} {:.3} {:.3}",
-        exec_name(c.exec),
+        c.exec.executor_name(),
         c.megakernel_ms,
         c.multipass_ms
     )

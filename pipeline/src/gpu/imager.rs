@@ -335,15 +335,10 @@ mod tests {
             writes_alpha: false,
             writes_oi: false,
         };
+        use super::super::validate::{uniform_buffers, validate_text};
         let text = module_source(&program);
-        let module = naga::front::wgsl::parse_str(&text)
-            .unwrap_or_else(|e| panic!("{}", e.emit_to_string(&text)));
-        naga::valid::Validator::new(
-            naga::valid::ValidationFlags::all(),
-            naga::valid::Capabilities::empty(),
-        )
-        .validate(&module)
-        .unwrap_or_else(|e| panic!("{}", e.emit_to_string(&text)));
-        assert!(super::super::validate::uniform_buffers(&module).is_empty());
+        let module = validate_text("imager", &text, naga::valid::Capabilities::empty())
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert!(uniform_buffers(&module).is_empty());
     }
 }

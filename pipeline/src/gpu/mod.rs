@@ -1216,10 +1216,7 @@ impl Renderer {
             } else {
                 "two-pass 32-bit fallback"
             };
-            stats.exec = match exec {
-                Exec::Multipass => "multipass",
-                Exec::Megakernel | Exec::Auto => "megakernel",
-            };
+            stats.exec = exec.executor_name();
             return Ok(Frame {
                 image: Image {
                     width: w,

@@ -19,8 +19,6 @@ pub fn validate_with(
     rsl: &str,
 ) -> Result<naga::Module, String> {
     let text = source(kind, variant, rsl);
-    let module = naga::front::wgsl::parse_str(&text)
-        .map_err(|e| format!("{kind:?} {variant:?}: {}", e.emit_to_string(&text)))?;
     let mut caps = Capabilities::empty();
     if variant.int64 {
         caps |= Capabilities::SHADER_INT64 | Capabilities::SHADER_INT64_ATOMIC_MIN_MAX;
@@ -28,9 +26,17 @@ pub fn validate_with(
     if variant.coherent {
         caps |= Capabilities::MEMORY_DECORATION_COHERENT;
     }
+    validate_text(&format!("{kind:?} {variant:?}"), &text, caps)
+}
+
+/// Parses and validates the WGSL `text` with `caps`; the error starts
+/// with `what` and shows the source.
+pub fn validate_text(what: &str, text: &str, caps: Capabilities) -> Result<naga::Module, String> {
+    let module = naga::front::wgsl::parse_str(text)
+        .map_err(|e| format!("{what}: {}", e.emit_to_string(text)))?;
     Validator::new(ValidationFlags::all(), caps)
         .validate(&module)
-        .map_err(|e| format!("{kind:?} {variant:?}: {}", e.emit_to_string(&text)))?;
+        .map_err(|e| format!("{what}: {}", e.emit_to_string(text)))?;
     Ok(module)
 }
 
